@@ -1,0 +1,35 @@
+id: THSA-PER-001
+title: Trim speed tracking in every operating quadrant
+text: >-
+  The THSA shall follow the FCC trim speed command with a maximum tracking error not exceeding
+  40 % and a mean tracking error not exceeding 1 % of the commanded speed amplitude, in each of the
+  four operating quadrants (trim up or down, tensile or compressive load) up to 20 kN and under the
+  paper's triangular load and triangular speed profiles up to 29 kN.
+rationale: >-
+  E_vmax is dominated by the transients at load reversal and at ratchet state switching (no-back
+  friction steps and pawl clearance). The paper's full model peaks at 31.8 % (Table 3) against a
+  measured 29.9 %; 40 % leaves about 25 % of the full-model value as allowance for model error while
+  still catching a speed loop that loses authority under aiding load. A mean error of 1 % of
+  15 mm/s (0.15 mm/s) bounds the surface position drift over a 10 s trim to 1.5 mm, which the
+  FCC's outer position loop absorbs; the measured mean errors of Tables 3-4 are 0.01-0.19 %.
+type: performance
+level: system
+method: test
+source: paper section 5.1-5.2, Tables 3 and 4
+criteria:
+  - metric: E_vmax_pct
+    op: "<="
+    threshold: 40.0
+    unit: "%"
+  - metric: E_vmean_pct
+    op: "<="
+    threshold: 1.0
+    unit: "%"
+verified_by:
+  - track-up-tension
+  - track-down-tension
+  - track-up-compression
+  - track-down-compression
+  - paper-5.1-triangular-load
+  - paper-5.2-triangular-speed
+reviewed: 47bb9f00a412fbf6

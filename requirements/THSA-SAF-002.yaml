@@ -1,0 +1,37 @@
+id: THSA-SAF-002
+title: Primary load path failure detected and surface frozen on the secondary path
+text: >-
+  When the primary load path fails, the EMCU load path monitor shall detect the failure within
+  0.1 s, and the THSA shall hold the surface frozen on the secondary load path with a post-freeze
+  surface motion of at most 0.1 mm.
+rationale: >-
+  After a primary path disconnection the secondary path clearances (b_tb, b_rn) close and the LVDTs
+  see the clearance variation; the monitor fires above 1.9 mm for 0.01 s (parameter file, assumed),
+  so detection is bounded by the time to travel the clearance under load plus 0.01 s, well inside
+  0.1 s. The failure is dormant-critical (the secondary path has no further redundancy), so the
+  surface must be frozen at once; 0.1 mm is the same hold limit as for jams.
+type: safety
+level: system
+method: test
+source: paper section 3.4 and section 5.3 (Fig. 17)
+criteria:
+  - metric: detected
+    op: "=="
+    threshold: true
+  - metric: monitor
+    op: "=="
+    threshold: load_path
+  - metric: detection_time_s
+    op: "<="
+    threshold: 0.1
+    unit: s
+  - metric: frozen
+    op: "=="
+    threshold: true
+  - metric: post_freeze_drift_mm
+    op: "<="
+    threshold: 0.1
+    unit: mm
+verified_by:
+  - paper-5.3-load-path-failure
+reviewed: 6b8aa7e6f70024f4

@@ -1,0 +1,26 @@
+id: THSA-SAF-003
+title: Irreversibility under limit load
+text: >-
+  With the motor unpowered and both power-off brakes released, the no-back shall hold the surface
+  against any constant load up to limit load, tensile or compressive, with a surface displacement of
+  at most 10 um.
+rationale: >-
+  Irreversibility is the no-back's reason to exist: the screw lead is back-drivable, and an
+  unbraked, unpowered actuator must not be back-driven by the aerodynamic load. 10 um bounds the
+  take-up of the elastic deformation of the no-back and preload springs as the load settles, while any
+  real back-driving (stick friction below the screw-lead torque) gives a drift that grows without
+  bound. The issue-4 test asks for less than 1 um on the shipped model; the requirement states the
+  certification limit, not the model's result, so the margin shows how far the design is from it.
+type: safety
+level: system
+method: test
+source: paper section 3.3.1 (no-back working principle, Fig. 7 (a))
+criteria:
+  - metric: max_hold_drift_um
+    op: "<="
+    threshold: 10.0
+    unit: um
+verified_by:
+  - hold-tension-limit-load
+  - hold-compression-limit-load
+reviewed: e5de55266d54745f

@@ -1,0 +1,27 @@
+id: THSA-SAF-004
+title: No false fault detection in nominal operation
+text: >-
+  In nominal operation in every operating quadrant, up to 29 kN, neither the jam monitor nor the
+  load path monitor shall detect a fault.
+rationale: >-
+  A false detection freezes the stabilizer: it is a loss of pitch trim, classified major, and it
+  leaves a healthy actuator frozen. The count must be zero; the criterion "fewer than one alarm"
+  gives a margin of +1 per case. The monitor thresholds are chosen above the nominal worst signals
+  (max_speed_discrepancy_rpm, max_lvdt_variation_mm) reported by the same cases.
+type: safety
+level: system
+method: test
+source: paper section 3.4 (monitoring); section 5.1-5.2 scenarios
+criteria:
+  - metric: false_alarms
+    op: "<"
+    threshold: 1
+    unit: ""
+verified_by:
+  - paper-5.1-triangular-load
+  - paper-5.2-triangular-speed
+  - track-up-tension
+  - track-down-tension
+  - track-up-compression
+  - track-down-compression
+reviewed: 698933e8a1fe15ff

@@ -1,0 +1,34 @@
+id: THSA-SAF-005
+title: Torque limiter protects the motor and the drive train during a jam
+text: >-
+  During a jam the gearbox torque limiter shall limit the torque transmitted to the screw to at
+  most 220 N*m, and the motor electromagnetic torque shall stay at most 6.27 N*m.
+rationale: >-
+  The torque limiter slip torque is 200 N*m at the gearbox output (parameter file, assumed: above the
+  nominal 165 N*m peak, below the motor's current-limited output of about 234 N*m); 220 N*m is the
+  setting plus 10 % for the static-to-dynamic friction spread of a friction limiter. The motor torque
+  bound is the current-limited torque k_t * I_max = 0.38 * 15 = 5.7 N*m plus 10 %, the rated peak the
+  motor and its bearings are qualified for: a jam must not drive the motor beyond it.
+type: safety
+level: subsystem
+method: test
+source: paper section 2 (gearbox torque limiter), section 5.3 (Fig. 16)
+parents:
+  - THSA-SAF-001
+criteria:
+  - metric: peak_screw_torque_Nm
+    op: "<="
+    threshold: 220.0
+    unit: N*m
+  - metric: peak_motor_torque_Nm
+    op: "<="
+    threshold: 6.27
+    unit: N*m
+verified_by:
+  - paper-5.3-jam
+  - jam-up-tension
+  - jam-down-tension
+  - jam-up-compression
+  - jam-down-compression
+  - internal-jam-screw-nut
+reviewed: 8d4867e2384ce547
