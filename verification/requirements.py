@@ -314,12 +314,16 @@ def parse_requirement(data: Any, node: yaml.Node | None, path: Path) -> tuple[Re
         probs.append(at("explore", "schema", "must be a mapping (the exploration domain)"))
         explore = None
 
-    if any(p.level == "error" and p.field in REQUIRED for p in probs) or not item:
+    if not item or not ID_PATTERN.match(item):
         return None, probs
+
+    def s(key: str) -> str:  # a missing or mistyped field is already reported; keep the item for link checks
+        v = data.get(key)
+        return " ".join(v.split()) if isinstance(v, str) else ""
+
     req = Requirement(
-        id=data["id"], title=data["title"].strip(), text=" ".join(data["text"].split()),
-        rationale=" ".join(str(data["rationale"]).split()), type=data["type"], level=data["level"],
-        method=data["method"], source=str(data["source"]).strip(), path=path, parents=parents,
+        id=item, title=s("title"), text=s("text"), rationale=s("rationale"), type=s("type"), level=s("level"),
+        method=s("method"), source=s("source"), path=path, parents=parents,
         criteria=tuple(criteria), verified_by=verified_by, reviewed=reviewed, justification=justification,
         explore=explore, lines=lines)
     return req, probs
