@@ -1,0 +1,122 @@
+"""HTML reports (escaping, self-contained, deterministic plots), `verify diff` and `verify export`."""
+from __future__ import annotations
+
+import csv
+import io
+import json
+import re
+
+import pytest
+from test_run_pipeline import run
+
+from reports.plots import case_svg
+from verification import cli
+from verification.diff import diff_results, regressions
+from verification.export import to_csv, to_reqif
+from verification.requirements import load_requirements
+
+
+def test_requirement_text_with_html_is_shown_as_text(tmp_path):
+    run(tmp_path / "req", tmp_path / "out", title="<script>alert(1)</script> escaped title")
+    for name in ("traceability.html", "coverage.html"):
+        html = (tmp_path / "out" / name).read_text()
+        assert "<script>alert(1)</script>" not in html
+    html = (tmp_path / "out" / "traceability.html").read_text()
+    assert "&lt;script&gt;alert(1)&lt;/script&gt; escaped title" in html
+
+
+def test_reports_are_self_contained(tmp_path):
+    run(tmp_path / "req", tmp_path / "out")
+    for name in ("traceability.html", "coverage.html"):
+        html = (tmp_path / "out" / name).read_text()
+        assert not re.search(r"<(script|img|link|iframe)[^>]+(src|href)=", html), name
+        assert "<style>" in html
+    html = (tmp_path / "out" / "traceability.html").read_text()
+    assert html.count("<svg") == 1 and 'id="f-status"' in html and 'id="f-text"' in html and 'id="summary-bar"' in html
+    assert '<a href="#case-jam-a">' in html and 'id="case-jam-a"' in html
+
+
+def test_matrix_rows_are_grouped_under_their_parent(tmp_path):
+    run(tmp_path / "req", tmp_path / "out")
+    html = (tmp_path / "out" / "traceability.html").read_text()
+    body = html[html.index("<tbody>"):html.index("</tbody>")]
+    order = re.findall(r'<a href="#req-(THSA-[A-Z]+-\d+)">', body)
+    assert order.index("THSA-SAF-011") == order.index("THSA-SAF-001") + 1
+    assert 'style="width:1.2em"' in body
+
+
+def test_case_plots_are_deterministic_svg():
+    series = {"speed_cmd_mm_s": ([0.0, 1.0, 2.0], [0.0, 15.0, 15.0]), "trim_speed_mm_s": ([0.0, 1.0, 2.0], [0.0, 14.0, 15.0])}
+    a, b = case_svg("x", series, [1.5]), case_svg("x", series, [1.5])
+    assert a == b and a.startswith("<svg") and "<dc:date>" not in a
+    assert case_svg("x", {}) == ""
+
+
+def results(margins: dict[str, tuple[str, float]]) -> dict:
+    return {"requirements": [{"id": k, "status": s, "margin": m, "fingerprint": "a"} for k, (s, m) in margins.items()]}
+
+
+def test_diff_puts_shrinking_margins_first_and_flags_a_large_fall():
+    old = results({"A": ("pass", 0.5), "B": ("pass", 0.8), "C": ("pass", 0.2), "D": ("pass", 0.1)})
+    new = results({"A": ("pass", 0.45), "B": ("pass", 0.3), "C": ("fail", -0.1), "D": ("pass", 0.3)})
+    rows = diff_results(old, new, threshold=0.25)
+    assert [r["id"] for r in rows] == ["B", "C", "A", "D"]
+    by = {r["id"]: r for r in rows}
+    assert any("margin fell 62 %" in f for f in by["B"]["flags"])
+    assert "status worse" in by["C"]["flags"] and "margin went negative" in by["C"]["flags"]
+    assert by["A"]["flags"] == [] and by["D"]["flags"] == [] and by["A"]["delta"] == pytest.approx(-0.05)
+    assert regressions(rows)
+    assert not regressions(diff_results(old, old))
+
+
+def test_diff_command_exit_codes(tmp_path, capsys):
+    a, b = tmp_path / "a.json", tmp_path / "b.json"
+    a.write_text(json.dumps(results({"A": ("pass", 0.5)})))
+    b.write_text(json.dumps(results({"A": ("pass", 0.1)})))
+    assert cli.main(["diff", str(a), str(a)]) == 0
+    assert cli.main(["diff", str(a), str(b)]) == 1
+    assert "margin fell 80 %" in capsys.readouterr().out
+    assert cli.main(["diff", str(a), str(b), "--threshold", "0.9"]) == 0
+    (tmp_path / "bad.json").write_text("{not json")
+    assert cli.main(["diff", str(a), str(tmp_path / "bad.json")]) == 2
+    assert "bad.json:1" in capsys.readouterr().err
+
+
+def test_export_reqif_round_trips_items_and_links(tmp_path):
+    from reqif.parser import ReqIFParser
+
+    reqs = load_requirements().requirements
+    path = tmp_path / "thsa.reqif"
+    path.write_text(to_reqif(reqs))
+    bundle = ReqIFParser.parse(str(path))
+    content = bundle.core_content.req_if_content
+    assert len(content.spec_objects) == len(reqs)
+    ids = {o.attributes[0].value for o in content.spec_objects}
+    assert ids == {r.id for r in reqs}
+    assert len(content.spec_relations) == sum(len(r.parents) for r in reqs)
+    texts = [a.value for o in content.spec_objects for a in o.attributes]
+    assert any("shall" in t for t in texts)
+
+
+def test_export_escapes_markup_in_reqif(tmp_path):
+    (r,) = [x for x in load_requirements().requirements if x.id == "THSA-SAF-003"]
+    from dataclasses import replace
+
+    xml = to_reqif([replace(r, title='<b>"bold" & co</b>')])
+    from reqif.parser import ReqIFParser
+
+    bundle = ReqIFParser.parse_from_string(xml)
+    values = [a.value for o in bundle.core_content.req_if_content.spec_objects for a in o.attributes]
+    assert '<b>"bold" & co</b>' in values
+
+
+def test_export_csv_and_command(tmp_path, capsys):
+    reqs = load_requirements().requirements
+    rows = list(csv.DictReader(io.StringIO(to_csv(reqs))))
+    assert [r["id"] for r in rows] == sorted(r.id for r in reqs)
+    saf6 = {r["id"]: r for r in rows}["THSA-SAF-006"]
+    assert saf6["parents"] == "THSA-SAF-001;THSA-SAF-002" and "brake_engage_skew_s <= 0.001 s" in saf6["criteria"]
+    out = tmp_path / "x.csv"
+    assert cli.main(["export", "--csv", str(out), "--reqif", str(tmp_path / "x.reqif")]) == 0
+    assert out.read_text().startswith("id,title,")
+    assert cli.main(["export"]) == 2

@@ -1,0 +1,207 @@
+"""`verify check | run | review | diff | export`: the requirement side of the command line."""
+from __future__ import annotations
+
+import argparse
+import json
+import re
+import sys
+import time
+from pathlib import Path
+
+from .errors import InputError
+from .requirements import suggest
+
+DEFAULT_OUT = Path("build/reports")
+
+
+def _common(p: argparse.ArgumentParser, cases: bool = True) -> None:
+    p.add_argument("--requirements", type=Path, default=None, metavar="DIR",
+                   help="requirement items directory (default: requirements/ of the source tree)")
+    if cases:
+        p.add_argument("--cases", type=Path, default=None, metavar="DIR",
+                       help="test case directory (default: verification/cases/)")
+
+
+def register(sub) -> None:
+    p = sub.add_parser("check", help="check requirement items and test cases (schema, links, cycles, suspect items)")
+    _common(p)
+    p.add_argument("--results", type=Path, default=None, metavar="FILE",
+                   help="also flag verdicts of this results.json that are stale against the current files")
+    p.set_defaults(func=cmd_check)
+
+    p = sub.add_parser("run", help="verify every requirement against simulation evidence; write the reports")
+    _common(p)
+    p.add_argument("--out", type=Path, default=DEFAULT_OUT, metavar="DIR", help=f"output directory (default: {DEFAULT_OUT}/)")
+    p.add_argument("--only", nargs="+", default=None, metavar="ID", help="verify only these requirements (and their children)")
+    p.add_argument("--jobs", type=int, default=None, metavar="N", help="parallel processes (default: the core count)")
+    p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("review", help="re-stamp reviewed items: rewrites only their 'reviewed:' line")
+    p.add_argument("ids", nargs="+", metavar="ID")
+    _common(p, cases=True)
+    p.set_defaults(func=cmd_review)
+
+    p = sub.add_parser("diff", help="status and margin changes between two results.json files")
+    p.add_argument("old", type=Path, metavar="OLD")
+    p.add_argument("new", type=Path, metavar="NEW")
+    p.add_argument("--threshold", type=float, default=0.25, metavar="F",
+                   help="flag a still-positive margin that fell by more than this fraction (default 0.25)")
+    p.add_argument("--json", action="store_true", help="print the rows as JSON")
+    p.set_defaults(func=cmd_diff)
+
+    p = sub.add_parser("export", help="export the requirement items and links as ReqIF and/or CSV")
+    _common(p, cases=False)
+    p.add_argument("--reqif", type=Path, default=None, metavar="FILE")
+    p.add_argument("--csv", type=Path, default=None, metavar="FILE")
+    p.set_defaults(func=cmd_export)
+
+
+def _print_problems(problems, stream=None) -> None:
+    for p in problems:
+        print(str(p), file=stream or sys.stderr)
+
+
+def _checked(args):
+    from .integrity import check
+
+    checked = check(args.requirements, getattr(args, "cases", None))
+    return checked
+
+
+def cmd_check(args) -> int:
+    checked = _checked(args)
+    _print_problems(checked.problems)
+    errors = len(checked.errors)
+    warnings = len(checked.problems) - errors
+    stale = []
+    if args.results is not None:
+        from .diff import load_results
+        from .evaluate import find_stale
+
+        stale = find_stale(load_results(args.results), checked)
+        for s in stale:
+            print(f"{args.results}: stale: {s}", file=sys.stderr)
+    line = (f"{len(checked.requirements)} requirements, {len(checked.cases)} cases: "
+            f"{errors} error(s), {warnings} warning(s), {len(checked.suspects)} suspect item(s)")
+    if stale:
+        line += f", {len(stale)} stale verdict(s)"
+    print(line, file=sys.stderr if errors else sys.stdout)
+    return 2 if errors else 0
+
+
+def _progress():
+    if sys.stdout.isatty():
+        def show(msg: str) -> None:
+            sys.stdout.write("\r\033[K" + msg)
+            sys.stdout.flush()
+        return show, True
+    return (lambda msg: print(msg, flush=True)), False
+
+
+def cmd_run(args) -> int:
+    from .runner import run_requirements, write_artifacts
+
+    start = time.perf_counter()
+    checked = _checked(args)
+    if checked.errors:
+        _print_problems(checked.problems)
+        raise InputError(f"{len(checked.errors)} integrity error(s); fix them (see `verify check`) before `verify run`")
+    for p in checked.problems:
+        print(str(p), file=sys.stderr)
+    if args.only:
+        known = checked.by_id
+        for rid in args.only:
+            if rid not in known:
+                raise InputError(f"unknown requirement '{rid}'{suggest(rid, known)}", field="--only")
+    if args.jobs is not None and args.jobs < 1:
+        raise InputError("--jobs must be at least 1", field="--jobs")
+    show, tty = _progress()
+    ev = run_requirements(checked, jobs=args.jobs, only=args.only, progress=show)
+    if tty:
+        print()
+    results = write_artifacts(args.out, ev, checked)
+    for r in results["requirements"]:
+        m = "—" if r["margin"] is None else f"{r['margin']:+.3f}"
+        flag = " [suspect]" if r["suspect"] else ""
+        why = f"  ({r['reason']})" if r["status"] != "pass" and r["reason"] else ""
+        print(f"{r['status']:>9}  {m:>8}  {r['id']}  {r['title']}{flag}{why}")
+    s = results["summary"]
+    print(f"{s['passed']} passed, {s['failed']} failed, {s['justified']} justified, {s['not_run']} not run, "
+          f"{s['suspect']} suspect; {s['cases']} cases in {time.perf_counter() - start:.1f} s; reports in {args.out}/")
+    return ev.exit_status()
+
+
+REVIEWED_LINE = re.compile(r"^reviewed\s*:.*$", re.MULTILINE)
+
+
+def restamp_text(text: str, stamp: str) -> str:
+    """Replace the top-level ``reviewed:`` line (or append one); every other byte stays as it was."""
+    if REVIEWED_LINE.search(text):
+        return REVIEWED_LINE.sub(f"reviewed: {stamp}", text, count=1)
+    if text and not text.endswith("\n"):
+        text += "\n"
+    return text + f"reviewed: {stamp}\n"
+
+
+def cmd_review(args) -> int:
+    from .fingerprint import review_stamp
+    from .requirements import load_requirements
+
+    checked = _checked(args)
+    by_id = checked.by_id
+    for rid in args.ids:
+        if rid not in by_id:
+            raise InputError(f"unknown requirement '{rid}'{suggest(rid, by_id)}")
+    for rid in args.ids:
+        req = by_id[rid]
+        own = [p for p in checked.errors if p.path == str(req.path)]
+        if own:
+            _print_problems(own)
+            raise InputError(f"'{rid}' has {len(own)} error(s); fix them before reviewing it", path=str(req.path))
+    for rid in args.ids:
+        req = by_id[rid]
+        stamp = review_stamp(req)
+        text = req.path.read_text(encoding="utf-8")
+        req.path.write_text(restamp_text(text, stamp), encoding="utf-8")
+        was = "" if req.reviewed == stamp else f" (was {req.reviewed or 'unreviewed'})"
+        print(f"{rid}: reviewed {stamp}{was}  {req.path}")
+    again = {r.id: r for r in load_requirements(args.requirements).requirements}
+    bad = [rid for rid in args.ids if again.get(rid) is None or again[rid].reviewed != review_stamp(again[rid])]
+    if bad:
+        raise InputError(f"re-stamping did not take for {', '.join(bad)}")
+    return 0
+
+
+def cmd_diff(args) -> int:
+    from .diff import diff_results, format_rows, load_results, regressions
+
+    if not 0 < args.threshold < 1:
+        raise InputError("--threshold must be a fraction between 0 and 1", field="--threshold")
+    rows = diff_results(load_results(args.old), load_results(args.new), args.threshold)
+    if args.json:
+        print(json.dumps({"threshold": args.threshold, "requirements": rows}, indent=2, sort_keys=True))
+    else:
+        print(format_rows(rows))
+    return 1 if regressions(rows) else 0
+
+
+def cmd_export(args) -> int:
+    from .export import to_csv, to_reqif, write
+    from .integrity import check_all
+    from .requirements import load_requirements
+
+    if args.reqif is None and args.csv is None:
+        raise InputError("give --reqif FILE and/or --csv FILE")
+    loaded = load_requirements(args.requirements)
+    errors = [p for p in loaded.problems if p.level == "error"]
+    if errors:
+        _print_problems(errors)
+        raise InputError(f"{len(errors)} error(s) in the requirement items; fix them before exporting")
+    suspects = check_all(loaded, {}, []).suspects
+    if args.reqif is not None:
+        write(args.reqif, to_reqif(loaded.requirements))
+        print(f"wrote {len(loaded.requirements)} requirements to {args.reqif} (ReqIF)")
+    if args.csv is not None:
+        write(args.csv, to_csv(loaded.requirements, suspects))
+        print(f"wrote {len(loaded.requirements)} requirements to {args.csv} (CSV)")
+    return 0
