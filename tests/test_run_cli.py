@@ -1,0 +1,89 @@
+"""`verify check` and `verify run` through the command line, with fake cases and evidence injected."""
+from __future__ import annotations
+
+import json
+import xml.etree.ElementTree as ET
+
+import pytest
+from test_requirements_support import crit, fake_case, fake_evidence, write_item
+
+from verification import cli, integrity, runner
+
+
+@pytest.fixture
+def fake_world(tmp_path, monkeypatch):
+    d = tmp_path / "req"
+    d.mkdir()
+    write_item(d, "THSA-SAF-003", criteria=[crit()], verified_by=["hold"])
+    write_item(d, "THSA-PER-001", type="performance", criteria=[crit("E_vmax_pct", "<=", 40.0, "%")], verified_by=["trk"])
+    cases = {"hold": fake_case("hold", ["THSA-SAF-003"], {"max_hold_drift_um": 0.5}),
+             "trk": fake_case("trk", ["THSA-PER-001"], {"E_vmax_pct": 31.0}, series=True)}
+    monkeypatch.setattr(integrity, "load_cases_checked", lambda cases_dir: (cases, []))
+    monkeypatch.setattr(runner, "default_evidence", lambda: fake_evidence)
+    return d, cases
+
+
+def test_check_is_clean_and_exits_0(fake_world, capsys):
+    d, _ = fake_world
+    assert cli.main(["check", "--requirements", str(d)]) == 0
+    assert "2 requirements, 2 cases: 0 error(s)" in capsys.readouterr().out
+
+
+def test_check_lists_every_error_and_exits_2(fake_world, capsys):
+    d, cases = fake_world
+    cases["extra"] = fake_case("extra", [])
+    (d / "THSA-PER-001.yaml").write_text((d / "THSA-PER-001.yaml").read_text().replace("E_vmax_pct", "E_vmax"))
+    assert cli.main(["check", "--requirements", str(d)]) == 2
+    err = capsys.readouterr().err
+    assert "unknown metric 'E_vmax'" in err and "case 'extra' verifies no requirement" in err
+    assert "Traceback" not in err and "2 error(s)" in err
+
+
+def test_run_passes_with_exit_0_and_plain_progress_lines(fake_world, tmp_path, capsys):
+    d, _ = fake_world
+    out = tmp_path / "out"
+    assert cli.main(["run", "--requirements", str(d), "--out", str(out), "--jobs", "2"]) == 0
+    text = capsys.readouterr().out
+    assert "[1/2]" in text and "[2/2]" in text and "\r" not in text
+    assert "2 passed, 0 failed" in text
+    res = json.loads((out / "results.json").read_text())
+    assert res["summary"]["passed"] == 2 and res["generated_at"]
+    ET.parse(out / "junit.xml")
+
+
+def test_run_with_a_failing_requirement_exits_1(fake_world, tmp_path):
+    d, _ = fake_world
+    p = d / "THSA-PER-001.yaml"
+    p.write_text(p.read_text().replace("threshold: 40.0", "threshold: 30.0"))
+    assert cli.main(["run", "--requirements", str(d), "--out", str(tmp_path / "o")]) == 1
+    res = json.loads((tmp_path / "o" / "results.json").read_text())
+    r = {x["id"]: x for x in res["requirements"]}["THSA-PER-001"]
+    assert r["status"] == "fail" and r["margin"] == pytest.approx(-1 / 30) and r["suspect"] is True
+
+
+def test_run_refuses_integrity_errors_and_unknown_ids_with_exit_2(fake_world, tmp_path, capsys):
+    d, cases = fake_world
+    assert cli.main(["run", "--requirements", str(d), "--out", str(tmp_path / "o"), "--only", "THSA-SAF-033"]) == 2
+    assert "did you mean 'THSA-SAF-003'" in capsys.readouterr().err
+    cases.pop("hold")
+    assert cli.main(["run", "--requirements", str(d), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "verified_by names case 'hold', which does not exist" in err and "Traceback" not in err
+    assert not (tmp_path / "o").exists()
+
+
+def test_run_only_writes_the_selected_requirement(fake_world, tmp_path):
+    d, _ = fake_world
+    assert cli.main(["run", "--requirements", str(d), "--out", str(tmp_path / "o"), "--only", "THSA-SAF-003"]) == 0
+    res = json.loads((tmp_path / "o" / "results.json").read_text())
+    assert [r["id"] for r in res["requirements"]] == ["THSA-SAF-003"] and [c["id"] for c in res["cases"]] == ["hold"]
+
+
+def test_check_flags_stale_results(fake_world, tmp_path, capsys):
+    d, _ = fake_world
+    assert cli.main(["run", "--requirements", str(d), "--out", str(tmp_path / "o")]) == 0
+    p = d / "THSA-SAF-003.yaml"
+    p.write_text(p.read_text().replace("threshold: 10.0", "threshold: 5.0"))
+    capsys.readouterr()
+    assert cli.main(["check", "--requirements", str(d), "--results", str(tmp_path / "o" / "results.json")]) == 0
+    assert "stale: THSA-SAF-003: text, criteria or links changed" in capsys.readouterr().err
