@@ -32,6 +32,10 @@ def load_results(path: Path) -> dict:
     return data
 
 
+def _evidence(r: Mapping) -> list:
+    return sorted(c.get("fingerprint", "") for c in r.get("criteria", []))
+
+
 def diff_results(old: Mapping, new: Mapping, threshold: float = DEFAULT_THRESHOLD) -> list[dict]:
     o = {r["id"]: r for r in old["requirements"]}
     n = {r["id"]: r for r in new["requirements"]}
@@ -58,6 +62,8 @@ def diff_results(old: Mapping, new: Mapping, threshold: float = DEFAULT_THRESHOL
                 flags.append("margin went negative")
             if a.get("fingerprint") != b.get("fingerprint"):
                 flags.append("requirement changed")
+            elif _evidence(a) != _evidence(b):
+                flags.append("evidence changed")
         rows.append({"id": rid, "old_status": a["status"] if a else None, "new_status": b["status"] if b else None,
                      "old_margin": om, "new_margin": nm, "delta": delta, "flags": flags})
 
