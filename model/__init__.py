@@ -1,0 +1,1 @@
+"""THSA physics model (paper sections 2-3, parameters Table 2) and its compiled simulator."""

@@ -1,0 +1,94 @@
+# THSA model configuration `full`: the paper's model (sections 2-3, Table 2).
+# Every value carries its unit (as written here; converted to SI once at load time) and its source:
+# "Table 2", a paper section, or "assumed" with a one-line reason. Values marked "calibrated" were
+# chosen to reproduce Tables 3-4; tools/calibrate.py shows how.
+name: full
+description: Paper model with every nonlinear effect of sections 3.2-3.3 switched on.
+effects:
+  load_path_backlash: true        # eq. (7) with backlash b_pb (else ideal stiffness)
+  noback_rotary_backlash: true    # eq. (8)-(9) pawl circumferential clearance
+  noback_stribeck: true           # eq. (10) Stribeck (else Coulomb mu_c)
+  gear_backlash: false            # the paper gives no gear backlash (Table 2); an option for diagnosis
+  screw_nut_friction: true        # eq. (5) Coulomb friction of the ball screw-nut
+  motor_viscous_friction: true    # motor viscous friction f_v
+parameters:
+  motor:
+    J_m:   {value: 1.8e-4, unit: kg*m^2, source: Table 2}
+    k_t:   {value: 0.38, unit: N*m/A, source: Table 2}
+    R_s:   {value: 1.23, unit: ohm, source: Table 2}
+    L_s:   {value: 2.25, unit: mH, source: Table 2}
+    f_v:   {value: 3.0e-4, unit: N*m*s/rad, source: Table 2}
+    I_max: {value: 15.0, unit: A, source: Table 2}
+    U_dc:  {value: 270.0, unit: V, source: Table 2}
+    T_n:   {value: 2.0, unit: N*m, source: Table 2}
+    k_e:   {value: 0.38, unit: V*s/rad, source: "assumed: equivalent DC (q-axis) model of the PMSM, SI so k_e = k_t"}
+    n_rotors: {value: 2, unit: "-", source: "Section 2: primary (active) and backup (passive) MBA summed on one shaft; the passive rotor adds inertia and viscous loss"}
+  brake:
+    T_POB:    {value: 2.5, unit: N*m, source: Table 2}
+    t_engage: {value: 0.02, unit: s, source: "assumed: spring-applied power-off brake response time"}
+    t_engage_backup: {value: 0.02, unit: s, source: "assumed: same brake type on the backup MBA"}
+  gearbox:
+    i:        {value: 65.61, unit: "-", source: Table 2}
+    k_g:      {value: 500.0, unit: N*m/deg, source: "Table 2 (mesh stiffness, gearbox output side)"}
+    d_g:      {value: 50.0, unit: N*m*s/rad, source: Table 2}
+    eta:      {value: 0.625, unit: "-", source: "assumed, calibrated: gear efficiency; with it the mean currents of Tables 3-4 are reproduced (independent implementations needed ~0.7)"}
+    T_tl:     {value: 200.0, unit: N*m, source: "assumed: torque limiter slip torque at the gearbox output, above the nominal peak (~165 N*m at 5.2 reversal) and below the motor's current-limited output eta*i*k_t*I_max (~234 N*m)"}
+    backlash: {value: 0.5, unit: deg, source: "assumed: total mesh backlash at the output when gear_backlash is switched on"}
+  noback:
+    F_p:      {value: 500.0, unit: N, source: Table 2}
+    J_rw:     {value: 3.0e-3, unit: kg*m^2, source: Table 2}
+    T_rw:     {value: 0.5, unit: N*m, source: Table 2}
+    k_p:      {value: 1.0e4, unit: N*m/deg, source: Table 2}
+    d_p:      {value: 850.0, unit: N*m*s/rad, source: Table 2}
+    omega_st: {value: 15.0, unit: r/min, source: Table 2}
+    mu_s:     {value: 7.0e-3, unit: m, source: "Table 2 (friction coefficient times effective disk radius)"}
+    mu_c:     {value: 4.5e-3, unit: m, source: "Table 2 (friction coefficient times effective disk radius)"}
+    clearance: {value: 6.1, unit: deg, source: "assumed, calibrated: pawl circumferential clearance (screw angle); 6.1 deg = 0.20 mm of nut travel reproduces both the 0.116 s (5.1, 30 mm/s^2) and 0.404 s (5.2, 2.5 mm/s^2) engagement delays of Tables 3-4"}
+    T_block:  {value: 0.6, unit: N*m, source: "assumed: pawl strain-gauge threshold above which a ratchet counts as blocked; above the freewheel friction T_rw, which alone can keep a pawl lightly loaded"}
+    k_stick:  {value: 2.0e5, unit: N*m/rad, source: "assumed: elasto-plastic presliding stiffness of the friction disks (holds exactly; 0.65 mrad at 130 N*m)"}
+  screw:
+    l_s:   {value: 12.0, unit: mm, source: Table 2}
+    R_e:   {value: 55.0, unit: mm, source: Table 2}
+    f_c:   {value: 7.0e-3, unit: "-", source: Table 2}
+    beta:  {value: 45.0, unit: deg, source: Table 2}
+    m_b:   {value: 1.5, unit: kg, source: Table 2}
+    J_s:   {value: 0.1, unit: kg*m^2, source: Table 2}
+    k_sn:  {value: 5.0e8, unit: N/m, source: Table 2}
+    d_sn:  {value: 1.0e6, unit: N*s/m, source: Table 2}
+    b_sn:  {value: 0.0, unit: mm, source: "assumed: preloaded ball nut, no internal backlash (eq. 1 b_bs = b_nb = 0)"}
+    v_slide: {value: 1.0, unit: mm/s, source: "assumed: sliding-speed band of the regularised Coulomb friction of the rolling ball contacts (0.17 r/min of the screw; ball screws do not stick)"}
+  load_path:
+    k_ds:  {value: 1.5e6, unit: N/m, source: Table 2}
+    d_pb:  {value: 1.0e6, unit: N*s/m, source: Table 2}
+    d_ds:  {value: 4.0e4, unit: N*s/m, source: "assumed, calibrated: damping of each preload disk-spring stack (interleaf friction; zeta ~0.9 for the THS mass on one stack), without which the THS rings undamped on the stacks; eq. 7 gives none"}
+    k_p_u: {value: 5.3e7, unit: N/m, source: Table 2}
+    k_p_l: {value: 6.7e7, unit: N/m, source: Table 2}
+    b_pb:  {value: 0.75, unit: mm, source: Table 2}
+    b_rn:  {value: 2.5, unit: mm, source: Table 2}
+    b_tb:  {value: 2.5, unit: mm, source: Table 2}
+    m_st:  {value: 15.0, unit: kg, source: Table 2}
+    m_ug:  {value: 30.0, unit: kg, source: Table 2}
+    k_att: {value: 5.0e8, unit: N/m, source: "assumed: upper gimbal to airframe attachment, stiff (the paper lumps load-path compliance into eq. 7)"}
+    d_att: {value: 1.0e5, unit: N*s/m, source: "assumed: structural damping of the attachment (zeta ~0.4)"}
+    k_sec: {value: 1.0e8, unit: N/m, source: "assumed: secondary path stiffness (tie bar, secondary gimbal, ACME nut) once its clearance is closed"}
+    d_sec: {value: 2.0e5, unit: N*s/m, source: "assumed: contact damping of the secondary path"}
+  ths:
+    m_hs:   {value: 350.0, unit: kg, source: Table 2}
+    k_stop: {value: 1.0e9, unit: N/m, source: "assumed: external jam stop stiffness (surface locked)"}
+    d_stop: {value: 6.0e5, unit: N*s/m, source: "assumed: external jam stop damping (zeta ~0.5)"}
+  control:
+    omega_i:   {value: 3000.0, unit: rad/s, source: "assumed: current-loop bandwidth of the MCE (PI by pole cancellation: Kp = L_s*omega_i, Ki = R_s*omega_i)"}
+    omega_c:   {value: 115.0, unit: rad/s, source: "assumed, calibrated: speed-loop crossover; PI gains designed from it with python-control (model/control_design.py)"}
+    pm_target: {value: 60.0, unit: deg, source: "assumed: speed-loop design phase margin"}
+    a_cmd:     {value: 26.0, unit: mm/s^2, source: "assumed, calibrated: EMCU trim-acceleration limit on the speed command (nut side); reproduces the Table 3 row without load-path compliance (14.8 %), whose error the text leaves unexplained, and leaves 5.2's 2.5 mm/s^2 ramps untouched"}
+    tau_cmd:   {value: 0.0, unit: s, source: "assumed: optional first-order filter on the speed command (off)"}
+    dt_ctrl:   {value: 1.0e-4, unit: s, source: "assumed: EMCU / MCE sampling period (10 kHz)"}
+  monitor:
+    jam_speed_threshold: {value: 20.0, unit: r/min, source: "assumed: |RVDT speed - motor speed / i| threshold, screw side (nominal peak discrepancy is reported by max_speed_discrepancy_rpm)"}
+    jam_time_threshold:  {value: 0.05, unit: s, source: "assumed: persistence time of the jam monitor"}
+    lvdt_threshold:      {value: 1.9, unit: mm, source: "assumed: secondary-path clearance variation threshold, between the nominal peak (~1.3 mm at 29 kN) and the clearance b_tb = 2.5 mm"}
+    lvdt_time_threshold: {value: 0.01, unit: s, source: "assumed: persistence time of the load path monitor"}
+    speed_filter_tau:    {value: 0.005, unit: s, source: "assumed: first-order filter on the RVDT and motor speed signals used by the jam monitor"}
+solver:
+  dt:     {value: 2.0e-5, unit: s, source: "fixed step; resolves the ball and pawl contact transients (see tools/bench_sim.py for step convergence)"}
+  log_dt: {value: 1.0e-3, unit: s, source: "output sampling period of the time series"}

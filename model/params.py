@@ -1,0 +1,264 @@
+"""Model configurations: parameter YAML files -> one flat, typed SI structure for the kernel.
+
+A configuration file (``model/parameters/<name>.yaml``) holds ``parameters`` grouped as
+``group.symbol`` (Table 2's symbols, plus assumed ones), each ``{value, unit, source}``, and
+``effects``: the switchable fidelity options of the brief. ``inherits`` names a parent file.
+
+Overrides:
+- ``--set group.symbol=value`` sets a parameter in the unit its file states;
+- ``--with effect[:name=value,...]`` switches an effect on and sets its parameters (unit in the name).
+"""
+from __future__ import annotations
+
+import difflib
+import hashlib
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from . import units
+
+PARAM_DIR = Path(__file__).parent / "parameters"
+
+# Candidate effects (ids are part of the interface): effect parameter -> (parameter key, unit of the name).
+EFFECTS: dict[str, dict[str, tuple[str, str]]] = {
+    "noback_rotary_backlash": {"clearance_deg": ("noback.clearance", "deg")},
+    "load_path_backlash": {"b_pb_mm": ("load_path.b_pb", "mm")},
+    "noback_stribeck": {"mu_s_m": ("noback.mu_s", "m"), "omega_st_rpm": ("noback.omega_st", "r/min")},
+    "gear_backlash": {"backlash_deg": ("gearbox.backlash", "deg")},
+    "screw_nut_friction": {"f_c": ("screw.f_c", "-")},
+    "motor_viscous_friction": {"f_v_Nms_rad": ("motor.f_v", "N*m*s/rad")},
+}
+
+# Physical bounds of each effect parameter, in the unit its name carries, used by diagnosis fits and input checks.
+EFFECT_BOUNDS: dict[str, dict[str, tuple[float, float]]] = {
+    "noback_rotary_backlash": {"clearance_deg": (0.0, 20.0)},
+    "load_path_backlash": {"b_pb_mm": (0.0, 2.0)},
+    "noback_stribeck": {"mu_s_m": (1e-4, 2e-2), "omega_st_rpm": (0.5, 200.0)},
+    "gear_backlash": {"backlash_deg": (0.0, 5.0)},
+    "screw_nut_friction": {"f_c": (0.0, 0.05)},
+    "motor_viscous_friction": {"f_v_Nms_rad": (0.0, 3e-3)},
+}
+
+
+class ConfigError(Exception):
+    """Bad configuration input; the message names the file or the option."""
+
+
+@dataclass(frozen=True)
+class Param:
+    key: str
+    value: float  # in the file's unit
+    unit: str
+    source: str
+
+    @property
+    def si(self) -> float:
+        return units.to_si(self.value, self.unit)
+
+
+@dataclass
+class Config:
+    """A resolved model configuration: parameters (file units) and effect switches."""
+
+    name: str
+    params: dict[str, Param]
+    effects: dict[str, bool]
+    solver: dict[str, Param]
+    path: str = ""
+    description: str = ""
+    overrides: list[str] = field(default_factory=list)
+
+    def si(self, key: str) -> float:
+        return self.params[key].si
+
+    def set(self, key: str, value: float, origin: str = "--set") -> None:
+        if key not in self.params:
+            raise ConfigError(f"{origin}: unknown parameter '{key}'{_did_you_mean(key, self.params)}")
+        p = self.params[key]
+        if not math.isfinite(value):
+            raise ConfigError(f"{origin}: parameter '{key}' must be a finite number")
+        self.params[key] = Param(key, float(value), p.unit, f"override ({origin})")
+        self.overrides.append(f"{key}={value}")
+
+    def effective(self, key: str) -> float:
+        """SI value the kernel uses, with disabled effects at their neutral value."""
+        v = self.si(key)
+        for effect, names in EFFECTS.items():
+            if self.effects.get(effect, False):
+                continue
+            for _name, (pkey, _unit) in names.items():
+                if pkey == key:
+                    if key == "noback.mu_s":  # Coulomb: static = kinetic
+                        return self.si("noback.mu_c")
+                    if key == "noback.omega_st":
+                        return v
+                    return 0.0
+        return v
+
+    def fingerprint(self) -> str:
+        data = {
+            "params": {k: [p.value, p.unit] for k, p in sorted(self.params.items())},
+            "effects": dict(sorted(self.effects.items())),
+            "solver": {k: [p.value, p.unit] for k, p in sorted(self.solver.items())},
+        }
+        return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()[:16]
+
+    def copy(self) -> "Config":
+        return Config(self.name, dict(self.params), dict(self.effects), dict(self.solver), self.path,
+                      self.description, list(self.overrides))
+
+
+def _did_you_mean(key: str, known) -> str:
+    close = difflib.get_close_matches(key, list(known), n=1)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+def _read_yaml(path: Path) -> dict:
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read configuration: {exc.strerror}") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f":{mark.line + 1}" if mark is not None else ""
+        raise ConfigError(f"{path}{where}: invalid YAML: {getattr(exc, 'problem', exc)}") from None
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: a configuration file must be a mapping")
+    return data
+
+
+def _parse_params(raw, path: Path, section: str) -> dict[str, Param]:
+    out: dict[str, Param] = {}
+    if raw is None:
+        return out
+    if not isinstance(raw, dict):
+        raise ConfigError(f"{path}: '{section}' must be a mapping of groups")
+    for group, entries in raw.items():
+        if section == "solver":
+            entries = {group: entries}
+            group_prefix = ""
+        else:
+            group_prefix = f"{group}."
+            if not isinstance(entries, dict):
+                raise ConfigError(f"{path}: {section}.{group} must be a mapping of parameters")
+        for sym, spec in entries.items():
+            key = f"{group_prefix}{sym}"
+            if not isinstance(spec, dict) or "value" not in spec or "unit" not in spec:
+                raise ConfigError(f"{path}: {section}.{key} needs 'value' and 'unit'")
+            unit = str(spec["unit"])
+            if unit not in units.TO_SI:
+                raise ConfigError(f"{path}: {section}.{key}: unknown unit '{unit}'{_did_you_mean(unit, units.TO_SI)}")
+            if not str(spec.get("source", "")).strip():
+                raise ConfigError(f"{path}: {section}.{key}: every parameter needs a 'source' (Table 2, or 'assumed: reason')")
+            try:
+                value = float(spec["value"])
+            except (TypeError, ValueError):
+                raise ConfigError(f"{path}: {section}.{key}: value '{spec['value']}' is not a number") from None
+            out[key] = Param(key, value, unit, str(spec["source"]))
+    return out
+
+
+def load_config(ref: str | Path = "full") -> Config:
+    """Load a configuration by name (``full``, ``baseline``) or by path to a YAML file."""
+    path = Path(ref)
+    if not (path.suffix in (".yaml", ".yml") or path.exists()):
+        path = PARAM_DIR / f"{ref}.yaml"
+        if not path.exists():
+            names = sorted(p.stem for p in PARAM_DIR.glob("*.yaml"))
+            raise ConfigError(f"unknown configuration '{ref}' (known: {', '.join(names)}; or give a YAML file)")
+    elif not path.exists():
+        raise ConfigError(f"{path}: configuration file not found")
+    return _load(path, seen=())
+
+
+def _load(path: Path, seen: tuple) -> Config:
+    if path.resolve() in seen:
+        raise ConfigError(f"{path}: 'inherits' forms a cycle")
+    data = _read_yaml(path)
+    unknown = set(data) - {"name", "description", "inherits", "effects", "parameters", "solver", "source_note"}
+    if unknown:
+        k = sorted(unknown)[0]
+        raise ConfigError(f"{path}: unknown key '{k}'{_did_you_mean(k, ['name', 'description', 'inherits', 'effects', 'parameters', 'solver'])}")
+    if "inherits" in data:
+        parent_ref = str(data["inherits"])
+        parent_path = Path(parent_ref) if parent_ref.endswith((".yaml", ".yml")) else PARAM_DIR / f"{parent_ref}.yaml"
+        if not parent_path.is_absolute() and not parent_path.exists():
+            parent_path = path.parent / parent_ref
+        base = _load(parent_path, seen + (path.resolve(),))
+    else:
+        base = Config(name="", params={}, effects={e: False for e in EFFECTS}, solver={})
+    params = dict(base.params)
+    for key, p in _parse_params(data.get("parameters"), path, "parameters").items():
+        params[key] = p
+    solver = dict(base.solver)
+    solver.update(_parse_params(data.get("solver"), path, "solver"))
+    effects = dict(base.effects)
+    for eff, on in (data.get("effects") or {}).items():
+        if eff not in EFFECTS:
+            raise ConfigError(f"{path}: effects: unknown effect '{eff}'{_did_you_mean(eff, EFFECTS)}")
+        if not isinstance(on, bool):
+            raise ConfigError(f"{path}: effects.{eff} must be true or false")
+        effects[eff] = on
+    name = str(data.get("name", path.stem))
+    return Config(name=name, params=params, effects=effects, solver=solver, path=str(path),
+                  description=str(data.get("description", "")))
+
+
+def parse_number(text: str, origin: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise ConfigError(f"{origin}: '{text}' is not a number") from None
+    if not math.isfinite(v):
+        raise ConfigError(f"{origin}: '{text}' is not a finite number")
+    return v
+
+
+def apply_sets(cfg: Config, sets: list[str] | None) -> Config:
+    for item in sets or []:
+        if "=" not in item:
+            raise ConfigError(f"--set {item}: expected KEY=VALUE, e.g. noback.mu_s=0.007")
+        key, text = item.split("=", 1)
+        key = key.strip()
+        cfg.set(key, parse_number(text.strip(), f"--set {item}"), origin=f"--set {item}")
+    return cfg
+
+
+def apply_withs(cfg: Config, withs: list[str] | None) -> Config:
+    for item in withs or []:
+        effect, _, rest = item.partition(":")
+        effect = effect.strip()
+        if effect not in EFFECTS:
+            raise ConfigError(f"--with {item}: unknown effect '{effect}'{_did_you_mean(effect, EFFECTS)}; effects: {', '.join(EFFECTS)}")
+        cfg.effects[effect] = True
+        cfg.overrides.append(f"with {effect}")
+        if not rest.strip():
+            continue
+        for pair in rest.split(","):
+            if "=" not in pair:
+                raise ConfigError(f"--with {item}: expected name=value after ':', e.g. {effect}:{next(iter(EFFECTS[effect]))}=1")
+            name, text = (s.strip() for s in pair.split("=", 1))
+            if name not in EFFECTS[effect]:
+                raise ConfigError(f"--with {item}: effect '{effect}' has no parameter '{name}' (parameters: {', '.join(EFFECTS[effect])})")
+            pkey, unit = EFFECTS[effect][name]
+            value = parse_number(text, f"--with {item}")
+            lo, hi = EFFECT_BOUNDS[effect][name]
+            if not lo <= value <= hi:
+                raise ConfigError(f"--with {item}: {name}={text} is outside its physical range [{lo:g}, {hi:g}]")
+            p = cfg.params[pkey]
+            cfg.set(pkey, units.from_si(units.to_si(value, unit), p.unit), origin=f"--with {item}")
+    return cfg
+
+
+def resolve(config: str | Path | Config = "full", sets=None, withs=None) -> Config:
+    cfg = config.copy() if isinstance(config, Config) else load_config(config)
+    apply_withs(cfg, withs)
+    apply_sets(cfg, sets)
+    return cfg

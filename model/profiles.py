@@ -1,0 +1,132 @@
+"""Time profiles of the scenario inputs: trim speed command and load force.
+
+A profile is a small mapping (``shape`` plus its parameters, values in the case file's units);
+``sample(profile, t, scale)`` evaluates it on a time grid and returns SI values (``scale`` converts
+the file's unit: 1e-3 for mm/s, 1 for N). Shapes: constant, trapezoid, triangle, sine, steps, ramp,
+points (piecewise linear). Every shape accepts ``start_s`` (before it the profile holds 0, or its
+``offset``) and ``delay_s`` (a transport delay: e.g. a load generator whose realised force lags
+its demand).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+SHAPES = {
+    "constant": {"required": ("value",), "optional": ()},
+    "trapezoid": {"required": ("amplitude", "accel"), "optional": ("start_s", "hold_s", "delay_s")},
+    "triangle": {"required": ("amplitude", "period_s"), "optional": ("start_s", "delay_s", "cycles", "offset")},
+    "sine": {"required": ("amplitude", "period_s"), "optional": ("start_s", "delay_s", "cycles", "offset")},
+    "steps": {"required": ("steps",), "optional": ("delay_s",)},
+    "ramp": {"required": ("to",), "optional": ("from", "start_s", "end_s", "delay_s")},
+    "points": {"required": ("points",), "optional": ("delay_s",)},
+}
+
+
+class ProfileError(ValueError):
+    pass
+
+
+def validate(profile, where: str) -> None:
+    if not isinstance(profile, dict):
+        raise ProfileError(f"{where}: a profile must be a mapping with a 'shape'")
+    shape = profile.get("shape")
+    if shape not in SHAPES:
+        raise ProfileError(f"{where}.shape: unknown shape {shape!r} (shapes: {', '.join(SHAPES)})")
+    spec = SHAPES[shape]
+    allowed = set(spec["required"]) | set(spec["optional"]) | {"shape"}
+    for key in profile:
+        if key not in allowed:
+            raise ProfileError(f"{where}.{key}: unknown field for shape '{shape}' (fields: {', '.join(sorted(allowed - {'shape'}))})")
+    for key in spec["required"]:
+        if key not in profile:
+            raise ProfileError(f"{where}.{key}: required for shape '{shape}'")
+    for key, val in profile.items():
+        if key in ("shape", "steps", "points"):
+            continue
+        if isinstance(val, bool) or not isinstance(val, (int, float)) or not math.isfinite(float(val)):
+            raise ProfileError(f"{where}.{key}: expected a number, got {val!r}")
+    if shape == "trapezoid" and float(profile["accel"]) <= 0:
+        raise ProfileError(f"{where}.accel: must be positive")
+    if shape in ("triangle", "sine") and float(profile["period_s"]) <= 0:
+        raise ProfileError(f"{where}.period_s: must be positive")
+    if shape in ("steps", "points"):
+        rows = profile[shape]
+        if not isinstance(rows, list) or not rows or not all(isinstance(r, list) and len(r) == 2 for r in rows):
+            raise ProfileError(f"{where}.{shape}: expected a list of [time_s, value] pairs")
+        try:
+            times = [float(r[0]) for r in rows]
+            [float(r[1]) for r in rows]
+        except (TypeError, ValueError):
+            raise ProfileError(f"{where}.{shape}: times and values must be numbers") from None
+        if any(b < a for a, b in zip(times, times[1:])):
+            raise ProfileError(f"{where}.{shape}: times must not decrease")
+
+
+def _triangle_unit(phase):
+    """Triangle wave of unit amplitude: 0 at phase 0, +1 at 0.25, 0 at 0.5, -1 at 0.75."""
+    ph = np.mod(phase, 1.0)
+    return np.where(ph < 0.25, 4 * ph, np.where(ph < 0.75, 2 - 4 * ph, 4 * ph - 4))
+
+
+def sample(profile: dict, t: np.ndarray, scale: float = 1.0, duration: float | None = None) -> np.ndarray:
+    shape = profile["shape"]
+    t = np.asarray(t, dtype=float) - float(profile.get("delay_s", 0.0))
+    g = lambda k, d=0.0: float(profile.get(k, d))  # noqa: E731
+    if shape == "constant":
+        y = np.full_like(t, g("value"))
+    elif shape == "trapezoid":
+        amp, acc, t0 = g("amplitude"), g("accel"), g("start_s")
+        t_ramp = abs(amp) / acc
+        hold = g("hold_s", math.inf) if "hold_s" in profile else math.inf
+        if not math.isfinite(hold) and duration is not None:
+            hold = max(duration - t0 - 2 * t_ramp - 0.5, 0.0)
+        tau = t - t0
+        up = np.clip(tau / t_ramp, 0.0, 1.0)
+        down = np.clip((tau - t_ramp - hold) / t_ramp, 0.0, 1.0)
+        y = amp * (up - down)
+    elif shape in ("triangle", "sine"):
+        amp, per, t0 = g("amplitude"), g("period_s"), g("start_s")
+        tau = t - t0
+        w = _triangle_unit(tau / per) if shape == "triangle" else np.sin(2 * np.pi * tau / per)
+        y = g("offset") + amp * w
+        active = tau >= 0
+        if "cycles" in profile:
+            active &= tau <= g("cycles") * per
+        y = np.where(active, y, g("offset"))
+    elif shape == "steps":
+        rows = sorted(profile["steps"], key=lambda r: float(r[0]))
+        times = np.array([float(r[0]) for r in rows])
+        vals = np.array([float(r[1]) for r in rows])
+        idx = np.searchsorted(times, t, side="right") - 1
+        y = np.where(idx >= 0, vals[np.clip(idx, 0, None)], 0.0)
+    elif shape == "ramp":
+        a, b = g("from"), g("to")
+        t0, t1 = g("start_s"), g("end_s", g("start_s") + 1.0)
+        frac = np.clip((t - t0) / max(t1 - t0, 1e-9), 0.0, 1.0)
+        y = a + (b - a) * frac
+    elif shape == "points":
+        rows = profile["points"]
+        times = np.array([float(r[0]) for r in rows])
+        vals = np.array([float(r[1]) for r in rows])
+        y = np.interp(t, times, vals)
+    else:  # pragma: no cover - validate() rejects it
+        raise ProfileError(f"unknown shape {shape!r}")
+    return y * scale
+
+
+def amplitude(profile: dict) -> float:
+    """Command amplitude used to normalise tracking errors (file units)."""
+    shape = profile["shape"]
+    if shape in ("trapezoid", "triangle", "sine"):
+        return abs(float(profile["amplitude"]))
+    if shape == "constant":
+        return abs(float(profile["value"]))
+    if shape == "steps":
+        return max(abs(float(r[1])) for r in profile["steps"])
+    if shape == "points":
+        return max(abs(float(r[1])) for r in profile["points"])
+    if shape == "ramp":
+        return max(abs(float(profile.get("from", 0.0))), abs(float(profile["to"])))
+    return 0.0

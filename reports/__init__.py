@@ -1,0 +1,1 @@
+"""HTML rendering of verification results (jinja2 templates, autoescaped)."""

@@ -1,0 +1,1 @@
+"""Verification side of the THSA suite: cases, metrics, requirements, traceability, CLI."""

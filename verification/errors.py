@@ -1,0 +1,22 @@
+"""User-facing errors: one clear message, exit status 2, never a traceback."""
+from __future__ import annotations
+
+
+class InputError(Exception):
+    """Bad user input (file, line, field). The CLI prints the message and exits with status 2."""
+
+    def __init__(self, message: str, *, path: str | None = None, line: int | None = None, field: str | None = None):
+        self.path, self.line, self.field = path, line, field
+        where = ""
+        if path:
+            where = str(path)
+            if line is not None:
+                where += f":{line}"
+            where += ": "
+        if field:
+            where += f"field '{field}': "
+        super().__init__(where + message)
+
+
+class SimulationDiverged(Exception):
+    """A simulation left the physical range (NaN or runaway state): an error, never a verdict."""

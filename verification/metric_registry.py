@@ -1,0 +1,58 @@
+"""Names, units and meanings of every metric a requirement criterion may use.
+
+A criterion names one of these metrics; its unit must match. Values are computed by
+:mod:`verification.metrics` from one simulation result (or by an analysis, for the
+speed-loop margins). ``kind`` is ``float``, ``bool``, ``int`` or ``str``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class MetricInfo:
+    name: str
+    unit: str
+    kind: str
+    description: str
+
+
+def _m(name: str, unit: str, kind: str, description: str) -> MetricInfo:
+    return MetricInfo(name, unit, kind, description)
+
+
+METRICS: dict[str, MetricInfo] = {m.name: m for m in [
+    # Paper section 5 performance indexes (Tables 3-4)
+    _m("I_mo_A", "A", "float", "Mean motor phase current under opposing load (paper sign: positive drives trim downward)."),
+    _m("I_ma_A", "A", "float", "Mean motor phase current under aiding load (paper sign: positive drives trim downward)."),
+    _m("E_vmax_pct", "%", "float", "Maximum trim-speed tracking error, percent of the command amplitude."),
+    _m("E_vmean_pct", "%", "float", "Mean trim-speed tracking error, percent of the command amplitude."),
+    _m("t_bf_l_s", "s", "float", "Clock of the first lower ratchet switch from blocked to freewheeling."),
+    _m("t_bf_u_s", "s", "float", "Clock of the first upper ratchet switch from blocked to freewheeling."),
+    _m("t_fb_l_s", "s", "float", "Clock of the first lower ratchet switch from freewheeling to blocked."),
+    _m("t_fb_u_s", "s", "float", "Clock of the first upper ratchet switch from freewheeling to blocked."),
+    # Envelope and protection
+    _m("peak_motor_current_A", "A", "float", "Largest magnitude of the primary motor phase current."),
+    _m("current_limit_A", "A", "float", "Current limit I_max the drive was configured with."),
+    _m("peak_motor_torque_Nm", "N*m", "float", "Largest magnitude of the electromagnetic motor torque."),
+    _m("peak_screw_torque_Nm", "N*m", "float", "Largest magnitude of the torque transmitted by the torque limiter to the screw."),
+    _m("torque_limiter_setting_Nm", "N*m", "float", "Slip torque of the gearbox torque limiter."),
+    _m("torque_limiter_slip_deg", "deg", "float", "Total slip angle of the torque limiter over the run."),
+    _m("max_hold_drift_um", "um", "float", "Largest surface (nut) displacement from its position at the start of the hold window."),
+    _m("secondary_path_peak_force_N", "N", "float", "Largest magnitude of the force carried by the secondary load path."),
+    _m("primary_path_peak_force_N", "N", "float", "Largest magnitude of the force carried by the primary load path."),
+    _m("max_lvdt_variation_mm", "mm", "float", "Largest secondary-path clearance variation seen by the LVDTs."),
+    _m("max_speed_discrepancy_rpm", "rpm", "float", "Largest |RVDT speed - motor speed / i| seen by the jam monitor, screw side."),
+    _m("brake_engage_skew_s", "s", "float", "Time between the first and second power-off brake engagement (0 when together)."),
+    # Faults and monitoring (section 3.4 / 5.3)
+    _m("detected", "", "bool", "A monitor detected a fault."),
+    _m("detection_time_s", "s", "float", "Time from the first injected fault to detection."),
+    _m("monitor", "", "str", "Which monitor fired first: 'jam', 'load_path' or 'none'."),
+    _m("frozen", "", "bool", "Both channels in fail/frozen with both POBs engaged at the end of the run."),
+    _m("post_freeze_drift_mm", "mm", "float", "Surface motion after the POBs engaged (max |x - x_freeze|)."),
+    _m("false_alarms", "", "int", "Number of monitor detections in a run with no injected fault."),
+    # Analysis (python-control on the linearised speed loop)
+    _m("phase_margin_deg", "deg", "float", "Phase margin of the linearised speed loop."),
+    _m("gain_margin_db", "dB", "float", "Gain margin of the linearised speed loop."),
+    _m("crossover_rad_s", "rad/s", "float", "Gain crossover frequency of the linearised speed loop."),
+]}
