@@ -47,7 +47,7 @@ from .layout import (
     K_mu_c, K_mu_s, K_a_cmd, K_tau_cmd, K_tau_f, K_t_eng1, K_t_eng2, K_w_st, MAX_EVENTS, N_CHANNELS, S_brake1_time,
     S_brake2_time, S_det_time, S_fail_code, S_fail_time, S_frozen, S_max_disc, S_max_lvdt, S_monitor,
     S_n_events, S_overflow, S_peak_F_prim, S_peak_F_sec, S_peak_T_em, S_peak_T_tl, S_peak_cur,
-    S_post_freeze_drift, S_slip_total, S_status, S_steps, S_x_freeze, X_F_br, X_F_dl, X_F_du, X_F_rl,
+    S_post_freeze_drift, S_slip_total, S_status, S_steps, S_x_detect, S_x_freeze, X_F_br, X_F_dl, X_F_du, X_F_rl,
     X_F_ru, X_cur, X_d_b, X_phi, X_ref_l, X_ref_u, X_th_l, X_th_m, X_th_s, X_th_u, X_v_b, X_v_g,
     X_v_n, X_v_s, X_w_l, X_w_m, X_w_s, X_w_u, X_x_g, X_x_n, X_x_s,
 )
@@ -201,6 +201,7 @@ def run_kernel(p, x0, cmd, load, faults, n_steps, log, events, summary):
                     detected = True
                     frozen = True
                     summary[S_det_time] = t
+                    summary[S_x_detect] = x_n
                     summary[S_monitor] = mon
                     t_cmd_brake = t
                     _event(events, summary, t, E_DETECTED, mon)
@@ -383,7 +384,8 @@ def run_kernel(p, x0, cmd, load, faults, n_steps, log, events, summary):
             summary[S_peak_F_sec] = f_sec
         if abs(F_lp) > summary[S_peak_F_prim]:
             summary[S_peak_F_prim] = abs(F_lp)
-        if b1 and b2 and t_cmd_brake >= 0.0:
+        # Frozen = both POBs engaged and holding the stopped drive; drift is measured from there.
+        if b1 and b2 and t_cmd_brake >= 0.0 and ((st_br and abs(w_m) < 0.5) or not math.isnan(summary[S_x_freeze])):
             if math.isnan(summary[S_x_freeze]):
                 summary[S_x_freeze] = x_n
             drift = abs(x_n - summary[S_x_freeze])

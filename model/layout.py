@@ -106,7 +106,7 @@ C_disc_rpm = 24
 C_x_s_mm = 25
 N_CHANNELS = 26
 
-SUMMARY = ('status', 'fail_time', 'fail_code', 'peak_cur', 'peak_T_em', 'peak_T_tl', 'slip_total', 'peak_F_sec', 'peak_F_prim', 'max_disc', 'max_lvdt', 'det_time', 'monitor', 'brake1_time', 'brake2_time', 'x_freeze', 'post_freeze_drift', 'n_events', 'overflow', 'frozen', 'steps')
+SUMMARY = ('status', 'fail_time', 'fail_code', 'peak_cur', 'peak_T_em', 'peak_T_tl', 'slip_total', 'peak_F_sec', 'peak_F_prim', 'max_disc', 'max_lvdt', 'det_time', 'monitor', 'brake1_time', 'brake2_time', 'x_freeze', 'post_freeze_drift', 'n_events', 'overflow', 'frozen', 'steps', 'x_detect')
 S_status = 0
 S_fail_time = 1
 S_fail_code = 2
@@ -128,7 +128,8 @@ S_n_events = 17
 S_overflow = 18
 S_frozen = 19
 S_steps = 20
-N_SUMMARY = 21
+S_x_detect = 21
+N_SUMMARY = 22
 
 # Initial state vector (SI).
 STATE = ('th_m', 'w_m', 'phi', 'th_s', 'w_s', 'th_u', 'w_u', 'th_l', 'w_l', 'ref_u', 'ref_l', 'x_s', 'v_s', 'x_g', 'v_g', 'x_n', 'v_n', 'd_b', 'v_b', 'cur', 'F_du', 'F_dl', 'F_ru', 'F_rl', 'F_sn', 'F_br')

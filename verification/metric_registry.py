@@ -49,7 +49,8 @@ METRICS: dict[str, MetricInfo] = {m.name: m for m in [
     _m("detection_time_s", "s", "float", "Time from the first injected fault to detection."),
     _m("monitor", "", "str", "Which monitor fired first: 'jam', 'load_path' or 'none'."),
     _m("frozen", "", "bool", "Both channels in fail/frozen with both POBs engaged at the end of the run."),
-    _m("post_freeze_drift_mm", "mm", "float", "Surface motion after the POBs engaged (max |x - x_freeze|)."),
+    _m("post_freeze_drift_mm", "mm", "float", "Surface motion once frozen: max |x - x_freeze| after both POBs engaged and stopped the drive."),
+    _m("freeze_stopping_distance_mm", "mm", "float", "Surface travel from fault detection until the POBs hold the drive stopped."),
     _m("false_alarms", "", "int", "Number of monitor detections in a run with no injected fault."),
     # Analysis (python-control on the linearised speed loop)
     _m("phase_margin_deg", "deg", "float", "Phase margin of the linearised speed loop."),

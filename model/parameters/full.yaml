@@ -32,7 +32,7 @@ parameters:
     k_g:      {value: 500.0, unit: N*m/deg, source: "Table 2 (mesh stiffness, gearbox output side)"}
     d_g:      {value: 50.0, unit: N*m*s/rad, source: Table 2}
     eta:      {value: 0.625, unit: "-", source: "assumed, calibrated: gear efficiency; with it the mean currents of Tables 3-4 are reproduced (independent implementations needed ~0.7)"}
-    T_tl:     {value: 200.0, unit: N*m, source: "assumed: torque limiter slip torque at the gearbox output, above the nominal peak (~165 N*m at 5.2 reversal) and below the motor's current-limited output eta*i*k_t*I_max (~234 N*m)"}
+    T_tl:     {value: 185.0, unit: N*m, source: "assumed: torque limiter slip torque at the gearbox output: 11 % above the nominal peak (167 N*m, no-back breakaway at the 5.2 reversal under 29 kN), below the motor's current-limited output eta*i*k_t*I_max (234 N*m), and low enough that the thrust it lets through a jam (75 kN) stays under the load-path monitor threshold"}
     backlash: {value: 0.5, unit: deg, source: "assumed: total mesh backlash at the output when gear_backlash is switched on"}
   noback:
     F_p:      {value: 500.0, unit: N, source: Table 2}
@@ -84,10 +84,10 @@ parameters:
     tau_cmd:   {value: 0.0, unit: s, source: "assumed: optional first-order filter on the speed command (off)"}
     dt_ctrl:   {value: 1.0e-4, unit: s, source: "assumed: EMCU / MCE sampling period (10 kHz)"}
   monitor:
-    jam_speed_threshold: {value: 20.0, unit: r/min, source: "assumed: |RVDT speed - motor speed / i| threshold, screw side (nominal peak discrepancy is reported by max_speed_discrepancy_rpm)"}
-    jam_time_threshold:  {value: 0.05, unit: s, source: "assumed: persistence time of the jam monitor"}
-    lvdt_threshold:      {value: 1.9, unit: mm, source: "assumed: secondary-path clearance variation threshold, between the nominal peak (~1.3 mm at 29 kN) and the clearance b_tb = 2.5 mm"}
-    lvdt_time_threshold: {value: 0.01, unit: s, source: "assumed: persistence time of the load path monitor"}
+    jam_speed_threshold: {value: 10.0, unit: r/min, source: "assumed: |RVDT speed - motor speed / i| threshold, screw side; 3.6 x the largest nominal discrepancy (2.8 r/min at the 5.2 reversal, metric max_speed_discrepancy_rpm)"}
+    jam_time_threshold:  {value: 0.02, unit: s, source: "assumed: persistence time of the jam monitor; short, because in a jam the thrust the torque limiter lets through deflects the primary path towards the tie-bar clearance within ~0.05 s of the limiter slipping"}
+    lvdt_threshold:      {value: 2.3, unit: mm, source: "assumed: secondary-path clearance variation threshold: above the primary-path deflection under the largest thrust the torque limiter lets through (2.14 mm at 75 kN in compression) and under the tie-bar clearance b_tb = 2.5 mm that a primary failure closes"}
+    lvdt_time_threshold: {value: 0.05, unit: s, source: "assumed: persistence time of the load path monitor; long enough that a jam is attributed to the jam monitor first"}
     speed_filter_tau:    {value: 0.005, unit: s, source: "assumed: first-order filter on the RVDT and motor speed signals used by the jam monitor"}
 solver:
   dt:     {value: 2.0e-5, unit: s, source: "fixed step; resolves the ball and pawl contact transients (see tools/bench_sim.py for step convergence)"}
