@@ -9,7 +9,11 @@ rationale: >-
   see the clearance variation; the monitor fires above 1.9 mm for 0.01 s (parameter file, assumed),
   so detection is bounded by the time to travel the clearance under load plus 0.01 s, well inside
   0.1 s. The failure is dormant-critical (the secondary path has no further redundancy), so the
-  surface must be frozen at once; 0.1 mm is the same hold limit as for jams.
+  surface must be frozen at once; 0.1 mm is the same hold limit as for jams. The secondary path must
+  then carry the load: in the paper-5.3 case the applied load is a constant 29 kN tension, so the
+  force through the secondary path must reach at least 29 kN (the peak also holds the impact when the
+  tie-bar clearance closes); a secondary path that stays unloaded means the surface is held by
+  something the design does not count on.
 type: safety
 level: system
 method: test
@@ -32,6 +36,12 @@ criteria:
     op: "<="
     threshold: 0.1
     unit: mm
+  - metric: secondary_path_peak_force_N
+    op: ">="
+    threshold: 29000.0
+    unit: N
+    cases:
+      - paper-5.3-load-path-failure
 verified_by:
   - paper-5.3-load-path-failure
-reviewed: 6b8aa7e6f70024f4
+reviewed: 7c07f076308ef2cf

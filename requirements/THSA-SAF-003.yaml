@@ -2,14 +2,15 @@ id: THSA-SAF-003
 title: Irreversibility under limit load
 text: >-
   With the motor unpowered and both power-off brakes released, the no-back shall hold the surface
-  against any constant load up to limit load, tensile or compressive, with a surface displacement of
-  at most 10 um.
+  against any constant load up to limit load (40 kN), tensile or compressive, with a surface
+  displacement of at most 10 um over the hold.
 rationale: >-
   Irreversibility is the no-back's reason to exist: the screw lead is back-drivable, and an
   unbraked, unpowered actuator must not be back-driven by the aerodynamic load. 10 um bounds the
   take-up of the elastic deformation of the no-back and preload springs as the load settles, while any
   real back-driving (stick friction below the screw-lead torque) gives a drift that grows without
-  bound. The issue-4 test asks for less than 1 um on the shipped model; the requirement states the
+  bound. Limit load is taken as 40 kN, 1.38 times the 29 kN test load of the paper (the cases state
+  the same assumption). The issue-4 test asks for less than 1 um on the shipped model; the requirement states the
   certification limit, not the model's result, so the margin shows how far the design is from it.
 type: safety
 level: system
@@ -23,4 +24,4 @@ criteria:
 verified_by:
   - hold-tension-limit-load
   - hold-compression-limit-load
-reviewed: e5de55266d54745f
+reviewed: 9083ab7ca0aae4e1

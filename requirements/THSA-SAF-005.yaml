@@ -2,11 +2,12 @@ id: THSA-SAF-005
 title: Torque limiter protects the motor and the drive train during a jam
 text: >-
   During a jam the gearbox torque limiter shall limit the torque transmitted to the screw to at
-  most 220 N*m, and the motor electromagnetic torque shall stay at most 6.27 N*m.
+  most 203.5 N*m, and the motor electromagnetic torque shall stay at most 6.27 N*m.
 rationale: >-
-  The torque limiter slip torque is 200 N*m at the gearbox output (parameter file, assumed: above the
-  nominal 165 N*m peak, below the motor's current-limited output of about 234 N*m); 220 N*m is the
-  setting plus 10 % for the static-to-dynamic friction spread of a friction limiter. The motor torque
+  The torque limiter slip torque is 185 N*m at the gearbox output (parameter file T_tl, assumed: 11 %
+  above the nominal 167 N*m peak, below the motor's current-limited output of about 234 N*m);
+  203.5 N*m is the setting plus 10 % for the static-to-dynamic friction spread and the setting
+  tolerance of a friction limiter. If T_tl is re-set, this threshold follows it. The motor torque
   bound is the current-limited torque k_t * I_max = 0.38 * 15 = 5.7 N*m plus 10 %, the rated peak the
   motor and its bearings are qualified for: a jam must not drive the motor beyond it.
 type: safety
@@ -18,7 +19,7 @@ parents:
 criteria:
   - metric: peak_screw_torque_Nm
     op: "<="
-    threshold: 220.0
+    threshold: 203.5
     unit: N*m
   - metric: peak_motor_torque_Nm
     op: "<="
@@ -31,4 +32,4 @@ verified_by:
   - jam-up-compression
   - jam-down-compression
   - internal-jam-screw-nut
-reviewed: 8d4867e2384ce547
+reviewed: 9f3d9f189bfb0079

@@ -155,3 +155,11 @@ def test_syntax_error_in_shipped_copy_exits_2_with_the_file_name(tmp_path, capsy
 def test_case_file_yaml_is_plain_data():
     # the fake cases used above are data only: guard against a helper that mutates shared state
     assert yaml.safe_load(yaml.safe_dump(fake_case("a", ["X"]).raw)) == {"id": "a", "verifies": ["X"], "fake_metrics": {}}
+
+
+def test_an_unparsable_file_gives_one_error_not_a_cascade_of_broken_links(tmp_path):
+    cases = small_tree(tmp_path)
+    p = tmp_path / "THSA-SAF-001.yaml"
+    p.write_text(p.read_text() + "\n  : : [\n")
+    found = msgs(check(tmp_path, cases=cases))
+    assert len(found) == 1 and "THSA-SAF-001.yaml" in found[0] and "YAML syntax error" in found[0]

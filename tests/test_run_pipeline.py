@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -99,10 +100,12 @@ def test_results_do_not_depend_on_the_number_of_jobs(tmp_path):
         for r in x["requirements"]:
             r.pop("file")
     assert strip(a) == strip(b)
-    assert (tmp_path / "oa" / "junit.xml").read_text() == (tmp_path / "ob" / "junit.xml").read_text()
-    ta = (tmp_path / "oa" / "traceability.html").read_text()
-    tb = (tmp_path / "ob" / "traceability.html").read_text()
-    assert ta.replace(str(tmp_path / "a"), "") == tb.replace(str(tmp_path / "b"), "")
+    def timeless(name, sub):
+        text = (tmp_path / sub / name).read_text()
+        return re.sub(r'time="[0-9.]+"|ran in [0-9.]+ s', "", text)
+
+    assert timeless("junit.xml", "oa") == timeless("junit.xml", "ob")
+    assert timeless("traceability.html", "oa") == timeless("traceability.html", "ob")
 
 
 def test_stale_results_are_flagged_after_an_edit(tmp_path):

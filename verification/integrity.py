@@ -66,10 +66,10 @@ def duplicate_ids(reqs: list[Requirement]) -> Iterator[Problem]:
             seen[r.id] = r
 
 
-def broken_parent_links(reqs: list[Requirement], ids: set[str]) -> Iterator[Problem]:
+def broken_parent_links(reqs: list[Requirement], ids: set[str], unreadable: set[str] = frozenset()) -> Iterator[Problem]:
     for r in reqs:
         for p in r.parents:
-            if p not in ids:
+            if p not in ids and p not in unreadable:
                 yield Problem("error", "broken-link", f"parent '{p}' is not a known requirement{suggest(p, ids)}",
                               str(r.path), r.line("parents"), "parents", r.id)
 
@@ -95,7 +95,7 @@ def derivation_cycles(reqs: list[Requirement]) -> Iterator[Problem]:
                     stack.append((nxt, path + [nxt]))
 
 
-def case_links(reqs: list[Requirement], cases: Mapping, ids: set[str]) -> Iterator[Problem]:
+def case_links(reqs: list[Requirement], cases: Mapping, ids: set[str], unreadable: set[str] = frozenset()) -> Iterator[Problem]:
     """verified_by and the cases' verifies must name existing items and agree both ways."""
     for r in reqs:
         for cid in r.verified_by:
@@ -114,6 +114,8 @@ def case_links(reqs: list[Requirement], cases: Mapping, ids: set[str]) -> Iterat
         if not verifies:
             yield Problem("error", "verifies-nothing", f"case '{cid}' verifies no requirement", field="verifies", **_case_where(case, "verifies"))
         for rid in verifies:
+            if rid in unreadable:
+                continue  # its file failed to parse: that error is already reported
             if rid not in ids:
                 yield Problem("error", "broken-link", f"case '{cid}' verifies '{rid}', which is not a known requirement{suggest(rid, ids)}",
                               field="verifies", **_case_where(case, "verifies"))
@@ -176,10 +178,10 @@ def check_all(loaded: LoadResult, cases: Mapping, case_problems: Iterable[Proble
     problems = list(loaded.problems) + list(case_problems)
     problems += duplicate_ids(reqs)
     unique = list({r.id: r for r in sorted(reqs, key=lambda r: str(r.path), reverse=True)}.values())
-    problems += broken_parent_links(unique, ids)
+    problems += broken_parent_links(unique, ids, loaded.unreadable)
     problems += derivation_cycles(unique)
     if not any(p.code == "no-case-loader" for p in problems):
-        problems += case_links(unique, cases, ids)
+        problems += case_links(unique, cases, ids, loaded.unreadable)
     problems += unverified(unique)
     suspects = suspect_items(unique)
     problems += suspect_problems(unique, suspects)

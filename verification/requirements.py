@@ -115,6 +115,7 @@ class Requirement:
 class LoadResult:
     requirements: list[Requirement]
     problems: list[Problem]
+    unreadable: set[str] = field(default_factory=set)  # file stems that could not be parsed at all
 
 
 # ---------------------------------------------------------------- YAML with line numbers
@@ -342,19 +343,21 @@ def load_requirements(directory: Path | None = None) -> LoadResult:
         problems.append(Problem("error", "missing-dir", "requirements directory not found", str(directory)))
         return LoadResult(reqs, problems)
     files = requirement_files(directory)
+    unreadable: set[str] = set()
     if not files:
         problems.append(Problem("error", "missing-dir", "no requirement files (*.yaml) found", str(directory)))
     for path in files:
         data, node, problem = read_yaml(path)
         if problem is not None:
             problems.append(problem)
+            unreadable.add(path.stem)
             continue
         req, probs = parse_requirement(data, node, path)
         problems += probs
         if req is not None:
             reqs.append(req)
     reqs.sort(key=lambda r: (r.id, str(r.path)))
-    return LoadResult(reqs, problems)
+    return LoadResult(reqs, problems, unreadable)
 
 
 def iter_ids(reqs) -> Iterator[str]:

@@ -128,7 +128,9 @@ def run_one(evidence: Evidence, case) -> CaseOutcome:
         return CaseOutcome(case.id, "not-run", f"evidence not available: {exc}", wall_s=time.perf_counter() - start)
     except SimulationDiverged as exc:
         return CaseOutcome(case.id, "error", f"simulation diverged: {exc}", wall_s=time.perf_counter() - start)
-    return outcome_from_run(case, run)
+    oc = outcome_from_run(case, run)
+    oc.wall_s = time.perf_counter() - start  # the whole evidence call: simulation, metrics, summary
+    return oc
 
 
 def default_evidence() -> Evidence:
