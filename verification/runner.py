@@ -23,7 +23,7 @@ from .fingerprint import case_definition_fingerprint
 from .integrity import Checked, children_of
 
 SERIES_BUCKETS = 500
-STOP_SPEED_MM_S = 0.1  # |trim speed| below this counts as 'stop' for the load-band table
+STOP_SPEED_MM_S = 0.1  # |commanded speed| below this counts as 'stop' for the load-band table
 PLOT_CHANNELS = (
     "speed_cmd_mm_s", "trim_speed_mm_s", "load_force_N", "motor_current_A", "nut_position_mm",
     "motor_speed_rpm", "rvdt_speed_rpm", "motor_torque_Nm", "torque_limiter_slip_deg",
@@ -75,7 +75,10 @@ def decimate(t, y, buckets: int = SERIES_BUCKETS) -> tuple[list[float], list[flo
 
 
 def band_fractions(t, speed_mm_s, load_N) -> dict[str, float]:
-    """Fraction of moving time per 'quadrant|load band' (paper sign conventions)."""
+    """Fraction of run time per 'quadrant|load band' (paper sign conventions).
+
+    The quadrant is the commanded trim direction x the load sign: what the case sets out to exercise,
+    so rebounds after a jam or settling under a hold do not count as trimming."""
     import numpy as np
 
     t = np.asarray(t, dtype=float)
@@ -108,8 +111,9 @@ def outcome_from_run(case, run) -> CaseOutcome:
     if result is not None:
         chans = getattr(result, "channels", {}) or {}
         series = {name: decimate(result.t, chans[name]) for name in PLOT_CHANNELS if name in chans}
-        if "trim_speed_mm_s" in chans and "load_force_N" in chans:
-            bands = band_fractions(result.t, chans["trim_speed_mm_s"], chans["load_force_N"])
+        speed = chans.get("speed_cmd_mm_s", chans.get("trim_speed_mm_s"))
+        if speed is not None and "load_force_N" in chans:
+            bands = band_fractions(result.t, speed, chans["load_force_N"])
     return CaseOutcome(
         case_id=case.id, status="ran", metrics=_plain(dict(getattr(run, "metrics", {}) or {})),
         wall_s=float(getattr(run, "wall_s", 0.0) or 0.0), fingerprint=str(getattr(run, "fingerprint", "") or ""),
