@@ -43,7 +43,7 @@ parameters:
     omega_st: {value: 15.0, unit: r/min, source: Table 2}
     mu_s:     {value: 7.0e-3, unit: m, source: "Table 2 (friction coefficient times effective disk radius)"}
     mu_c:     {value: 4.5e-3, unit: m, source: "Table 2 (friction coefficient times effective disk radius)"}
-    clearance: {value: 6.1, unit: deg, source: "assumed, calibrated: pawl circumferential clearance (screw angle); 6.1 deg = 0.20 mm of nut travel reproduces both the 0.116 s (5.1, 30 mm/s^2) and 0.404 s (5.2, 2.5 mm/s^2) engagement delays of Tables 3-4"}
+    clearance: {value: 6.1, unit: deg, source: "assumed, calibrated: pawl circumferential clearance (screw angle). 6.1 deg = 0.20 mm of nut travel, the travel implied by both engagement delays of the paper (0.116 s at 30 mm/s^2 in Table 3, 0.404 s at 2.5 mm/s^2 in Table 4); with the speed loop's lag here it delays t_fb,l by 0.32 s in 5.2 and gives t_fb,l = 1.127 s in 5.1 (tools/calibrate.py clearance). The text's '40 ms' is read as a typo for Table 4's 0.4 s"}
     T_block:  {value: 0.6, unit: N*m, source: "assumed: pawl strain-gauge threshold above which a ratchet counts as blocked; above the freewheel friction T_rw, which alone can keep a pawl lightly loaded"}
     k_stick:  {value: 2.0e5, unit: N*m/rad, source: "assumed: elasto-plastic presliding stiffness of the friction disks (holds exactly; 0.65 mrad at 130 N*m)"}
   screw:
