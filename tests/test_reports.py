@@ -120,3 +120,32 @@ def test_export_csv_and_command(tmp_path, capsys):
     assert cli.main(["export", "--csv", str(out), "--reqif", str(tmp_path / "x.reqif")]) == 0
     assert out.read_text().startswith("id,title,")
     assert cli.main(["export"]) == 2
+
+
+def test_matrix_rows_have_one_cell_per_column(tmp_path):
+    from html.parser import HTMLParser
+
+    run(tmp_path / "req", tmp_path / "out")
+    html = (tmp_path / "out" / "traceability.html").read_text()
+
+    class Counter(HTMLParser):
+        def __init__(self):
+            super().__init__()
+            self.rows, self.inside = [], False
+
+        def handle_starttag(self, tag, attrs):
+            if tag == "table" and ("id", "matrix") in attrs:
+                self.inside = True
+            elif self.inside and tag == "tr":
+                self.rows.append(0)
+            elif self.inside and tag in ("td", "th"):
+                self.rows[-1] += 1
+
+        def handle_endtag(self, tag):
+            if tag == "table":
+                self.inside = False
+
+    c = Counter()
+    c.feed(html)
+    header, *body = c.rows
+    assert header == 5 + 4 and len(body) == 4 and set(body) == {header}  # 4 cases; SAF-001, -011, -002, -003

@@ -8,6 +8,9 @@ import pytest
 from test_requirements_support import crit, fake_case, fake_evidence, write_item
 
 from verification import cli, integrity, runner
+from verification.cli_requirements import restamp_text
+from verification.fingerprint import review_stamp
+from verification.requirements import load_requirements
 
 
 @pytest.fixture
@@ -16,6 +19,8 @@ def fake_world(tmp_path, monkeypatch):
     d.mkdir()
     write_item(d, "THSA-SAF-003", criteria=[crit()], verified_by=["hold"])
     write_item(d, "THSA-PER-001", type="performance", criteria=[crit("E_vmax_pct", "<=", 40.0, "%")], verified_by=["trk"])
+    for r in load_requirements(d).requirements:
+        r.path.write_text(restamp_text(r.path.read_text(), review_stamp(r)))
     cases = {"hold": fake_case("hold", ["THSA-SAF-003"], {"max_hold_drift_um": 0.5}),
              "trk": fake_case("trk", ["THSA-PER-001"], {"E_vmax_pct": 31.0}, series=True)}
     monkeypatch.setattr(integrity, "load_cases_checked", lambda cases_dir: (cases, []))
@@ -59,6 +64,7 @@ def test_run_with_a_failing_requirement_exits_1(fake_world, tmp_path):
     res = json.loads((tmp_path / "o" / "results.json").read_text())
     r = {x["id"]: x for x in res["requirements"]}["THSA-PER-001"]
     assert r["status"] == "fail" and r["margin"] == pytest.approx(-1 / 30) and r["suspect"] is True
+    assert {x["id"]: x for x in res["requirements"]}["THSA-SAF-003"]["suspect"] is False
 
 
 def test_run_refuses_integrity_errors_and_unknown_ids_with_exit_2(fake_world, tmp_path, capsys):
@@ -87,3 +93,27 @@ def test_check_flags_stale_results(fake_world, tmp_path, capsys):
     capsys.readouterr()
     assert cli.main(["check", "--requirements", str(d), "--results", str(tmp_path / "o" / "results.json")]) == 0
     assert "stale: THSA-SAF-003: text, criteria or links changed" in capsys.readouterr().err
+
+
+def test_progress_on_a_terminal_rewrites_one_line(fake_world, tmp_path, capsys, monkeypatch):
+    d, _ = fake_world
+    monkeypatch.setattr("sys.stdout.isatty", lambda: True)
+    assert cli.main(["run", "--requirements", str(d), "--out", str(tmp_path / "o"), "--jobs", "1"]) == 0
+    out = capsys.readouterr().out
+    assert "\r\033[K[1/2]" in out and "\r\033[K[2/2]" in out
+
+
+def test_a_suspect_item_runs_and_is_flagged_in_every_report(fake_world, tmp_path):
+    d, _ = fake_world
+    p = d / "THSA-SAF-003.yaml"
+    p.write_text(p.read_text().replace("The THSA shall do THSA-SAF-003.", "The THSA shall hold."))
+    assert cli.main(["run", "--requirements", str(d), "--out", str(tmp_path / "o")]) == 0
+    res = json.loads((tmp_path / "o" / "results.json").read_text())
+    r = {x["id"]: x for x in res["requirements"]}["THSA-SAF-003"]
+    assert r["suspect"] and r["status"] == "pass" and res["summary"]["suspect"] == 1
+    suite = [s for s in ET.parse(tmp_path / "o" / "junit.xml").getroot() if s.get("name") == "THSA-SAF-003"][0]
+    assert suite.find("properties/property[@name='suspect']").get("value") == "true"
+    for name in ("traceability.html", "coverage.html"):
+        html = (tmp_path / "o" / name).read_text()
+        row = html[html.index("THSA-SAF-003"):][:600]
+        assert "suspect" in row, name

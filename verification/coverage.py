@@ -43,7 +43,7 @@ def _requirement_coverage(ev) -> dict:
         linked = bool(r.verified_by or v.children)
         verified = v.evidence_status in ("pass", "fail")
         items.append({"id": r.id, "title": r.title, "type": r.type, "level": r.level, "linked": linked,
-                      "verified": verified, "passing": v.status == "pass", "status": v.status})
+                      "verified": verified, "passing": v.status == "pass", "status": v.status, "suspect": v.suspect})
 
     def group(key: str) -> dict:
         out: dict[str, dict] = {}

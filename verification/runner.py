@@ -26,7 +26,8 @@ SERIES_BUCKETS = 500
 STOP_SPEED_MM_S = 0.1  # |commanded speed| below this counts as 'stop' for the load-band table
 PLOT_CHANNELS = (
     "speed_cmd_mm_s", "trim_speed_mm_s", "load_force_N", "motor_current_A", "nut_position_mm",
-    "motor_speed_rpm", "rvdt_speed_rpm", "motor_torque_Nm", "torque_limiter_slip_deg",
+    "motor_speed_rpm", "rvdt_speed_rpm", "speed_discrepancy_rpm", "motor_torque_Nm", "screw_torque_Nm",
+    "torque_limiter_slip_deg",
     "primary_path_force_N", "secondary_path_force_N", "lvdt_secondary_mm",
     "ratchet_upper_blocked", "ratchet_lower_blocked", "brake_engaged",
 )
@@ -263,6 +264,12 @@ def junit_xml(results: Mapping) -> str:
         if not r["cases"]:
             continue  # a pure parent: its verdict is the roll-up of its children's testcases
         suite = ET.SubElement(root, "testsuite", name=r["id"])
+        props = ET.SubElement(suite, "properties")
+        ET.SubElement(props, "property", name="status", value=r["status"])
+        ET.SubElement(props, "property", name="margin", value=_show(r["margin"]))
+        ET.SubElement(props, "property", name="suspect", value=_show(r["suspect"]))
+        if r["suspect"]:
+            ET.SubElement(props, "property", name="suspect_reasons", value="; ".join(r["suspect_reasons"]))
         counts = {"tests": 0, "failures": 0, "skipped": 0}
         for cell in r["cases"]:
             cid = cell["id"]
