@@ -22,7 +22,7 @@ def _margin(x: Any) -> str:
         return "—"
     if isinstance(x, float) and math.isinf(x):
         return "+inf" if x > 0 else "-inf"
-    return f"{x:+.3f}"
+    return "0.000" if x == 0 else f"{x:+.3f}"  # a strict criterion (<, >) fails at margin 0
 
 
 def _num(x: Any) -> str:

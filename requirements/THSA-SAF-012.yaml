@@ -3,12 +3,16 @@ title: Internal jam detected and surface frozen
 text: >-
   When the drive train jams internally (screw-nut friction rising above what the motor can
   overcome), the EMCU jam monitor shall detect it within 0.2 s and the THSA shall hold the surface
-  frozen with a post-freeze surface motion of at most 0.1 mm.
+  frozen with a post-freeze surface motion of at most 0.1 mm; an internal jam too small to be
+  detected shall be harmless (no torque-limiter slip, current within I_max, tracking kept).
 rationale: >-
   Same monitor and same hold limit as the external jam (THSA-SAF-011): the jam monitor sees the
   RVDT/motor speed discrepancy whatever stops the screw. The internal jam is a separate item because
   its failure mechanism (friction step at the screw-nut, section 3.4) and its injection are different,
   and because the surface is not held by the jam itself: only the brakes and the no-back hold it.
+  A friction step below the detection boundary is absorbed by the drive; the magnitude sweep of
+  analysis-internal-jam-boundary must find no magnitude that is neither detected nor harmless
+  (fewer than one such magnitude, margin +1), which closes the gap between "detected" and "harmless".
 type: safety
 level: subsystem
 method: test
@@ -19,20 +23,31 @@ criteria:
   - metric: detected
     op: "=="
     threshold: true
+    cases: [internal-jam-screw-nut]
   - metric: monitor
     op: "=="
     threshold: jam
+    cases: [internal-jam-screw-nut]
   - metric: detection_time_s
     op: "<="
     threshold: 0.2
     unit: s
+    cases: [internal-jam-screw-nut]
   - metric: frozen
     op: "=="
     threshold: true
+    cases: [internal-jam-screw-nut]
   - metric: post_freeze_drift_mm
     op: "<="
     threshold: 0.1
     unit: mm
+    cases: [internal-jam-screw-nut]
+  - metric: undetected_harmful_jams
+    op: "<"
+    threshold: 1
+    unit: ""
+    cases: [analysis-internal-jam-boundary]
 verified_by:
   - internal-jam-screw-nut
-reviewed: 584ba53004a89e3d
+  - analysis-internal-jam-boundary
+reviewed: f86a0e94b99959a6

@@ -85,15 +85,20 @@ def test_diff_command_exit_codes(tmp_path, capsys):
 def test_export_reqif_round_trips_items_and_links(tmp_path):
     from reqif.parser import ReqIFParser
 
+    from test_requirements_support import fake_case
+
     reqs = load_requirements().requirements
+    cases = {c: fake_case(c, []) for r in reqs for c in r.verified_by}
     path = tmp_path / "thsa.reqif"
-    path.write_text(to_reqif(reqs))
+    path.write_text(to_reqif(reqs, cases))
     bundle = ReqIFParser.parse(str(path))
     content = bundle.core_content.req_if_content
-    assert len(content.spec_objects) == len(reqs)
+    assert len(content.spec_objects) == len(reqs) + len(cases)
     ids = {o.attributes[0].value for o in content.spec_objects}
-    assert ids == {r.id for r in reqs}
-    assert len(content.spec_relations) == sum(len(r.parents) for r in reqs)
+    assert ids == {r.id for r in reqs} | set(cases)
+    kinds = [rel.relation_type_ref for rel in content.spec_relations]
+    assert kinds.count("_SRT-DERIVES") == sum(len(r.parents) for r in reqs)
+    assert kinds.count("_SRT-VERIFIED-BY") == sum(len(r.verified_by) for r in reqs)
     texts = [a.value for o in content.spec_objects for a in o.attributes]
     assert any("shall" in t for t in texts)
 

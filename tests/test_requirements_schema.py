@@ -94,11 +94,17 @@ def test_bad_enumerations_and_non_shall_text_are_each_reported(tmp_path):
 
 def test_criterion_cases_must_be_linked(tmp_path):
     write_item(tmp_path, "THSA-SAF-003", criteria=[crit(cases=["hold-b"])], verified_by=["hold-a"])
-    (msg,) = problems(tmp_path)
-    assert "'hold-b' that is not in verified_by" in msg
+    stray, unjudged = sorted(problems(tmp_path), key=lambda m: "hold-b" not in m)
+    assert "'hold-b' that is not in verified_by" in stray and "case 'hold-a' is linked but no criterion" in unjudged
 
 
 def test_justification_needs_reason_and_approver(tmp_path):
     write_item(tmp_path, "THSA-SAF-003", criteria=[crit()], verified_by=["hold-a"], justification={"reason": "waived"})
     (msg,) = problems(tmp_path)
     assert "approved_by" in msg
+
+
+def test_every_linked_case_must_be_judged_by_some_criterion(tmp_path):
+    write_item(tmp_path, "THSA-SAF-003", criteria=[crit(cases=["hold-a"])], verified_by=["hold-a", "hold-b"])
+    (msg,) = problems(tmp_path)
+    assert "case 'hold-b' is linked but no criterion applies to it" in msg and "field 'verified_by'" in msg

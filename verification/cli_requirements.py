@@ -50,7 +50,7 @@ def register(sub) -> None:
     p.set_defaults(func=cmd_diff)
 
     p = sub.add_parser("export", help="export the requirement items and links as ReqIF and/or CSV")
-    _common(p, cases=False)
+    _common(p, cases=True)
     p.add_argument("--reqif", type=Path, default=None, metavar="FILE")
     p.add_argument("--csv", type=Path, default=None, metavar="FILE")
     p.set_defaults(func=cmd_export)
@@ -121,7 +121,7 @@ def cmd_run(args) -> int:
         print()
     results = write_artifacts(args.out, ev, checked)
     for r in results["requirements"]:
-        m = "—" if r["margin"] is None else f"{r['margin']:+.3f}"
+        m = "—" if r["margin"] is None else "0.000" if r["margin"] == 0 else f"{r['margin']:+.3f}"
         flag = " [suspect]" if r["suspect"] else ""
         why = f"  ({r['reason']})" if r["status"] != "pass" and r["reason"] else ""
         print(f"{r['status']:>9}  {m:>8}  {r['id']}  {r['title']}{flag}{why}")
@@ -187,7 +187,7 @@ def cmd_diff(args) -> int:
 
 def cmd_export(args) -> int:
     from .export import to_csv, to_reqif, write
-    from .integrity import check_all
+    from .integrity import check_all, load_cases_checked
     from .requirements import load_requirements
 
     if args.reqif is None and args.csv is None:
@@ -199,8 +199,12 @@ def cmd_export(args) -> int:
         raise InputError(f"{len(errors)} error(s) in the requirement items; fix them before exporting")
     suspects = check_all(loaded, {}, []).suspects
     if args.reqif is not None:
-        write(args.reqif, to_reqif(loaded.requirements))
-        print(f"wrote {len(loaded.requirements)} requirements to {args.reqif} (ReqIF)")
+        cases, case_problems = load_cases_checked(args.cases)
+        for p in case_problems:
+            print(f"{p} (test cases left out of the ReqIF export)", file=sys.stderr)
+        write(args.reqif, to_reqif(loaded.requirements, cases))
+        linked = {c for r in loaded.requirements for c in r.verified_by if c in cases}
+        print(f"wrote {len(loaded.requirements)} requirements and {len(linked)} linked test cases to {args.reqif} (ReqIF)")
     if args.csv is not None:
         write(args.csv, to_csv(loaded.requirements, suspects))
         print(f"wrote {len(loaded.requirements)} requirements to {args.csv} (CSV)")

@@ -6,6 +6,7 @@ import html
 import io
 from datetime import datetime, timezone
 from pathlib import Path
+from typing import Mapping
 
 from .fingerprint import digest
 from .requirements import Requirement
@@ -26,6 +27,14 @@ REQIF_ATTRIBUTES = (
     ("VerifiedBy", lambda r: ", ".join(r.verified_by)),
     ("ReviewStamp", lambda r: r.reviewed or ""),
     ("Justification", lambda r: "" if r.justification is None else f"{r.justification.reason} (approved by {r.justification.approved_by})"),
+)
+
+CASE_ATTRIBUTES = (
+    ("ReqIF.ForeignID", lambda c: c.id),
+    ("ReqIF.Name", lambda c: str(getattr(c, "title", ""))),
+    ("Kind", lambda c: str(getattr(c, "kind", ""))),
+    ("Configuration", lambda c: str(getattr(c, "config", ""))),
+    ("File", lambda c: Path(getattr(c, "path", "")).name),
 )
 
 
@@ -52,9 +61,10 @@ def _ident(kind: str, key: str) -> str:
     return f"_{kind}-{digest(key, 12)}"
 
 
-def to_reqif(reqs: list[Requirement], title: str = "THSA requirements") -> str:
-    """ReqIF 1.2 XML: one SPEC-OBJECT per item, a 'derives from' SPEC-RELATION per parent link,
-    one SPECIFICATION whose hierarchy follows the derivation tree."""
+def to_reqif(reqs: list[Requirement], cases: Mapping | None = None, title: str = "THSA requirements") -> str:
+    """ReqIF 1.2 XML: one SPEC-OBJECT per item and per linked test case, a 'derives from'
+    SPEC-RELATION per parent link and a 'verified by' one per case link, and one SPECIFICATION
+    whose hierarchy follows the derivation tree."""
     from reqif.models.reqif_core_content import ReqIFCoreContent
     from reqif.models.reqif_data_type import ReqIFDataTypeDefinitionString
     from reqif.models.reqif_namespace_info import ReqIFNamespaceInfo
@@ -81,6 +91,13 @@ def to_reqif(reqs: list[Requirement], title: str = "THSA requirements") -> str:
     obj_type = ReqIFSpecObjectType(identifier="_SOT-REQUIREMENT", long_name="Requirement", last_change=now,
                                    attribute_definitions=attr_defs)
     rel_type = ReqIFSpecRelationType(identifier="_SRT-DERIVES", long_name="derives from (child -> parent)", last_change=now)
+    ver_type = ReqIFSpecRelationType(identifier="_SRT-VERIFIED-BY", long_name="verified by (requirement -> test case)", last_change=now)
+    case_defs = [SpecAttributeDefinition.create(SpecObjectAttributeType.STRING, _ident("AD", "case." + name), string_type.identifier, name)
+                 for name, _ in CASE_ATTRIBUTES]
+    for a in case_defs:
+        a.last_change = now
+    case_type = ReqIFSpecObjectType(identifier="_SOT-TESTCASE", long_name="Test case", last_change=now,
+                                    attribute_definitions=case_defs)
     spec_type = ReqIFSpecificationType(identifier="_ST-SPEC", long_name="Requirements specification", last_change=now)
 
     by_id = {r.id: r for r in reqs}
@@ -93,6 +110,17 @@ def to_reqif(reqs: list[Requirement], title: str = "THSA requirements") -> str:
     relations = [ReqIFSpecRelation(identifier=_ident("SR", f"{r.id}->{p}"), relation_type_ref=rel_type.identifier,
                                    source=_ident("SO", r.id), target=_ident("SO", p), last_change=now)
                  for r in sorted(reqs, key=lambda r: r.id) for p in sorted(r.parents) if p in by_id]
+
+    cases = cases or {}
+    linked = sorted({cid for r in reqs for cid in r.verified_by if cid in cases})
+    for cid in linked:
+        attrs = [SpecObjectAttribute(SpecObjectAttributeType.STRING, d.identifier, get(cases[cid]))
+                 for d, (_, get) in zip(case_defs, CASE_ATTRIBUTES)]
+        objects.append(ReqIFSpecObject(identifier=_ident("TC", cid), attributes=attrs, spec_object_type=case_type.identifier,
+                                       long_name=html.escape(cid), last_change=now))
+    relations += [ReqIFSpecRelation(identifier=_ident("SV", f"{r.id}->{cid}"), relation_type_ref=ver_type.identifier,
+                                    source=_ident("SO", r.id), target=_ident("TC", cid), last_change=now)
+                  for r in sorted(reqs, key=lambda r: r.id) for cid in sorted(r.verified_by) if cid in cases]
 
     kids: dict[str, list[str]] = {}
     for r in reqs:
@@ -107,7 +135,7 @@ def to_reqif(reqs: list[Requirement], title: str = "THSA requirements") -> str:
     roots = sorted(r.id for r in reqs if not any(p in by_id for p in r.parents))
     spec = ReqIFSpecification(identifier="_SPEC-THSA", long_name=html.escape(title), specification_type=spec_type.identifier,
                               children=[node(rid, 1, (rid,)) for rid in roots], last_change=now)
-    content = ReqIFReqIFContent(data_types=[string_type], spec_types=[obj_type, rel_type, spec_type], spec_objects=objects,
+    content = ReqIFReqIFContent(data_types=[string_type], spec_types=[obj_type, case_type, rel_type, ver_type, spec_type], spec_objects=objects,
                                 spec_relations=relations, specifications=[spec], spec_relation_groups=[])
     header = ReqIFReqIFHeader(identifier="_HEADER-THSA", creation_time=now, req_if_tool_id="thsa-verify",
                               req_if_version="1.0", source_tool_id="thsa-verify", title=html.escape(title))

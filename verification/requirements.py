@@ -285,6 +285,12 @@ def parse_requirement(data: Any, node: yaml.Node | None, path: Path) -> tuple[Re
                 for k in stray:
                     probs.append(Problem("error", "broken-link", f"criterion applies to case '{k}' that is not in verified_by",
                                          spath, line, f"criteria[{i}].cases", item))
+    if criteria and len(criteria) == len(raw_criteria):
+        judged = {k for c in criteria for k in (c.cases or verified_by)}
+        for k in verified_by:
+            if k not in judged:
+                probs.append(at("verified_by", "schema", f"case '{k}' is linked but no criterion applies to it "
+                                "(drop its 'cases' restriction or add a criterion)"))
     method = data.get("method")
     if method in ("test", "analysis") and verified_by and not raw_criteria:
         probs.append(at("criteria", "missing-field", f"method '{method}' with verified_by needs at least one criterion"))
