@@ -117,3 +117,13 @@ def test_a_suspect_item_runs_and_is_flagged_in_every_report(fake_world, tmp_path
         html = (tmp_path / "o" / name).read_text()
         row = html[html.index("THSA-SAF-003"):][:600]
         assert "suspect" in row, name
+
+
+def test_an_unwritable_out_dir_is_a_clean_input_error(fake_world, tmp_path, capsys):
+    d, _ = fake_world
+    blocker = tmp_path / "file"
+    blocker.write_text("not a directory")
+    assert cli.main(["run", "--requirements", str(d), "--out", str(blocker / "reports")]) == 2
+    captured = capsys.readouterr()
+    assert "cannot write the reports there" in captured.err and "Traceback" not in captured.err
+    assert "[1/2]" not in captured.out  # refused before running any case

@@ -99,7 +99,7 @@ def _progress():
 
 
 def cmd_run(args) -> int:
-    from .runner import run_requirements, write_artifacts
+    from .runner import ensure_writable, run_requirements, write_artifacts
 
     start = time.perf_counter()
     checked = _checked(args)
@@ -115,6 +115,7 @@ def cmd_run(args) -> int:
                 raise InputError(f"unknown requirement '{rid}'{suggest(rid, known)}", field="--only")
     if args.jobs is not None and args.jobs < 1:
         raise InputError("--jobs must be at least 1", field="--jobs")
+    ensure_writable(args.out)
     show, tty = _progress()
     ev = run_requirements(checked, jobs=args.jobs, only=args.only, progress=show)
     if tty:

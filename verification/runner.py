@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any, Callable, Mapping
 
 from .coverage import compute_coverage, load_band
-from .errors import SimulationDiverged
+from .errors import InputError, SimulationDiverged
 from .evaluate import EXPLORATION, FAIL, JUSTIFIED, NOT_RUN, CaseOutcome, Evaluation, closure, evaluate, needed_cases
 from .fingerprint import case_definition_fingerprint
 from .integrity import Checked, children_of
@@ -320,12 +320,24 @@ def run_requirements(checked: Checked, *, evidence: Evidence | None = None, jobs
     return evaluate(checked, outcomes, set(only) if only else None, exploration)
 
 
+def ensure_writable(out: Path) -> Path:
+    """Create the output directory, or fail with one clear line before any case runs."""
+    out = Path(out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        probe = out / ".write-test"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as exc:
+        raise InputError(f"cannot write the reports there: {exc.strerror or exc}", path=str(out), field="--out") from None
+    return out
+
+
 def write_artifacts(out: Path, ev: Evaluation, checked: Checked, *, generated_at: str | None = None) -> dict:
     """Write results.json, junit.xml, traceability.html and coverage.html to ``out``."""
     from reports.render import write_reports  # rendering lives in reports/, called from this layer only
 
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = ensure_writable(out)
     generated_at = generated_at or datetime.now(timezone.utc).replace(microsecond=0).isoformat()
     coverage = compute_coverage(ev, checked)
     results = results_dict(ev, checked, generated_at, coverage)
