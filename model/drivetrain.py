@@ -41,7 +41,7 @@ from .layout import (
     F_LOAD_PATH, K_F_p, K_I_max, K_J_M, K_J_rw, K_J_s, K_Ki_i, K_Ki_w, K_Kp_i, K_Kp_w, K_L_s, K_R_e,
     K_R_s, K_T_block, K_T_pob, K_T_rw, K_T_tl, K_U_dc, K_alpha, K_b_pb, K_b_rn, K_b_sn, K_b_tb, K_beta,
     K_brakes_initial, K_clearance, K_d_att, K_d_g, K_d_p, K_d_ds, K_d_pb, K_d_sec, K_d_sn, K_d_stop, K_drive_on,
-    K_dt, K_dt_ctrl, K_eta, K_f_c, K_fv_tot, K_half_backlash_g, K_i_g, K_jam_t_thr, K_jam_w_thr,
+    K_dt, K_dt_ctrl, K_eta, K_f_c, K_fv_tot, K_half_backlash_g, K_i_g, K_jam_a_thr, K_jam_t_thr, K_jam_w_thr,
     K_k_att, K_k_disk, K_k_ds, K_k_e, K_k_g, K_k_p, K_k_pl, K_k_pu, K_k_sec, K_k_sn, K_v_sn_band, K_k_stop,
     K_k_t, K_lead, K_log_every, K_lvdt_t_thr, K_lvdt_thr, K_m_b, K_m_hs, K_m_st, K_m_ug, K_monitors_on,
     K_mu_c, K_mu_s, K_a_cmd, K_tau_cmd, K_tau_f, K_t_eng1, K_t_eng2, K_w_st, MAX_EVENTS, N_CHANNELS, S_brake1_time,
@@ -95,7 +95,7 @@ def run_kernel(p, x0, cmd, load, faults, n_steps, log, events, summary):
     m_hs = p[K_m_hs]; k_stop = p[K_k_stop]; d_stop = p[K_d_stop]
     Kp_i = p[K_Kp_i]; Ki_i = p[K_Ki_i]; Kp_w = p[K_Kp_w]; Ki_w = p[K_Ki_w]; tau_cmd = p[K_tau_cmd]; a_cmd = p[K_a_cmd]
     dt_c = p[K_dt_ctrl]
-    jam_w_thr = p[K_jam_w_thr]; jam_t_thr = p[K_jam_t_thr]; lvdt_thr = p[K_lvdt_thr]
+    jam_w_thr = p[K_jam_w_thr]; jam_t_thr = p[K_jam_t_thr]; jam_a_thr = p[K_jam_a_thr]; lvdt_thr = p[K_lvdt_thr]
     lvdt_t_thr = p[K_lvdt_t_thr]; tau_f = p[K_tau_f]
     dt = p[K_dt]; log_every = int(p[K_log_every]); drive_on = p[K_drive_on] > 0.5
     monitors_on = p[K_monitors_on] > 0.5
@@ -193,7 +193,9 @@ def run_kernel(p, x0, cmd, load, faults, n_steps, log, events, summary):
                 jam_timer = jam_timer + dt_c if disc > jam_w_thr else 0.0
                 lp_timer = lp_timer + dt_c if lvdt > lvdt_thr else 0.0
                 mon = 0
-                if jam_timer >= jam_t_thr:
+                # Jam: the speed discrepancy held for jam_t_thr (section 3.4), or the position
+                # discrepancy of the same two sensors beyond jam_a_thr (a slow, sustained slip).
+                if jam_timer >= jam_t_thr or abs(th_m / i_g - th_s) > jam_a_thr:
                     mon = 1
                 elif lp_timer >= lvdt_t_thr:
                     mon = 2

@@ -1,6 +1,6 @@
 """Index layout of the flat SI parameter vector the compiled kernel reads (built by model/simulator.py)."""
 
-NAMES = ('J_M', 'fv_tot', 'k_t', 'k_e', 'R_s', 'L_s', 'U_dc', 'I_max', 'T_pob', 't_eng1', 't_eng2', 'i_g', 'k_g', 'd_g', 'eta', 'T_tl', 'half_backlash_g', 'F_p', 'J_rw', 'T_rw', 'k_p', 'd_p', 'w_st', 'mu_s', 'mu_c', 'clearance', 'T_block', 'k_disk', 'lead', 'R_e', 'f_c', 'alpha', 'beta', 'm_b', 'J_s', 'k_sn', 'd_sn', 'b_sn', 'v_sn_band', 'k_ds', 'd_ds', 'd_pb', 'k_pu', 'k_pl', 'b_pb', 'b_rn', 'b_tb', 'm_st', 'm_ug', 'k_att', 'd_att', 'k_sec', 'd_sec', 'm_hs', 'k_stop', 'd_stop', 'Kp_i', 'Ki_i', 'Kp_w', 'Ki_w', 'tau_cmd', 'a_cmd', 'dt_ctrl', 'jam_w_thr', 'jam_t_thr', 'lvdt_thr', 'lvdt_t_thr', 'tau_f', 'dt', 'log_every', 'drive_on', 'brakes_initial', 'monitors_on')
+NAMES = ('J_M', 'fv_tot', 'k_t', 'k_e', 'R_s', 'L_s', 'U_dc', 'I_max', 'T_pob', 't_eng1', 't_eng2', 'i_g', 'k_g', 'd_g', 'eta', 'T_tl', 'half_backlash_g', 'F_p', 'J_rw', 'T_rw', 'k_p', 'd_p', 'w_st', 'mu_s', 'mu_c', 'clearance', 'T_block', 'k_disk', 'lead', 'R_e', 'f_c', 'alpha', 'beta', 'm_b', 'J_s', 'k_sn', 'd_sn', 'b_sn', 'v_sn_band', 'k_ds', 'd_ds', 'd_pb', 'k_pu', 'k_pl', 'b_pb', 'b_rn', 'b_tb', 'm_st', 'm_ug', 'k_att', 'd_att', 'k_sec', 'd_sec', 'm_hs', 'k_stop', 'd_stop', 'Kp_i', 'Ki_i', 'Kp_w', 'Ki_w', 'tau_cmd', 'a_cmd', 'dt_ctrl', 'jam_w_thr', 'jam_t_thr', 'jam_a_thr', 'lvdt_thr', 'lvdt_t_thr', 'tau_f', 'dt', 'log_every', 'drive_on', 'brakes_initial', 'monitors_on')
 
 K_J_M = 0
 K_fv_tot = 1
@@ -67,15 +67,16 @@ K_a_cmd = 61
 K_dt_ctrl = 62
 K_jam_w_thr = 63
 K_jam_t_thr = 64
-K_lvdt_thr = 65
-K_lvdt_t_thr = 66
-K_tau_f = 67
-K_dt = 68
-K_log_every = 69
-K_drive_on = 70
-K_brakes_initial = 71
-K_monitors_on = 72
-N_PARAMS = 73
+K_jam_a_thr = 65
+K_lvdt_thr = 66
+K_lvdt_t_thr = 67
+K_tau_f = 68
+K_dt = 69
+K_log_every = 70
+K_drive_on = 71
+K_brakes_initial = 72
+K_monitors_on = 73
+N_PARAMS = 74
 
 CHANNELS = ('t', 'v_cmd', 'v_trim', 'F_L', 'cur_paper', 'w_m_rpm', 'w_s_rpm', 'x_n_mm', 'lvdt_tb_mm', 'lvdt_rn_mm', 'blk_u', 'blk_l', 'T_du', 'T_dl', 'T_em', 'phi_deg', 'F_prim', 'F_sec', 'brakes', 'T_tl', 'x_rel_mm', 'N_u', 'N_l', 'frozen', 'disc_rpm', 'x_s_mm')
 C_t = 0

@@ -75,7 +75,7 @@ def build_parameters(cfg: Config, dt: float | None = None, drive: bool = True, b
         "m_hs": e("ths.m_hs"), "k_stop": e("ths.k_stop"), "d_stop": e("ths.d_stop"),
         "Kp_i": e("motor.L_s") * e("control.omega_i"), "Ki_i": e("motor.R_s") * e("control.omega_i"),
         "Kp_w": design.Kp, "Ki_w": design.Ki, "tau_cmd": e("control.tau_cmd"), "a_cmd": e("control.a_cmd"), "dt_ctrl": dt_ctrl,
-        "jam_w_thr": e("monitor.jam_speed_threshold"), "jam_t_thr": e("monitor.jam_time_threshold"),
+        "jam_w_thr": e("monitor.jam_speed_threshold"), "jam_t_thr": e("monitor.jam_time_threshold"), "jam_a_thr": e("monitor.jam_angle_threshold"),
         "lvdt_thr": e("monitor.lvdt_threshold"), "lvdt_t_thr": e("monitor.lvdt_time_threshold"),
         "tau_f": e("monitor.speed_filter_tau"),
         "dt": dt, "log_every": max(1, round(log_dt / dt)), "drive_on": 1.0 if drive else 0.0,

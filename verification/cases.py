@@ -48,7 +48,7 @@ TOP_FIELDS = {
 }
 REQUIRED = ("id", "title", "kind", "verifies")
 SIM_REQUIRED = ("duration_s", "command", "load")
-ANALYSES = ("speed_loop_margins",)
+ANALYSES = ("speed_loop_margins", "internal_jam_boundary")
 FAULT_FIELDS = {
     "external_jam": {"position_mm", "stiffness_N_m"},
     "internal_jam": {"friction_factor", "friction_force_N"},

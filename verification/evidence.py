@@ -18,9 +18,11 @@ import numpy as np
 
 from model.params import Config, ConfigError, resolve
 from model.result import SimResult
-from model.simulator import SimulationDiverged as _ModelDiverged, simulate, speed_loop
+from model.simulator import SimulationDiverged as _ModelDiverged, simulate
 
 from . import metrics as M
+from .analyses import ANALYSES
+from .metric_registry import METRICS
 from .cases import Case
 from .errors import InputError, SimulationDiverged
 
@@ -40,6 +42,7 @@ class CaseRun:
     quadrants: dict[str, float] = field(default_factory=dict)
     noback_modes: set = field(default_factory=set)
     faults: list[dict] = field(default_factory=list)
+    details: dict = field(default_factory=dict)   # analysis detail (e.g. the jam sweep), shown with the evidence
 
 
 def case_config(case: Case, config: str | Config | None = None, sets=(), withs=()) -> Config:
@@ -116,10 +119,12 @@ def run_case(case: Case, *, config: str | Config | None = None, sets=(), withs=(
     fp = fingerprint(case, cfg, dt)
     start = time.perf_counter()
     if case.kind == "analysis":
-        design = speed_loop(cfg)
-        metrics = {"phase_margin_deg": _r(design.phase_margin_deg), "gain_margin_db": _r(design.gain_margin_db),
-                   "crossover_rad_s": _r(design.omega_c)}
-        return CaseRun(case.id, metrics, time.perf_counter() - start, fp, cfg.name)
+        values = ANALYSES[case.raw["analysis"]](cfg)
+        metrics = {k: (_r(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else v) for k, v in values.items()
+                   if k in METRICS}
+        run = CaseRun(case.id, metrics, time.perf_counter() - start, fp, cfg.name)
+        run.details = {k: v for k, v in values.items() if k not in METRICS}
+        return run
     try:
         res = simulate(cfg, case.scenario, dt=dt)
     except _ModelDiverged as exc:

@@ -52,6 +52,10 @@ METRICS: dict[str, MetricInfo] = {m.name: m for m in [
     _m("post_freeze_drift_mm", "mm", "float", "Surface motion once frozen: max |x - x_freeze| after both POBs engaged and stopped the drive."),
     _m("freeze_stopping_distance_mm", "mm", "float", "Surface travel from fault detection until the POBs hold the drive stopped."),
     _m("false_alarms", "", "int", "Number of monitor detections in a run with no injected fault."),
+    # Analysis: internal-jam magnitude sweep (verification/analyses.py)
+    _m("internal_jam_boundary_N", "N", "float", "Smallest internal-jam friction force that the monitors detect (bisection)."),
+    _m("largest_harmless_jam_N", "N", "float", "Largest internal-jam friction force that is absorbed without slip, overcurrent or tracking loss."),
+    _m("undetected_harmful_jams", "", "int", "Internal-jam magnitudes in the sweep that are neither detected nor harmless."),
     # Analysis (python-control on the linearised speed loop)
     _m("phase_margin_deg", "deg", "float", "Phase margin of the linearised speed loop."),
     _m("gain_margin_db", "dB", "float", "Gain margin of the linearised speed loop."),

@@ -86,6 +86,7 @@ parameters:
   monitor:
     jam_speed_threshold: {value: 10.0, unit: r/min, source: "assumed: |RVDT speed - motor speed / i| threshold, screw side; 3.6 x the largest nominal discrepancy (2.8 r/min at the 5.2 reversal, metric max_speed_discrepancy_rpm)"}
     jam_time_threshold:  {value: 0.02, unit: s, source: "assumed: persistence time of the jam monitor; short, because in a jam the thrust the torque limiter lets through deflects the primary path towards the tie-bar clearance within ~0.05 s of the limiter slipping"}
+    jam_angle_threshold: {value: 2.0, unit: deg, source: "assumed: position discrepancy (motor angle / i - RVDT angle, screw side) that also declares a jam; catches the slow sustained limiter slip of small internal jams that never reach the speed threshold (found by analysis-internal-jam-boundary); the mesh deflection at the limiter setting is 0.37 deg, the optional gear backlash 0.5 deg"}
     lvdt_threshold:      {value: 2.3, unit: mm, source: "assumed: secondary-path clearance variation threshold: above the primary-path deflection under the largest thrust the torque limiter lets through (2.14 mm at 75 kN in compression) and under the tie-bar clearance b_tb = 2.5 mm that a primary failure closes"}
     lvdt_time_threshold: {value: 0.05, unit: s, source: "assumed: persistence time of the load path monitor; long enough that a jam is attributed to the jam monitor first"}
     speed_filter_tau:    {value: 0.005, unit: s, source: "assumed: first-order filter on the RVDT and motor speed signals used by the jam monitor"}
