@@ -56,6 +56,7 @@ class SimResult:
     dt: float
     config_name: str
     config_fingerprint: str
+    gear_ratio: float = 1.0
     speed_loop: dict = field(default_factory=dict)
     faults: list[dict] = field(default_factory=list)
 

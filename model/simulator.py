@@ -177,5 +177,5 @@ def simulate(cfg: Config, scenario: Scenario, dt: float | None = None) -> SimRes
     channels = {PUBLIC_CHANNELS[name]: log[:, j].copy() for j, name in enumerate(L.CHANNELS)}
     summ = {name: float(summary[j]) for j, name in enumerate(L.SUMMARY)}
     return SimResult(t=channels["t"], channels=channels, events=ev, summary=summ, sim_time_s=float(scenario.duration_s),
-                     wall_s=wall, dt=float(dt), config_name=cfg.name, config_fingerprint=cfg.fingerprint(),
+                     wall_s=wall, dt=float(dt), gear_ratio=float(p[L.K_i_g]), config_name=cfg.name, config_fingerprint=cfg.fingerprint(),
                      speed_loop=design.as_dict(), faults=[f.as_dict() for f in scenario.faults])

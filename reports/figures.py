@@ -51,7 +51,7 @@ def fault_figure(result, title: str = ""):
     ax[0].plot(t, c["motor_torque_Nm"], lw=1); ax[0].set_ylabel("motor torque (N*m)")
     ax[1].plot(t, c["torque_limiter_slip_deg"], lw=1); ax[1].set_ylabel("torque limiter\nslip (deg)")
     ax[2].plot(t, c["rvdt_speed_rpm"], lw=1, label="RVDT (screw)")
-    ax[2].plot(t, c["motor_speed_rpm"] / 65.61, lw=1, label="motor / i")
+    ax[2].plot(t, c["motor_speed_rpm"] / result.gear_ratio, lw=1, label="motor / i")
     ax[2].set_ylabel("speed (r/min)"); ax[2].legend(loc="best", fontsize=8)
     ax[3].plot(t, c["primary_path_force_N"], lw=1, label="primary path")
     ax[3].plot(t, c["secondary_path_force_N"], lw=1, label="secondary path")

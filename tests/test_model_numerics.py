@@ -47,3 +47,13 @@ def test_a_diverging_run_raises_an_error_naming_the_state_and_time():
 def test_the_step_must_divide_the_control_period():
     with pytest.raises(ValueError, match="must divide"):
         simulate(resolve("full"), SC, dt=3e-5)
+
+
+def test_gear_backlash_option_makes_the_motor_cross_the_free_play_before_it_lifts_the_load():
+    sc = Scenario(duration_s=3.0, command={"shape": "triangle", "amplitude": 15.0, "period_s": 24.0, "start_s": 0.5},
+                  load={"shape": "constant", "value": 29000.0})
+    tight = simulate(resolve("full"), sc, dt=5e-5)
+    loose = simulate(resolve("full", withs=["gear_backlash:backlash_deg=3"]), sc, dt=5e-5)
+    # the lower pawl unloads (blocked -> freewheeling) only once the mesh is closed again
+    assert loose.first_event("lower_free") > tight.first_event("lower_free") + 0.05
+    assert loose.summary["max_disc"] > tight.summary["max_disc"]   # the RVDT sees the free play
