@@ -12,6 +12,10 @@ from verification.requirements import Criterion
 from verification.runner import outcome_from_run, run_cases, run_requirements
 from test_requirements_support import fake_evidence
 
+from verification.cli_requirements import restamp_text
+from verification.fingerprint import review_stamp
+from verification.requirements import load_requirements
+
 
 def c(metric, op, threshold, unit="", scale=None):
     return Criterion(metric, op, threshold, unit, (), scale)
@@ -48,7 +52,7 @@ def test_infinite_gain_margin_passes():
     assert status == "pass" and n == math.inf
 
 
-def tree(d, child_metrics, *, justify_child=None, extra_parent=False):
+def tree(d, child_metrics, *, justify_child=None, extra_parent=False, review=True):
     write_item(d, "THSA-SAF-001")
     write_item(d, "THSA-SAF-002")
     write_item(d, "THSA-SAF-011", parents=["THSA-SAF-001"] + (["THSA-SAF-002"] if extra_parent else []),
@@ -60,6 +64,9 @@ def tree(d, child_metrics, *, justify_child=None, extra_parent=False):
     cases = {cid: fake_case(cid, ids, m) for cid, m in child_metrics.items()}
     cases["ijam"] = fake_case("ijam", ["THSA-SAF-012"], {"detected": True})
     cases["lpf"] = fake_case("lpf", ["THSA-SAF-021"], {"detected": True})
+    if review:
+        for r in load_requirements(d).requirements:
+            r.path.write_text(restamp_text(r.path.read_text(), review_stamp(r)))
     checked = check(d, cases=cases)
     assert not checked.errors, [str(p) for p in checked.errors]
     return run_requirements(checked, evidence=fake_evidence, jobs=1)
@@ -107,6 +114,13 @@ def test_justified_item_shows_justified_never_passed_and_its_parent_too(tmp_path
     assert v["THSA-SAF-011"].status == "justified" and v["THSA-SAF-011"].evidence_status == "fail"
     assert v["THSA-SAF-001"].status == "justified"
     assert ev.summary()["passed"] == 3 and ev.summary()["justified"] == 2 and ev.exit_status() == 0
+
+
+def test_an_unreviewed_justification_is_not_applied(tmp_path):
+    ev = tree(tmp_path, {"jam-a": {"detected": True, "detection_time_s": 0.5}, "jam-b": {"detected": True, "detection_time_s": 0.1}},
+              justify_child={"reason": "waiver nobody reviewed", "approved_by": "CVE"}, review=False)
+    v = ev.by_id["THSA-SAF-011"]
+    assert v.status == "fail" and v.suspect and "justification not applied" in v.reason
 
 
 def test_only_runs_the_selected_requirements_and_their_children(tmp_path):

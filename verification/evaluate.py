@@ -194,9 +194,13 @@ def evaluate(checked: Checked, outcomes: Mapping[str, CaseOutcome], only: set[st
         reasons += [f"child {c.id} {c.status}" for c in child_vs if c.status in (FAIL, NOT_RUN)]
         if not statuses:
             reasons.append("nothing to evaluate: no criteria, cases or children")
-        status = JUSTIFIED if req.justification is not None else evidence
-        if req.justification is not None:
-            reasons.insert(0, f"justified: {req.justification.reason} (approved by {req.justification.approved_by})")
+        waiver = req.justification
+        if waiver is not None and req.reviewed != stamp:
+            reasons.insert(0, "justification not applied: it is not reviewed yet (the review stamp does not cover it)")
+            waiver = None
+        status = JUSTIFIED if waiver is not None else evidence
+        if waiver is not None:
+            reasons.insert(0, f"justified: {waiver.reason} (approved by {waiver.approved_by})")
         susp = checked.suspects.get(rid, [])
         v = RequirementVerdict(req, status, evidence, margin, own, [c.id for c in child_vs], bool(susp), list(susp),
                                "; ".join(dict.fromkeys(reasons)), stamp, dict(ex) if ex is not None else None)
