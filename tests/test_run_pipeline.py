@@ -127,6 +127,7 @@ def test_coverage_lists_uncovered_items_first_and_fills_the_tables(tmp_path):
     assert len({(q, r) for q, r, _ in rows}) == 8
     assert rows[("up-tension", "lower", "freewheeling")] == ["jam-a"]
     assert rows[("down-tension", "lower", "blocked")] == []
+    assert cov["counts"]["noback_ratchet_quadrant_pairs"] == [1, 8]  # only (up-tension, lower) reached
     assert cov["faults"]["cells"]["external_jam"]["up-tension"] == ["jam-a"]
     assert cov["faults"]["cells"]["internal_jam"]["up-tension"] == []
     q = {r["quadrant"]: r for r in cov["quadrants"]["rows"]}

@@ -147,7 +147,10 @@ def coverage_counts(cov: Mapping) -> dict:
     q = [c for r in cov["quadrants"]["rows"] for c in r["bands"].values()]
     f = [cs for row in cov["faults"]["cells"].values() for cs in row.values()]
     reqs = cov["requirements"]["items"]
+    pairs: dict[tuple, list] = {}
+    for r in nb:
+        pairs.setdefault((r["quadrant"], r["ratchet"]), []).append(r)
     return {"requirements_passing": [sum(i["passing"] for i in reqs), len(reqs)],
             "quadrant_load_bands": [sum(bool(c["cases"]) for c in q), len(q)],
-            "noback_modes": [sum(bool(r["cases"]) for r in nb), len(nb)],
+            "noback_ratchet_quadrant_pairs": [sum(all(r["cases"] for r in rows) for rows in pairs.values()), len(pairs)],
             "fault_phases": [sum(bool(c) for c in f), len(f)]}
