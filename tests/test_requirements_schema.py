@@ -108,3 +108,19 @@ def test_every_linked_case_must_be_judged_by_some_criterion(tmp_path):
     write_item(tmp_path, "THSA-SAF-003", criteria=[crit(cases=["hold-a"])], verified_by=["hold-a", "hold-b"])
     (msg,) = problems(tmp_path)
     assert "case 'hold-b' is linked but no criterion applies to it" in msg and "field 'verified_by'" in msg
+
+
+def test_empty_file_and_wrong_types_are_reported_not_raised(tmp_path):
+    (tmp_path / "THSA-SAF-008.yaml").write_text("")
+    write_item(tmp_path, "THSA-SAF-003", parents="THSA-SAF-001", criteria={"metric": "x"}, verified_by=["hold-a"])
+    msgs = problems(tmp_path)
+    assert any("THSA-SAF-008.yaml:1" in m and "must hold one mapping" in m for m in msgs)
+    assert any("field 'parents'" in m and "list of ids" in m for m in msgs)
+    assert any("field 'criteria'" in m and "list of criteria" in m for m in msgs)
+
+
+def test_file_name_must_match_the_id_as_a_warning(tmp_path):
+    write_item(tmp_path, "THSA-SAF-003", criteria=[crit()], verified_by=["hold-a"])
+    (tmp_path / "THSA-SAF-003.yaml").rename(tmp_path / "irreversibility.yaml")
+    (p,) = load_requirements(tmp_path).problems
+    assert p.level == "warning" and "does not match id 'THSA-SAF-003'" in str(p)

@@ -24,7 +24,7 @@ OPS = ("<=", "<", ">=", ">", "==", "!=")
 ID_PATTERN = re.compile(r"^[A-Z][A-Z0-9]*(-[A-Z0-9]+)+$")
 
 REQUIRED = ("id", "title", "text", "rationale", "type", "level", "method", "source")
-OPTIONAL = ("parents", "criteria", "verified_by", "reviewed", "justification", "explore")
+OPTIONAL = ("parents", "criteria", "verified_by", "reviewed", "justification", "exploration")
 FIELDS = REQUIRED + OPTIONAL
 CRITERION_REQUIRED = ("metric", "op", "threshold")
 CRITERION_OPTIONAL = ("unit", "cases", "scale")
@@ -254,6 +254,9 @@ def parse_requirement(data: Any, node: yaml.Node | None, path: Path) -> tuple[Re
             probs.append(at(key, "schema", "must be a string"))
     if isinstance(data.get("id"), str) and not ID_PATTERN.match(data["id"]):
         probs.append(at("id", "schema", f"id '{data['id']}' must look like THSA-SAF-001 (capitals, digits, dashes)"))
+    if isinstance(data.get("id"), str) and ID_PATTERN.match(data["id"]) and path.stem != data["id"]:
+        probs.append(at("id", "file-name", f"file name '{path.name}' does not match id '{data['id']}' (expected {data['id']}.yaml)",
+                        level="warning"))
     if isinstance(data.get("title"), str) and "\n" in data["title"].strip():
         probs.append(at("title", "schema", "title must be one line"))
     if isinstance(data.get("text"), str) and data["text"].strip() and "shall" not in data["text"]:
@@ -316,9 +319,9 @@ def parse_requirement(data: Any, node: yaml.Node | None, path: Path) -> tuple[Re
                     probs.append(at("justification", "missing-field", f"justification needs a non-empty '{k}'"))
             if all(isinstance(raw_j.get(k), str) and raw_j[k].strip() for k in ("reason", "approved_by")):
                 justification = Justification(raw_j["reason"].strip(), raw_j["approved_by"].strip(), str(raw_j.get("reference", "")).strip())
-    explore = data.get("explore")
+    explore = data.get("exploration")
     if explore is not None and not isinstance(explore, dict):
-        probs.append(at("explore", "schema", "must be a mapping (the exploration domain)"))
+        probs.append(at("exploration", "schema", "must be a mapping (the exploration domain)"))
         explore = None
 
     if not item or not ID_PATTERN.match(item):
