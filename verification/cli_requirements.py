@@ -34,6 +34,8 @@ def register(sub) -> None:
     p.add_argument("--out", type=Path, default=DEFAULT_OUT, metavar="DIR", help=f"output directory (default: {DEFAULT_OUT}/)")
     p.add_argument("--only", nargs="+", default=None, metavar="ID", help="verify only these requirements (and their children)")
     p.add_argument("--jobs", type=int, default=None, metavar="N", help="parallel processes (default: the core count)")
+    p.add_argument("--no-explore", action="store_true",
+                   help="skip the ci exploration profile of requirements with an 'exploration:' block")
     p.set_defaults(func=cmd_run)
 
     p = sub.add_parser("review", help="re-stamp reviewed items: rewrites only their 'reviewed:' line")
@@ -68,6 +70,21 @@ def _checked(args):
     return checked
 
 
+def _current_evidence_fingerprints(cases) -> dict[str, str]:
+    """What each case's evidence fingerprint would be now (model configuration, parameters, solver)."""
+    try:
+        from .evidence import case_config, fingerprint
+    except ImportError:
+        return {}
+    out = {}
+    for cid, case in cases.items():
+        try:
+            out[cid] = fingerprint(case, case_config(case), None)
+        except (InputError, TypeError, AttributeError):
+            continue  # a case the evidence cannot fingerprint yet: its definition fingerprint still counts
+    return out
+
+
 def cmd_check(args) -> int:
     checked = _checked(args)
     _print_problems(checked.problems)
@@ -78,7 +95,7 @@ def cmd_check(args) -> int:
         from .diff import load_results
         from .evaluate import find_stale
 
-        stale = find_stale(load_results(args.results), checked)
+        stale = find_stale(load_results(args.results), checked, _current_evidence_fingerprints(checked.cases))
         for s in stale:
             print(f"{args.results}: stale: {s}", file=sys.stderr)
     line = (f"{len(checked.requirements)} requirements, {len(checked.cases)} cases: "
@@ -117,7 +134,10 @@ def cmd_run(args) -> int:
         raise InputError("--jobs must be at least 1", field="--jobs")
     ensure_writable(args.out)
     show, tty = _progress()
-    ev = run_requirements(checked, jobs=args.jobs, only=args.only, progress=show)
+    from .explore import run_hook  # issue 5: the ci exploration profile, counterexamples under OUT/found/
+
+    explore = None if args.no_explore else run_hook(args.out, jobs=args.jobs, progress=show)
+    ev = run_requirements(checked, jobs=args.jobs, only=args.only, progress=show, explore=explore)
     if tty:
         print()
     results = write_artifacts(args.out, ev, checked)

@@ -36,7 +36,8 @@ class CaseOutcome:
     noback_modes: list = field(default_factory=list)
     faults: list = field(default_factory=list)
     bands: dict = field(default_factory=dict)  # (quadrant|band) -> time fraction, from the time series
-    series: dict | None = None  # decimated {'t': [...], 'channels': {name: [...]}} for the plots
+    series: dict | None = None  # decimated {channel: (t, y)} for the plots
+    details: dict = field(default_factory=dict)  # analysis detail (e.g. a magnitude sweep) shown with the evidence
 
 
 @dataclass

@@ -121,7 +121,8 @@ def outcome_from_run(case, run) -> CaseOutcome:
         config_name=str(getattr(run, "config_name", "") or ""),
         quadrants=_plain(dict(getattr(run, "quadrants", {}) or {})),
         noback_modes=sorted([list(m) for m in (getattr(run, "noback_modes", None) or set())]),
-        faults=_plain(list(getattr(run, "faults", []) or [])), bands=bands, series=series)
+        faults=_plain(list(getattr(run, "faults", []) or [])), bands=bands, series=series,
+        details=_plain(dict(getattr(run, "details", {}) or {})))
 
 
 def run_one(evidence: Evidence, case) -> CaseOutcome:
@@ -229,6 +230,7 @@ def results_dict(ev: Evaluation, checked: Checked, generated_at: str | None = No
             "verifies": sorted(getattr(case, "verifies", ()) or ()),
             "quadrants": _finite(dict(sorted(oc.quadrants.items()))), "noback_modes": oc.noback_modes,
             "faults": _finite(oc.faults), "load_bands": _finite(dict(sorted(oc.bands.items()))),
+            "details": _finite(oc.details),
         })
     summary = ev.summary()
     summary["exit_status"] = ev.exit_status()
