@@ -33,3 +33,12 @@ verified_by:
   - paper-5.1-triangular-load
   - paper-5.2-triangular-speed
 reviewed: 47bb9f00a412fbf6
+exploration:
+  strategy: tracking
+  duration_s: [6, 10]
+  load_N: [-20000, 20000]
+  speed_mm_s: [10, 15]
+  accel_mm_s2: 30
+  command_shapes: [trapezoid, triangle, sine, steps]
+  load_shapes: [constant]
+  examples: {ci: 60, deep: 3000}

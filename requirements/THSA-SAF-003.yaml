@@ -25,3 +25,14 @@ verified_by:
   - hold-tension-limit-load
   - hold-compression-limit-load
 reviewed: 9083ab7ca0aae4e1
+exploration:
+  strategy: hold
+  duration_s: [3, 5]
+  load_N: [-40000, 40000]
+  load_rate_N_s: 80000
+  tolerances:
+    noback.mu_s: [-20%, +20%]
+    noback.mu_c: [-20%, +20%]
+    noback.F_p: [-20%, +20%]
+    screw.f_c: [-50%, +20%]
+  examples: {ci: 30, deep: 2000}

@@ -25,3 +25,11 @@ verified_by:
   - track-up-compression
   - track-down-compression
 reviewed: 698933e8a1fe15ff
+exploration:
+  strategy: nominal
+  duration_s: [5, 10]
+  load_N: [-29000, 29000]
+  load_rate_N_s: 8000
+  command_shapes: [hold, trapezoid, triangle, sine, steps]
+  load_shapes: [constant, ramp, triangle, sine, steps]
+  examples: {ci: 60, deep: 3000}

@@ -45,3 +45,11 @@ verified_by:
   - jam-up-compression
   - jam-down-compression
 reviewed: 54058c06402f2cdf
+exploration:
+  strategy: fault
+  duration_s: 5
+  load_N: [-20000, 20000]
+  speed_mm_s: [5, 15]
+  faults: [external_jam]
+  fault_time_s: [1.5, 3.5]
+  examples: {ci: 40, deep: 2000}

@@ -51,3 +51,14 @@ verified_by:
   - internal-jam-screw-nut
   - analysis-internal-jam-boundary
 reviewed: f86a0e94b99959a6
+exploration:
+  strategy: fault
+  duration_s: 5
+  load_N: [-20000, 20000]
+  speed_mm_s: [5, 15]
+  faults: [internal_jam]
+  fault_time_s: [1.5, 3.5]
+  fault_magnitudes:
+    internal_jam: {friction_factor: [0.2, 0.5], friction_force_N: [20000, 40000]}
+  criteria: [detected, monitor, detection_time_s, frozen, post_freeze_drift_mm]
+  examples: {ci: 40, deep: 2000}

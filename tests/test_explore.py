@@ -1,0 +1,150 @@
+"""verify explore: finds real failures (mutants), shrinks, writes replayable cases, promotes, feeds verify run."""
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from verification import cli
+from verification.explore import promote, replay_margin, run_tasks, tasks_for
+from verification.requirements import load_requirements
+
+ROOT = Path(__file__).resolve().parent.parent
+WEAK_NOBACK = ("noback.mu_s=0.0005", "noback.mu_c=0.0004")
+BLIND_JAM_MONITOR = ("monitor.jam_speed_threshold=2000", "monitor.jam_angle_threshold=10000")
+
+
+def verify(*args):
+    return subprocess.run([sys.executable, "-m", "verification.cli", *args], capture_output=True, text=True, cwd=ROOT, timeout=600)
+
+
+def req(rid):
+    return next(r for r in load_requirements().requirements if r.id == rid)
+
+
+def explore(rid, examples, sets=(), out=None, seed=None):
+    (res,) = run_tasks(tasks_for([req(rid)], "ci", examples, seed, sets, out), jobs=1)
+    return res
+
+
+@pytest.fixture(scope="module")
+def weak_noback(tmp_path_factory):
+    out = tmp_path_factory.mktemp("found")
+    return explore("THSA-SAF-003", 12, WEAK_NOBACK, out), out
+
+
+def test_a_noback_too_weak_for_the_screw_lead_breaks_irreversibility(weak_noback):
+    res, out = weak_noback
+    assert res["falsified"] and res["examples_to_falsify"] is not None
+    assert res["counterexample_margin"] < 0 and res["worst_margin"] <= res["counterexample_margin"]
+    assert "max_hold_drift_um" in res["reasons"][0]
+    assert Path(res["counterexample"]).parent == out
+
+
+def test_the_counterexample_file_carries_its_provenance_and_replays_to_the_same_margin(weak_noback):
+    res, _ = weak_noback
+    raw = yaml.safe_load(Path(res["counterexample"]).read_text())
+    gen = raw["generated_by"]
+    assert raw["seed"] == 0 and gen["requirement"] == "THSA-SAF-003" and gen["hypothesis"]
+    assert gen["model_sets"] == list(WEAK_NOBACK) and len(gen["config_fingerprint"]) == 16
+    assert raw["drive"] == "off" and raw["brakes"] == "released"
+    falsified, margin, _ = replay_margin(res["counterexample"], tasks_for([req("THSA-SAF-003")])[0].criteria)
+    assert falsified and margin == pytest.approx(res["counterexample_margin"], abs=1e-6)
+    proc = verify("simulate", "--case", res["counterexample"], "--json")
+    assert proc.returncode == 0, proc.stderr
+    drift = json.loads(proc.stdout)["metrics"]["max_hold_drift_um"]
+    assert (10.0 - drift) / 10.0 == pytest.approx(res["counterexample_margin"], abs=1e-5)
+    assert json.loads(proc.stdout)["fingerprint"]  # evidence fingerprint of the replay
+
+
+def test_irreversibility_holds_on_the_shipped_model_and_quadrants_are_counted():
+    res = explore("THSA-SAF-003", 8, out=None)
+    assert not res["falsified"] and res["counterexample"] is None and res["worst_margin"] > 0.5
+    assert res["examples"] == 8 and res["quadrants"]["stop-tension"] + res["quadrants"]["stop-compression"] >= 8
+
+
+def test_a_blind_jam_monitor_breaks_fail_frozen_on_internal_jams():
+    res = explore("THSA-SAF-012", 6, BLIND_JAM_MONITOR)
+    assert res["falsified"] and any("detected" in r or "monitor" in r for r in res["reasons"])
+    assert sum(res["fault_phases"].values()) >= 1 and all(k.startswith("internal_jam|") for k in res["fault_phases"])
+
+
+def test_a_speed_loop_crossover_too_low_breaks_tracking():
+    res = explore("THSA-PER-001", 6, ("control.omega_c=8",))
+    assert res["falsified"] and any("E_v" in r for r in res["reasons"])
+
+
+def test_the_same_seed_gives_the_same_exploration():
+    a = explore("THSA-SAF-004", 4, seed=3)
+    b = explore("THSA-SAF-004", 4, seed=3)
+    strip = lambda r: {k: v for k, v in r.items() if k != "wall_s"}  # noqa: E731
+    assert strip(a) == strip(b) and a["seed"] == 3 and not a["falsified"]
+
+
+def test_cli_json_shape_and_exit_statuses(tmp_path, capsys):
+    status = cli.main(["explore", "THSA-SAF-003", "--examples", "3", "--json", "--jobs", "1", "--out", str(tmp_path)])
+    data = json.loads(capsys.readouterr().out)
+    assert status == 0
+    (r,) = data["requirements"]
+    assert set(data) == {"requirements"}
+    assert set(r) == {"id", "examples", "falsified", "worst_margin", "counterexample", "quadrants"}
+    assert r["id"] == "THSA-SAF-003" and r["falsified"] is False and r["counterexample"] is None
+    assert cli.main(["explore", "THSA-SAF-033"]) == 2
+    assert "did you mean 'THSA-SAF-003'" in capsys.readouterr().err
+    assert cli.main(["explore", "THSA-SAF-003", "--set", "noback.mu_q=1"]) == 2
+    assert "unknown parameter 'noback.mu_q'" in capsys.readouterr().err
+    assert cli.main(["explore", "THSA-SAF-001"]) == 2  # a parent with no exploration block
+    assert "no 'exploration:' block" in capsys.readouterr().err
+
+
+def test_cli_exits_1_when_falsified(tmp_path, capsys):
+    status = cli.main(["explore", "THSA-PER-001", "--examples", "3", "--jobs", "1", "--out", str(tmp_path),
+                       "--set", "control.omega_c=8"])
+    text = capsys.readouterr().out
+    assert status == 1 and "FALSIFIED  THSA-PER-001" in text and "replay: verify simulate --case" in text
+
+
+def test_promote_links_the_case_both_ways_and_drops_the_mutation(weak_noback, tmp_path):
+    res, _ = weak_noback
+    reqs, cases = tmp_path / "requirements", tmp_path / "cases"
+    shutil.copytree(ROOT / "requirements", reqs)
+    cases.mkdir()
+    before = (reqs / "THSA-SAF-003.yaml").read_text()
+    out = promote(res["counterexample"], cases_dir=cases, requirements_dir=reqs)
+    promoted = yaml.safe_load(Path(out["case"]).read_text())
+    assert promoted["verifies"] == ["THSA-SAF-003"]
+    assert not set(promoted.get("sets") or {}) & {"noback.mu_s", "noback.mu_c"}
+    after = (reqs / "THSA-SAF-003.yaml").read_text()
+    added = [ln for ln in after.splitlines() if ln not in before.splitlines()]
+    assert added == [f"  - {promoted['id']}"]  # one line appended to verified_by, nothing else touched
+    assert promoted["id"] in next(r for r in load_requirements(reqs).requirements if r.id == "THSA-SAF-003").verified_by
+    with pytest.raises(Exception, match="already a regression case"):
+        promote(res["counterexample"], cases_dir=cases, requirements_dir=reqs)
+
+
+def test_verify_run_fails_a_requirement_whose_exploration_is_falsified_and_links_the_scenario(tmp_path):
+    reqs = tmp_path / "requirements"
+    shutil.copytree(ROOT / "requirements", reqs)
+    weak = tmp_path / "weak-noback.yaml"
+    weak.write_text("name: weak-noback\ninherits: full\nparameters:\n  noback:\n"
+                    "    mu_s: {value: 0.0005, unit: m, source: 'mutant: stick friction below the screw lead'}\n"
+                    "    mu_c: {value: 0.0004, unit: m, source: 'mutant'}\n")
+    p = reqs / "THSA-SAF-003.yaml"
+    p.write_text(p.read_text().replace("  strategy: hold\n", f"  strategy: hold\n  config: {weak}\n").replace(
+        "examples: {ci: 30, deep: 2000}", "examples: {ci: 6, deep: 2000}"))
+    out = tmp_path / "out"
+    proc = subprocess.run([sys.executable, "-m", "verification.cli", "run", "--requirements", str(reqs), "--out", str(out),
+                           "--only", "THSA-SAF-003"], capture_output=True, text=True, cwd=ROOT, timeout=600)
+    assert proc.returncode == 1, proc.stderr[-2000:]
+    (r,) = json.loads((out / "results.json").read_text())["requirements"]
+    ex = r["exploration"]
+    assert r["status"] == "fail" and ex["falsified"] and ex["counterexample"].startswith("found/")
+    assert (out / ex["counterexample"]).exists()
+    assert any(c["id"] == "exploration" and c["status"] == "fail" for c in r["cases"])
+    assert all(c["status"] == "pass" for c in r["criteria"] if c["case"] != "exploration")  # the shipped cases still pass
+    assert f'href="{ex["counterexample"]}"' in (out / "traceability.html").read_text()
