@@ -68,10 +68,10 @@ def test_a_single_job_rerun_gives_the_same_verdicts(full_run, tmp_path):
 def test_script_title_is_escaped_in_the_real_report(tmp_path):
     reqs = tmp_path / "requirements"
     shutil.copytree(ROOT / "requirements", reqs)
-    p = reqs / "THSA-SAF-003.yaml"
+    p = reqs / "THSA-PER-002.yaml"  # the analysis-only item: the cheapest real run
     p.write_text("\n".join('title: "<script>alert(1)</script> escaped title"' if line.startswith("title:") else line
                            for line in p.read_text().splitlines()) + "\n")
-    proc = verify("run", "--requirements", str(reqs), "--out", str(tmp_path / "out"), "--only", "THSA-SAF-003")
+    proc = verify("run", "--requirements", str(reqs), "--out", str(tmp_path / "out"), "--only", "THSA-PER-002")
     assert proc.returncode in (0, 1), proc.stderr[-2000:]
     html = (tmp_path / "out" / "traceability.html").read_text()
     assert "<script>alert(1)</script>" not in html and "&lt;script&gt;alert(1)&lt;/script&gt; escaped title" in html
