@@ -1,0 +1,153 @@
+"""Campaign specs, parameter distributions and the sample design (no simulation, no cluster)."""
+from __future__ import annotations
+
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from verification.campaign import CAMPAIGNS_DIR, load_spec, sample_values, unit_design
+from verification.cli import main
+from verification.errors import InputError
+
+GOOD = """\
+id: t
+title: test campaign
+samples: 64
+seed: 7
+design: lhs
+dt_s: 5.0e-5
+requirements:
+  THSA-PER-001: {target: 1.0e-2}
+  THSA-SAF-004: {}
+scenarios: [track-up-tension, paper-5.2-triangular-speed]
+parameters:
+  noback.mu_c: {distribution: normal, tolerance: 20%}
+  noback.F_p: {distribution: uniform, tolerance: 10%}
+  load_path.b_pb: {distribution: uniform, bounds: [0.65, 0.85]}
+  load_path.k_p_u: {distribution: triangular, tolerance: 15%}
+  screw.f_c: {distribution: normal, tolerance: 0.001, sigma: 0.0005}
+"""
+
+
+def write(tmp_path: Path, text: str) -> Path:
+    p = tmp_path / "spec.yaml"
+    p.write_text(textwrap.dedent(text))
+    return p
+
+
+def error_of(tmp_path: Path, old: str, new: str) -> InputError:
+    text = GOOD.replace(old, new)
+    assert text != GOOD, old
+    with pytest.raises(InputError) as exc:
+        load_spec(write(tmp_path, text))
+    return exc.value
+
+
+def test_shipped_specs_load_and_name_the_mission_requirements():
+    specs = sorted(CAMPAIGNS_DIR.glob("*.yaml"))
+    assert specs
+    spec = load_spec("tolerances")
+    assert {ch.requirement for ch in spec.checks} >= {"THSA-PER-001", "THSA-SAF-003", "THSA-SAF-004"}
+    assert {"noback.mu_s", "noback.mu_c", "noback.F_p", "load_path.b_pb", "load_path.k_p_u", "load_path.k_p_l",
+            "screw.f_c"} <= set(spec.keys)
+    assert all(ch.target is not None for ch in spec.checks)
+
+
+def test_relative_and_absolute_tolerances_are_in_the_parameter_file_units(tmp_path):
+    spec = load_spec(write(tmp_path, GOOD))
+    d = {x.key: x for x in spec.parameters}
+    assert d["noback.mu_c"].low == pytest.approx(0.0045 * 0.8) and d["noback.mu_c"].high == pytest.approx(0.0045 * 1.2)
+    assert d["noback.mu_c"].sigma == pytest.approx(0.0045 * 0.4 / 6)  # 3 sigma = the tolerance
+    assert (d["load_path.b_pb"].low, d["load_path.b_pb"].high, d["load_path.b_pb"].unit) == (0.65, 0.85, "mm")
+    assert d["screw.f_c"].low == pytest.approx(0.006) and d["screw.f_c"].sigma == pytest.approx(0.0005)
+    assert d["load_path.k_p_u"].mode == 5.3e7
+
+
+def test_samples_stay_within_bounds_and_follow_their_law(tmp_path):
+    spec = load_spec(write(tmp_path, GOOD)).with_overrides(samples=4000)
+    v = sample_values(spec)
+    for j, d in enumerate(spec.parameters):
+        assert v[:, j].min() >= d.low and v[:, j].max() <= d.high
+    normal = v[:, 0]
+    assert abs(np.mean(normal) - 0.0045) < 0.01 * 0.0045
+    assert np.std(normal) == pytest.approx(0.0045 * 0.4 / 6, rel=0.08)  # truncation at 3 sigma barely narrows it
+    uniform = v[:, 1]
+    assert np.histogram(uniform, bins=10, range=(450, 550))[0].min() >= 380  # LHS: each decile equally filled
+    tri = v[:, 3]
+    assert np.mean(np.abs(tri - 5.3e7) < 0.25 * 0.15 * 5.3e7) > 0.4  # peaked at the mode (uniform would give 0.25)
+
+
+def test_design_is_reproducible_from_the_seed_and_changes_with_it():
+    a = unit_design("lhs", 3, 50, seed=1)
+    assert np.array_equal(a, unit_design("lhs", 3, 50, seed=1))
+    assert not np.array_equal(a, unit_design("lhs", 3, 50, seed=2))
+    s = unit_design("sobol", 3, 64, seed=1)
+    assert np.array_equal(s, unit_design("sobol", 3, 64, seed=1))
+    # Latin hypercube: every one of the 50 strata of every dimension holds exactly one point.
+    assert all(sorted(np.floor(a[:, j] * 50).astype(int)) == list(range(50)) for j in range(3))
+
+
+@pytest.mark.parametrize("old,new,line,fld,words", [
+    ("design: lhs", "design: lhx", 5, "design", "did you mean 'lhs'"),
+    ("  noback.F_p: {distribution: uniform", "  noback.F_q: {distribution: uniform", 13, "parameters.noback.F_q", "unknown parameter"),
+    ("{distribution: uniform, tolerance: 10%}", "{distribution: uniform, tolerance: ten}", 13, "parameters.noback.F_p.tolerance", "percentage"),
+    ("{distribution: uniform, tolerance: 10%}", "{distribution: gaussian, tolerance: 10%}", 13, "parameters.noback.F_p.distribution", "normal"),
+    ("bounds: [0.65, 0.85]", "bounds: [0.85, 0.65]", 14, "parameters.load_path.b_pb.bounds", "empty interval"),
+    ("bounds: [0.65, 0.85]", "bounds: [-0.1, 0.85]", 14, "parameters.load_path.b_pb.bounds", "crosses zero"),
+    ("THSA-SAF-004: {}", "THSA-SAF-044: {}", 9, "requirements.THSA-SAF-044", "unknown requirement"),
+    ("{target: 1.0e-2}", "{target: 2}", 8, "requirements.THSA-PER-001.target", "probability"),
+    ("[track-up-tension, paper", "[track-up-tensoin, paper", 10, "scenarios[0]", "did you mean 'track-up-tension'"),
+    ("samples: 64", "samples: many", 3, "samples", "whole number"),
+    ("dt_s: 5.0e-5", "dt_s: 1.0e-3", 6, "dt_s", "unstable"),
+    ("tolerance: 0.001, sigma", "tolerance: 0.001, mode: 0.007, sigma", 16, "parameters.screw.f_c.mode", "triangular"),
+])
+def test_spec_errors_name_file_line_and_field(tmp_path, old, new, line, fld, words):
+    err = error_of(tmp_path, old, new)
+    assert err.line == line and err.field == fld, str(err)
+    assert words in str(err) and str(tmp_path / "spec.yaml") in str(err)
+
+
+def test_a_requirement_no_scenario_verifies_is_an_error(tmp_path):
+    err = error_of(tmp_path, "THSA-SAF-004: {}", "THSA-SAF-003: {}")
+    assert "none of the campaign's scenarios verifies 'THSA-SAF-003'" in str(err) and err.line == 9
+
+
+def test_cli_prints_one_line_and_exits_2_on_a_bad_spec(tmp_path, capsys):
+    p = write(tmp_path, GOOD.replace("design: lhs", "desing: lhs"))
+    assert main(["campaign", str(p), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and ":5: field 'desing': unknown field (did you mean 'design'?)" in err[0]
+    assert not (tmp_path / "out").exists()
+
+
+def test_resume_refuses_a_campaign_started_with_another_seed(tmp_path):
+    from verification.campaign_run import manifest
+    from verification.campaign_store import SampleStore
+
+    spec = load_spec(write(tmp_path, GOOD))
+    store = SampleStore(tmp_path / "c", manifest(spec), resume=False)
+    store.append([{"index": 3, "params": {}, "requirements": {}, "metrics": {}, "error": None}])
+    with pytest.raises(InputError, match="--resume"):
+        SampleStore(tmp_path / "c", manifest(spec), resume=False)
+    with pytest.raises(InputError, match="seed = 7, now 8"):
+        SampleStore(tmp_path / "c", manifest(spec.with_overrides(seed=8)), resume=True)
+    again = SampleStore(tmp_path / "c", manifest(spec), resume=True)
+    assert list(again.done) == [3] and 3 not in again.missing() and len(again.missing()) == 63
+
+
+def test_a_line_torn_by_a_crash_is_dropped_and_cut_on_resume(tmp_path):
+    from verification.campaign_run import manifest
+    from verification.campaign_store import SampleStore
+
+    spec = load_spec(write(tmp_path, GOOD))
+    store = SampleStore(tmp_path / "c", manifest(spec), resume=False)
+    store.append([{"index": i, "params": {}, "requirements": {}, "metrics": {}, "error": None} for i in (0, 1)])
+    with open(store.path, "a") as fh:
+        fh.write('{"index": 2, "params": {"noback.')
+    again = SampleStore(tmp_path / "c", manifest(spec), resume=True)
+    assert sorted(again.done) == [0, 1]
+    assert store.path.read_text().endswith("}\n")
+    again.append([{"index": 2, "params": {}, "requirements": {}, "metrics": {}, "error": None}])
+    assert [line[:12] for line in store.path.read_text().splitlines()] == ['{"error": nu'] * 3

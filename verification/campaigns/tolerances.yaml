@@ -1,0 +1,34 @@
+id: tolerances
+title: Manufacturing tolerances of the no-back, the load path and the screw-nut
+description: >-
+  Friction of the no-back disks, their preload, the load-path backlash and no-back contact
+  stiffnesses and the screw-nut friction spread over their manufacturing tolerances, run through
+  the paper's two scenarios, the four tracking quadrants and the two limit-load holds. The
+  question is not "can it fail" (verify explore) but "how likely, and what drives it".
+samples: 2000
+seed: 20261212
+design: lhs
+# 5e-5 s is within 0.5 % of the default 2e-5 s step on every paper index and 2.5x faster.
+dt_s: 5.0e-5
+config: full
+requirements:
+  THSA-PER-001: {target: 1.0e-3, confidence: 0.95}   # speed tracking
+  THSA-SAF-003: {target: 1.0e-3, confidence: 0.95}   # irreversibility
+  THSA-SAF-004: {target: 1.0e-3, confidence: 0.95}   # no false alarm of the monitors
+scenarios:
+  - paper-5.1-triangular-load
+  - paper-5.2-triangular-speed
+  - track-up-tension
+  - track-down-tension
+  - track-up-compression
+  - track-down-compression
+  - hold-tension-limit-load
+  - hold-compression-limit-load
+parameters:
+  noback.mu_s:     {distribution: normal, tolerance: 20%, reason: "friction disk lining, static; 3 sigma = 20 %"}
+  noback.mu_c:     {distribution: normal, tolerance: 20%, reason: "friction disk lining, kinetic; 3 sigma = 20 %"}
+  noback.F_p:      {distribution: uniform, tolerance: 10%, reason: "disk spring preload, set at assembly"}
+  load_path.b_pb:  {distribution: uniform, bounds: [0.65, 0.85], reason: "load-path backlash within its drawing tolerance (mm)"}
+  load_path.k_p_u: {distribution: triangular, tolerance: 15%, reason: "upper no-back contact stiffness"}
+  load_path.k_p_l: {distribution: triangular, tolerance: 15%, reason: "lower no-back contact stiffness"}
+  screw.f_c:       {distribution: uniform, tolerance: 20%, reason: "ball screw-nut Coulomb friction, lubrication and wear"}
