@@ -68,12 +68,19 @@ def sensitivity_svg(title: str, rows: list[Mapping]) -> str:
         return _svg(fig)
 
 
+def _fine(x) -> str:
+    """A normalised margin with enough digits to tell samples apart (tolerances move it by 1e-4)."""
+    return "—" if x is None else f"{x:+.5f}"
+
+
 def render_campaign(results: Mapping, replays: Mapping[str, list[str]]) -> str:
     stats = results["statistics"]["requirements"]
     plots = {rid: {"hist": Markup(histogram_svg(f"{rid}: margin distribution", st["margin"]["histogram"])),
                    "sens": Markup(sensitivity_svg(f"{rid}: sensitivity", st["sensitivity"]))}
              for rid, st in stats.items()}
-    return environment().get_template("campaign.html.j2").render(
+    env = environment()
+    env.filters["fine"] = _fine
+    return env.get_template("campaign.html.j2").render(
         results=results, c=results["campaign"], stats=stats, run=results["run"], plots=plots, replays=replays)
 
 

@@ -165,3 +165,25 @@ def test_worst_samples_replay_with_verify_simulate(spec_file, reference):
     rec = {json.loads(x)["index"]: json.loads(x) for x in (out / "samples.jsonl").read_text().splitlines()}[worst["index"]]
     assert m["E_vmax_pct"] == rec["metrics"][worst["case"]]["E_vmax_pct"]
     assert m["E_vmean_pct"] == rec["metrics"][worst["case"]]["E_vmean_pct"]
+
+
+def test_verify_run_hook_gives_statistical_verdicts_on_an_existing_scheduler(spec_file, reference, two_workers, tmp_path):
+    from verification.cli_campaign import run_hook
+
+    specs = tmp_path / "specs"
+    specs.mkdir()
+    raw = dict(SPEC, scenarios=[str(spec_file.parent / s) for s in SPEC["scenarios"]])
+    (specs / "short.yaml").write_text(yaml.safe_dump(raw))
+    address = two_workers.scheduler.address
+    hook = run_hook(tmp_path / "report", scheduler=address, specs_dir=specs)
+    got = hook(["THSA-PER-001", "THSA-SAF-004"], {})
+    assert set(got) == {"THSA-PER-001"}  # only PER-001 declares a target in this spec
+    (v,) = got["THSA-PER-001"]
+    ref = reference["statistics"]["requirements"]["THSA-PER-001"]
+    assert (v["failures"], v["samples"], v["p_upper"]) == (ref["failures"], SAMPLES, ref["p_upper_95"])
+    assert v["status"] == ref["verdict"]["status"] and v["target"] == 0.1
+    assert (tmp_path / "report" / v["report"]).exists()
+    assert len(two_workers.scheduler_info()["workers"]) == 2  # a cluster given by address is left running
+    samples = next((tmp_path / "report" / "campaigns").iterdir()) / "samples.jsonl"
+    before = samples.read_text()
+    assert hook(["THSA-PER-001"], {}) == got and samples.read_text() == before  # unchanged campaign: nothing recomputed

@@ -28,9 +28,9 @@ def run(args) -> int:
     from .campaign_run import run_campaign, write_replays
     from .errors import InputError
 
-    spec = load_spec(args.spec).with_overrides(args.samples, args.seed)
     if args.seed is not None and args.seed < 0:
         raise InputError("must not be negative", field="--seed")
+    spec = load_spec(args.spec).with_overrides(args.samples, args.seed)
     out = args.out or DEFAULT_OUT / spec.id
     try:
         results = run_campaign(spec, out, scheduler=args.scheduler, jobs=args.jobs, resume=args.resume, batch=args.batch)
@@ -65,3 +65,60 @@ def _status(results) -> int:
     """1 when a declared statistical target is not demonstrated, 0 otherwise."""
     verdicts = [st["verdict"] for st in results["statistics"]["requirements"].values() if st["verdict"]]
     return 0 if all(v["status"] == "pass" for v in verdicts) else 1
+
+
+# ---------------------------------------------------------------- `verify run` side
+def statistical_targets(specs_dir: Path | None = None) -> dict[str, list]:
+    """Requirement id -> the shipped campaign specs that declare a P(violation) target for it."""
+    from .campaign import CAMPAIGNS_DIR, load_spec
+
+    out: dict[str, list] = {}
+    for path in sorted(Path(specs_dir or CAMPAIGNS_DIR).glob("*.yaml")):
+        spec = load_spec(path)
+        for ch in spec.checks:
+            if ch.target is not None:
+                out.setdefault(ch.requirement, []).append(spec)
+    return out
+
+
+def run_hook(report_dir: str | Path, *, jobs: int | None = None, scheduler: str | None = None, samples: int | None = None,
+             specs_dir: Path | None = None, progress=None):
+    """A callable ``(requirements, cases) -> {id: [verdict, ...]}`` for `verify run`.
+
+    Runs (or resumes: the folder is named after the spec's fingerprint, so an unchanged campaign is
+    never recomputed) every shipped campaign that declares a target for a selected requirement,
+    into ``REPORT_DIR/campaigns/<id>-<fingerprint>/``, and returns one statistical verdict per
+    (requirement, campaign): ``{"campaign", "status" (pass | fail | inconclusive), "target",
+    "confidence", "p_upper", "failures", "samples", "errors", "worst_margin", "reason", "report"}``,
+    the report path relative to ``REPORT_DIR``.
+    """
+    from .campaign_run import run_campaign, write_replays
+    from reports.campaign_report import write_campaign_report
+
+    def statistical(reqs, _cases) -> dict[str, list[dict]]:
+        wanted = {r.id if hasattr(r, "id") else str(r) for r in reqs}
+        by_spec: dict[str, object] = {}
+        for rid, specs in statistical_targets(specs_dir).items():
+            if rid in wanted:
+                for spec in specs:
+                    by_spec[str(spec.path)] = spec
+        out: dict[str, list[dict]] = {}
+        for _path, spec in sorted(by_spec.items()):
+            spec = spec.with_overrides(samples)
+            folder = Path(report_dir) / "campaigns" / f"{spec.id}-{spec.fingerprint()}"
+            bar = progress if progress is not None else False
+            results = run_campaign(spec, folder, scheduler=scheduler, jobs=None if scheduler else jobs, resume=True,
+                                   progress=bar)
+            write_campaign_report(folder, results, write_replays(spec, results, folder))
+            for rid, st in results["statistics"]["requirements"].items():
+                v = st["verdict"]
+                if v is None or rid not in wanted:
+                    continue
+                out.setdefault(rid, []).append({
+                    "campaign": spec.id, "status": v["status"], "target": v["target"], "confidence": v["confidence"],
+                    "p_upper": v["upper"], "failures": st["failures"], "samples": st["samples"], "errors": st["errors"],
+                    "worst_margin": st["margin"]["quantiles"].get("0"), "reason": v["reason"],
+                    "report": (folder / "campaign.html").relative_to(Path(report_dir)).as_posix()})
+        return out
+
+    return statistical
