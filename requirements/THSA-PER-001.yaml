@@ -37,6 +37,7 @@ exploration:
   strategy: tracking
   duration_s: [6, 10]
   load_N: [-20000, 20000]
+  min_abs_load_N: 1000
   speed_mm_s: [10, 15]
   accel_mm_s2: 30
   command_shapes: [trapezoid, triangle, sine, steps]

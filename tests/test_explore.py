@@ -148,3 +148,5 @@ def test_verify_run_fails_a_requirement_whose_exploration_is_falsified_and_links
     assert any(c["id"] == "exploration" and c["status"] == "fail" for c in r["cases"])
     assert all(c["status"] == "pass" for c in r["criteria"] if c["case"] != "exploration")  # the shipped cases still pass
     assert f'href="{ex["counterexample"]}"' in (out / "traceability.html").read_text()
+    cov = (out / "coverage.html").read_text()
+    assert "Exploration: what the generated scenarios reached" in cov and f'href="{ex["counterexample"]}"' in cov

@@ -104,6 +104,12 @@ def test_load_reversals_are_generated_independently_of_speed_reversals():
     assert seen == {True, False}  # loads that reverse while the command never does, and loads that do not
 
 
+def test_constant_loads_keep_out_of_the_preload_band_when_asked():
+    d = domain("tracking", load_N=(-20000.0, 20000.0), load_shapes=("constant",), min_abs_load_N=1000.0)
+    values = [scenario(UniformDraw(s), d)["load"]["value"] for s in range(200)]
+    assert all(1000.0 <= abs(v) <= 20000.0 for v in values) and min(values) < 0 < max(values)
+
+
 def test_uniform_draws_are_reproducible_from_their_seed():
     d = domain("tracking")
     assert scenario(UniformDraw(7), d) == scenario(UniformDraw(7), d) != scenario(UniformDraw(8), d)

@@ -110,6 +110,19 @@ def _fault_coverage(ev, case_reqs) -> dict:
                              for k, row in cells.items()}}
 
 
+def _exploration_coverage(ev) -> list[dict]:
+    """Quadrants and fault kinds x phases reached by the scenarios each requirement's exploration generated."""
+    rows = []
+    for v in ev.requirements:
+        x = getattr(v, "exploration", None)
+        if not x:
+            continue
+        rows.append({"id": v.id, "strategy": x.get("strategy"), "examples": x.get("examples"), "falsified": x.get("falsified"),
+                     "quadrants": dict(x.get("quadrants") or {}), "fault_phases": dict(x.get("fault_phases") or {}),
+                     "counterexample": x.get("counterexample")})
+    return rows
+
+
 def compute_coverage(ev, checked=None) -> dict:
     """Coverage tables plus the list of uncovered items (which reports show first)."""
     case_reqs = _case_requirements(ev)
@@ -136,7 +149,8 @@ def compute_coverage(ev, checked=None) -> dict:
         for p, cs in row.items():
             if not cs:
                 uncovered.append({"area": "fault x phase", "item": f"{k} during {p}", "why": "no case injects it"})
-    cov = {"uncovered": uncovered, "requirements": req, "quadrants": quad, "noback": nb, "faults": fa}
+    cov = {"uncovered": uncovered, "requirements": req, "quadrants": quad, "noback": nb, "faults": fa,
+           "exploration": _exploration_coverage(ev)}
     cov["counts"] = coverage_counts(cov)
     return cov
 

@@ -8,6 +8,7 @@ A requirement declares where ``verify explore`` may search for a scenario that b
       duration_s: [4, 6]        # total simulated time: a number or [min, max]
       load_N: [-40000, 40000]   # load envelope, tensile positive
       load_rate_N_s: 80000      # largest |dF/dt| of a generated load profile
+      min_abs_load_N: 1000      # constant loads only: keep |F| above this (2 F_p: below it no quadrant applies)
       load_shapes: [constant, ramp, triangle, sine, steps]
       speed_mm_s: [5, 15]       # |command amplitude| band (the actuator's limit is 15 mm/s)
       accel_mm_s2: 30           # largest command acceleration (the actuator's limit is 30 mm/s^2)
@@ -52,7 +53,7 @@ FAULT_MAGNITUDES = {
 PROFILE_NAMES = ("ci", "deep")
 ACTUATOR_SPEED_MM_S = 15.0     # paper section 5: the actuator's trim speed limit
 ACTUATOR_ACCEL_MM_S2 = 30.0    # paper section 5.1: the trim acceleration of the test profiles
-FIELDS = ("strategy", "config", "duration_s", "load_N", "load_rate_N_s", "load_shapes", "speed_mm_s",
+FIELDS = ("strategy", "config", "duration_s", "load_N", "load_rate_N_s", "min_abs_load_N", "load_shapes", "speed_mm_s",
           "accel_mm_s2", "command_shapes", "tolerances", "faults", "fault_time_s", "fault_magnitudes",
           "max_faults", "settle_s", "examples", "criteria")
 DEFAULTS = {
@@ -78,6 +79,7 @@ class Domain:
     duration_s: tuple[float, float] = (5.0, 10.0)
     load_N: tuple[float, float] = (0.0, 0.0)
     load_rate_N_s: float = 10000.0
+    min_abs_load_N: float = 0.0
     load_shapes: tuple[str, ...] = LOAD_SHAPES
     speed_mm_s: tuple[float, float] = (5.0, ACTUATOR_SPEED_MM_S)
     accel_mm_s2: float = ACTUATOR_ACCEL_MM_S2
@@ -240,6 +242,13 @@ def parse_domain(raw: Any, requirement: str, path: str, node: yaml.Node | None =
     load_shapes = _names(w, "load_shapes", raw["load_shapes"], LOAD_SHAPES) if "load_shapes" in raw else dflt["load_shapes"]
     command_shapes = (_names(w, "command_shapes", raw["command_shapes"], COMMAND_SHAPES)
                       if "command_shapes" in raw else dflt["command_shapes"])
+    min_abs = _num(w, "min_abs_load_N", raw.get("min_abs_load_N", 0.0))
+    if min_abs < 0:
+        raise w.error("min_abs_load_N", "must not be negative")
+    if min_abs > 0 and load_shapes != ("constant",):
+        raise w.error("min_abs_load_N", "applies to constant loads only: set load_shapes: [constant]")
+    if min_abs > max(abs(load[0]), abs(load[1])):
+        raise w.error("min_abs_load_N", f"no load of the envelope [{load[0]:g}, {load[1]:g}] N is that large")
     if strategy == "hold" and command_shapes != ("hold",):
         raise w.error("command_shapes", "the hold strategy runs with the motor unpowered: the command is always 'hold'")
     if strategy == "fault" and set(command_shapes) - {"trapezoid"}:
@@ -309,7 +318,7 @@ def parse_domain(raw: Any, requirement: str, path: str, node: yaml.Node | None =
     if not isinstance(config, str) or not config.strip():
         raise w.error("config", "expected a configuration name (full, baseline) or a file")
     return Domain(requirement=requirement, path=str(path), line=top, strategy=strategy, config=config,
-                  duration_s=duration, load_N=load, load_rate_N_s=rate, load_shapes=load_shapes, speed_mm_s=speed,
+                  duration_s=duration, load_N=load, load_rate_N_s=rate, min_abs_load_N=min_abs, load_shapes=load_shapes, speed_mm_s=speed,
                   accel_mm_s2=accel, command_shapes=command_shapes, tolerances=tolerances, faults=faults,
                   fault_time_s=fault_time, fault_magnitudes=tuple(mags), max_faults=max_faults, settle_s=settle,
                   examples=tuple(examples), criteria=tuple(crit), lines=lines)

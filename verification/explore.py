@@ -20,6 +20,7 @@ import hashlib
 import json
 import math
 import os
+import random
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field, replace
@@ -44,9 +45,10 @@ MIN_PHASE_FRACTION = 0.01  # a scenario 'reaches' a quadrant when it spends at l
 
 @dataclass(frozen=True)
 class Profile:
+    """``seed`` None: a fresh random seed per run (recorded); an int: derandomised, the same run every time."""
+
     name: str
     examples: int
-    derandomize: bool
     database: bool
     seed: int | None
     max_shrinks: int          # successful shrinks before Hypothesis stops shrinking
@@ -54,8 +56,8 @@ class Profile:
 
 
 PROFILES = {
-    "ci": Profile("ci", examples=40, derandomize=True, database=False, seed=0, max_shrinks=40, shrink_seconds=60),
-    "deep": Profile("deep", examples=2000, derandomize=False, database=True, seed=None, max_shrinks=500, shrink_seconds=300),
+    "ci": Profile("ci", examples=40, database=False, seed=0, max_shrinks=40, shrink_seconds=60),
+    "deep": Profile("deep", examples=2000, database=True, seed=None, max_shrinks=500, shrink_seconds=300),
 }
 
 
@@ -73,6 +75,7 @@ class Task:
     sets: tuple[str, ...] = ()
     out_dir: str | None = None
     sampler: str = "hypothesis"  # or 'uniform' (the ARCH-COMP random baseline: no targeting, no shrinking)
+    continue_after_failure: bool = True  # search the whole budget for the worst margin (False: stop at the first failure)
 
 
 class Falsified(Exception):
@@ -170,6 +173,9 @@ class Explorer:
     best_margin: float = -math.inf
     worst_body: dict | None = None
     first_failure_at: int | None = None
+    first_failure: tuple | None = None  # (body, margin, reasons) of the first failing scenario of the search
+    phase: str = "search"               # 'shrink': re-runs while Hypothesis shrinks do not count in the statistics
+    shrink_examples: int = 0
     quadrants: dict = field(default_factory=lambda: {q: 0 for q in QUADRANT_KEYS})
     fault_phases: dict = field(default_factory=dict)
 
@@ -187,6 +193,9 @@ class Explorer:
                 self.invalid_reasons.append(str(exc))
             return None
         failed, margin, reasons = score(self.task.criteria, run.metrics)
+        if self.phase == "shrink":
+            self.shrink_examples += 1
+            return failed, margin, reasons, run
         self.examples += 1
         quads, faults = reached(run)
         for q in quads:
@@ -197,8 +206,8 @@ class Explorer:
         if margin < self.worst_margin:
             self.worst_margin, self.worst_body = margin, body
         self.best_margin = max(self.best_margin, margin)
-        if failed and self.first_failure_at is None:
-            self.first_failure_at = self.examples
+        if failed and self.first_failure is None:
+            self.first_failure_at, self.first_failure = self.examples, (body, margin, reasons)
         return failed, margin, reasons, run
 
 
@@ -215,48 +224,62 @@ def shrink_budget(max_shrinks: int, seconds: int):
         engine.MAX_SHRINKS, engine.MAX_SHRINKING_SECONDS = old
 
 
-def _search_hypothesis(task: Task, ex: Explorer, bands) -> tuple[Falsified | None, int | None]:
+def _search_hypothesis(task: Task, ex: Explorer, bands) -> tuple[Falsified | None, int]:
+    """Search, then shrink. The search phase never fails the property, so targeting keeps climbing
+    past the first failure toward the worst margin; if it found a failure, a second run with the same
+    seed replays the same generation up to that failure and Hypothesis shrinks it."""
     from hypothesis import HealthCheck, Phase, Verbosity, given, reject, settings, target
     from hypothesis import seed as hseed
     from hypothesis.database import DirectoryBasedExampleDatabase
 
     prof = task.profile
+    seed = task.seed if task.seed is not None else random.SystemRandom().randrange(2**32)
 
-    def prop(body):
-        out = ex.run(body)
-        if out is None:
-            reject()
-        failed, margin, reasons, _run = out
-        target(float(np.clip(-margin, -1e6, 1e6)), label=TARGET_LABEL)
-        if failed:
-            raise Falsified(body, margin, reasons)
+    def build(raising: bool):
+        def prop(body):
+            out = ex.run(body)
+            if out is None:
+                reject()
+            failed, margin, reasons, _run = out
+            target(float(np.clip(-margin, -1e6, 1e6)), label=TARGET_LABEL)
+            if failed and raising:
+                raise Falsified(body, margin, reasons)
 
-    db = DirectoryBasedExampleDatabase(str(DATABASE_DIR)) if prof.database else None
-    test = settings(max_examples=task.examples, deadline=None, derandomize=prof.derandomize and task.seed is None,
-                    database=db, verbosity=Verbosity.quiet, print_blob=False, report_multiple_bugs=False,
-                    phases=(Phase.explicit, Phase.reuse, Phase.generate, Phase.target, Phase.shrink),
-                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
-                                           HealthCheck.filter_too_much])(given(scenarios(task.domain, bands))(prop))
-    key = f"{task.requirement}|{task.domain.fingerprint()}|{getattr(ex.cfg, 'fingerprint')()}|{task.sampler}"
-    test._hypothesis_internal_database_key = hashlib.sha384(key.encode()).digest()
-    if task.seed is not None:
-        test = hseed(task.seed)(test)
+        db = DirectoryBasedExampleDatabase(str(DATABASE_DIR)) if prof.database else None
+        test = settings(max_examples=task.examples, deadline=None, derandomize=False, database=db,
+                        verbosity=Verbosity.quiet, print_blob=False, report_multiple_bugs=False,
+                        phases=(Phase.explicit, Phase.reuse, Phase.generate, Phase.target, Phase.shrink),
+                        suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
+                                               HealthCheck.filter_too_much])(given(scenarios(task.domain, bands))(prop))
+        key = f"{task.requirement}|{task.domain.fingerprint()}|{ex.cfg.fingerprint()}"
+        test._hypothesis_internal_database_key = hashlib.sha384(key.encode()).digest()
+        return hseed(seed)(test)
+
+    if task.continue_after_failure:
+        build(raising=False)()
+        if ex.first_failure is None:
+            return None, seed
+        ex.phase = "shrink"
     try:
         with shrink_budget(prof.max_shrinks, prof.shrink_seconds):
-            test()
+            build(raising=True)()
     except Falsified as exc:
-        return exc, task.seed if task.seed is not None else getattr(test, "_hypothesis_internal_use_generated_seed", None)
-    return None, task.seed if task.seed is not None else getattr(test, "_hypothesis_internal_use_generated_seed", None)
+        return exc, seed
+    if ex.first_failure is not None:  # not reproduced (cannot happen for a deterministic model): report it unshrunk
+        return Falsified(*ex.first_failure), seed
+    return None, seed
 
 
 def _search_uniform(task: Task, ex: Explorer, bands) -> tuple[Falsified | None, int]:
+    """Independent uniform draws from the same domain (no targeting, no shrinking): the first failure
+    is the counterexample; the search goes on to the budget only when asked to find the worst margin."""
     seed = task.seed if task.seed is not None else 0
     for i in range(task.examples):
         body = scenario(UniformDraw(seed * 1_000_003 + i), task.domain, bands)
-        out = ex.run(body)
-        if out is not None and out[0]:
-            return Falsified(body, out[1], out[2]), seed
-    return None, seed
+        ex.run(body)
+        if ex.first_failure is not None and not task.continue_after_failure:
+            break
+    return (Falsified(*ex.first_failure) if ex.first_failure is not None else None), seed
 
 
 def explore_task(task: Task) -> dict:
@@ -282,7 +305,8 @@ def explore_task(task: Task) -> dict:
     worst = ex.worst_margin if math.isfinite(ex.worst_margin) else None
     return {
         "id": task.requirement, "strategy": task.domain.strategy, "profile": task.profile.name, "sampler": task.sampler,
-        "seed": used_seed, "examples": ex.examples, "invalid": ex.invalid, "invalid_reasons": ex.invalid_reasons,
+        "seed": used_seed, "examples": ex.examples + ex.shrink_examples, "search_examples": ex.examples,
+        "shrink_examples": ex.shrink_examples, "invalid": ex.invalid, "invalid_reasons": ex.invalid_reasons,
         "falsified": found is not None, "worst_margin": _r(worst), "best_margin": _r(ex.best_margin if ex.examples else None),
         "counterexample": path, "counterexample_margin": _r(margin), "reasons": reasons,
         "examples_to_falsify": ex.first_failure_at, "quadrants": dict(ex.quadrants),

@@ -101,7 +101,7 @@ def _ramped_points(d: Draw, levels: list[float], t0: float, duration: float, rat
         prev = pts[-1][1]
         rate = d.float(rate_min, rate_max)
         t_ramp = max(abs(level - prev) / rate, TIME_Q)
-        t_ramp = math.ceil(t_ramp / TIME_Q) * TIME_Q
+        t_ramp = round(math.ceil(t_ramp / TIME_Q) * TIME_Q, 6)
         if t + t_ramp >= duration:
             break
         t = round(t + t_ramp, 6)
@@ -138,7 +138,7 @@ def speed_profile(d: Draw, duration: float, amplitude=(5.0, ACTUATOR_SPEED_MM_S)
     if shape in ("triangle", "sine"):
         factor = 4.0 if shape == "triangle" else 2 * math.pi  # peak slope = factor * A / period
         p_min = max(factor * mag / accel_max, 1.0)
-        p_min = math.ceil(p_min / TIME_Q) * TIME_Q
+        p_min = round(math.ceil(p_min / TIME_Q - 1e-9) * TIME_Q, 6)
         period = d.float(p_min, max(p_min, 2 * duration), TIME_Q)
         return {"shape": shape, "amplitude": v, "period_s": period, "start_s": start}
     n = d.integer(1, 3)  # steps: plateau levels, the first at the drawn amplitude
@@ -148,24 +148,32 @@ def speed_profile(d: Draw, duration: float, amplitude=(5.0, ACTUATOR_SPEED_MM_S)
 
 
 def load_profile(d: Draw, duration: float, envelope: tuple[float, float], rate_max: float,
-                 shapes=("constant", "ramp", "triangle", "sine", "steps")) -> dict:
-    """One load profile (N) inside ``envelope`` with |dF/dt| <= rate_max (sign free, reversals free)."""
+                 shapes=("constant", "ramp", "triangle", "sine", "steps"), min_abs: float = 0.0) -> dict:
+    """One load profile (N) inside ``envelope`` with |dF/dt| <= rate_max (sign free, reversals free).
+
+    ``min_abs`` keeps a constant load out of the band |F| < min_abs (e.g. the no-back's preload regime).
+    """
     lo, hi = envelope
     shape = d.choice(shapes)
     if shape == "constant":
-        return {"shape": "constant", "value": d.float(lo, hi, LOAD_Q)}
+        if min_abs <= 0:
+            return {"shape": "constant", "value": d.float(lo, hi, LOAD_Q)}
+        sides = [s for s, ok in ((1.0, hi >= min_abs), (-1.0, lo <= -min_abs)) if ok]
+        side = d.choice(sides)
+        top = hi if side > 0 else -lo
+        return {"shape": "constant", "value": side * d.float(min_abs, top, LOAD_Q)}
     if shape == "ramp":
         a, b = d.float(lo, hi, LOAD_Q), d.float(lo, hi, LOAD_Q)
         t0 = d.float(0.0, duration / 2, TIME_Q)
         t_min = max(abs(b - a) / rate_max, TIME_Q)
-        t1 = t0 + math.ceil(d.float(t_min, max(t_min, duration - t0)) / TIME_Q) * TIME_Q
+        t1 = t0 + math.ceil(d.float(t_min, max(t_min, duration - t0)) / TIME_Q - 1e-9) * TIME_Q
         return {"shape": "ramp", "from": a, "to": b, "start_s": t0, "end_s": round(t1, 6)}
     if shape in ("triangle", "sine"):
         offset = d.float(lo, hi, LOAD_Q)
         amp = d.float(0.0, max(0.0, min(hi - offset, offset - lo)), LOAD_Q) * d.choice((1.0, -1.0))
         factor = 4.0 if shape == "triangle" else 2 * math.pi
         p_min = max(factor * abs(amp) / rate_max, 0.5)
-        p_min = math.ceil(p_min / TIME_Q) * TIME_Q
+        p_min = round(math.ceil(p_min / TIME_Q - 1e-9) * TIME_Q, 6)
         period = d.float(p_min, max(p_min, 2 * duration), TIME_Q)
         start = d.float(0.0, duration / 2, TIME_Q)
         out = {"shape": shape, "amplitude": amp, "period_s": period, "start_s": start}
@@ -243,11 +251,11 @@ def scenario(d: Draw, domain: Domain, tolerance_bands=()) -> dict:
         t_first = domain.fault_time_s[0]
         body["command"] = speed_profile(d, dur, domain.speed_mm_s, domain.accel_mm_s2, ("trapezoid",),
                                         hold_to_end=True, ramp_done_by=t_first - 0.2)
-        body["load"] = load_profile(d, dur, domain.load_N, domain.load_rate_N_s, domain.load_shapes)
+        body["load"] = load_profile(d, dur, domain.load_N, domain.load_rate_N_s, domain.load_shapes, domain.min_abs_load_N)
         body["faults"] = fault_records(d, domain.faults, domain.fault_time_s, domain.fault_magnitudes, domain.max_faults)
     else:
         body["command"] = speed_profile(d, dur, domain.speed_mm_s, domain.accel_mm_s2, domain.command_shapes)
-        body["load"] = load_profile(d, dur, domain.load_N, domain.load_rate_N_s, domain.load_shapes)
+        body["load"] = load_profile(d, dur, domain.load_N, domain.load_rate_N_s, domain.load_shapes, domain.min_abs_load_N)
     sets = tolerance_values(d, tolerance_bands)
     if sets:
         body["sets"] = sets
