@@ -1,0 +1,238 @@
+"""Statistics that decide whether a candidate explains the discrepancy, without crying wolf.
+
+All sums of squares are of whitened residuals (unit-variance noise, see ``noise``). A candidate is
+accepted only if every test passes:
+
+1. information criterion: its grid-profile BIC gain ``SSR_0 - min_k SSR_k - p ln n`` beats the
+   ``1 - alpha / m`` quantile of the same statistic over replicates of the fitted current model
+   with the measured noise (a fixed BIC threshold flags effects on clean, long records);
+2. blocked cross-validation: choosing its grid point on the other time blocks lowers the error on
+   each held-out block, summed over blocks (``cv_gain > 0``);
+3. its fitted parameters are away from their physical bounds and their 95 % intervals exclude the
+   value meaning "no effect";
+4. its residual signature matches: the error it removes lies where its physics acts.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .candidates import Candidate, ParamSpec
+
+ALPHA = 0.05
+N_REPLICATES = 400
+CHUNK = 50
+N_FOLDS = 5
+SEGMENT_S = 0.25             # cross-validation time segments, dealt to the folds in turn
+AMBIGUITY_BIC = 10.0         # BIC difference under which two candidates are not told apart ("strong" evidence)
+BOUND_MARGIN = 0.01          # of the parameter range
+Z95 = 1.959964
+SIGNATURE_MIN_SHARE = 0.33
+SIGNATURE_MIN_ENRICHMENT = 1.0
+
+
+@dataclass
+class GridStats:
+    """Whitened predictions of the current model and of a candidate's grid points."""
+
+    d: np.ndarray               # (K, N) m_k - m0_hat
+    Q: list[np.ndarray] | None  # per k orthonormal sensor basis (N, 2), or None
+    Q0: np.ndarray | None       # sensor basis of the current model, or None
+    ssr: np.ndarray             # measured SSR of each grid point
+    ssr0: float                 # measured SSR of the current model
+
+
+def orthonormal(B: np.ndarray) -> np.ndarray:
+    q, _ = np.linalg.qr(B)
+    return q
+
+
+def null_statistics(grids: list[GridStats], ps: list[int], n_eff: int, rng: np.random.Generator,
+                    n_rep: int = N_REPLICATES) -> list[np.ndarray]:
+    """BIC gain of each grid's best point over replicates z_r = m0_hat + eps_r, eps_r ~ N(0, I).
+
+    In whitened coordinates the measured noise is unit white noise, so a replicate of the fitted
+    current model is a standard normal draw around it; the same draws serve every candidate of a
+    step. The current model itself is a point of every grid (gain 0), as for the measured statistic."""
+    N = grids[0].d.shape[1]
+    prep = []
+    for gs in grids:
+        dd = np.einsum("ij,ij->i", gs.d, gs.d)
+        Qd = None if gs.Q is None else np.array([q.T @ gs.d[k] for k, q in enumerate(gs.Q)])
+        prep.append((dd, Qd))
+    outs: list[list[np.ndarray]] = [[] for _ in grids]
+    done = 0
+    while done < n_rep:
+        r = min(CHUNK, n_rep - done)
+        E = rng.standard_normal((r, N))
+        ee = np.einsum("ij,ij->i", E, E)
+        for g, (gs, p, (dd, Qd)) in enumerate(zip(grids, ps, prep)):
+            ssr0 = ee - (np.sum((E @ gs.Q0) ** 2, axis=1) if gs.Q0 is not None else 0.0)
+            ssrk = ee[:, None] - 2.0 * (E @ gs.d.T) + dd[None, :]
+            if gs.Q is not None:
+                for k, q in enumerate(gs.Q):
+                    proj = E @ q - Qd[k][None, :]
+                    ssrk[:, k] -= np.sum(proj ** 2, axis=1)
+            outs[g].append(np.maximum(np.max(ssr0[:, None] - ssrk, axis=1), 0.0) - p * math.log(n_eff))
+        done += r
+    return [np.concatenate(o) for o in outs]
+
+
+def threshold(null: np.ndarray, m: int) -> float:
+    return float(np.quantile(null, 1.0 - ALPHA / max(m, 1)))
+
+
+def block_ids(n_time: int, n_channels: int, dt: float, folds: int = N_FOLDS) -> np.ndarray:
+    """Fold of each sample: contiguous time segments of SEGMENT_S dealt to the folds in turn.
+
+    Segments far longer than the noise correlation keep held-out samples independent of the
+    training ones; dealing them in turn puts part of every event (a record may hold one single
+    reversal) in the training set of each fold, so an effect can be learnt and then predicted.
+    The fold is the same for every channel of the stacked vector."""
+    seg = max(int(round(SEGMENT_S / dt)), 50)
+    b = (np.arange(n_time) // seg) % folds
+    return np.tile(b, n_channels)
+
+
+def _block_sums(e: np.ndarray, B: np.ndarray | None, blocks: np.ndarray, folds: int):
+    s = np.array([float(e[blocks == j] @ e[blocks == j]) for j in range(folds)])
+    if B is None:
+        return s, None, None
+    G = np.array([B[blocks == j].T @ B[blocks == j] for j in range(folds)])
+    h = np.array([B[blocks == j].T @ e[blocks == j] for j in range(folds)])
+    return s, G, h
+
+
+def _heldout(s, G, h, j):
+    """Held-out SSR on block j after fitting the sensor coefficients on the other blocks."""
+    if G is None:
+        return float(s[j]), float(np.sum(s) - s[j])
+    Gt, ht = G.sum(0) - G[j], h.sum(0) - h[j]
+    beta = np.linalg.solve(Gt + 1e-12 * np.eye(2), ht)
+    train = float(np.sum(s) - s[j] - ht @ beta)
+    held = float(s[j] - 2 * beta @ h[j] + beta @ G[j] @ beta)
+    return held, train
+
+
+def cv_gain(e0: np.ndarray, B0, ek: list[np.ndarray], Bk: list, blocks: np.ndarray, folds: int = N_FOLDS) -> float:
+    """1 - held-out SSR of the candidate (grid point chosen on the training blocks) / that of the current model."""
+    s0 = _block_sums(e0, B0, blocks, folds)
+    sk = [_block_sums(e, B, blocks, folds) for e, B in zip(ek, Bk)]
+    held0 = held_c = 0.0
+    for j in range(folds):
+        h0, t0 = _heldout(*s0, j)
+        best_train, best_held = t0, h0
+        for s in sk:
+            h, t = _heldout(*s, j)
+            if t < best_train:
+                best_train, best_held = t, h
+        held0 += h0
+        held_c += best_held
+    return 1.0 - held_c / held0 if held0 > 0 else 0.0
+
+
+def intervals(specs: list[ParamSpec], theta: list[float], cov: np.ndarray) -> dict[str, list[float]]:
+    out = {}
+    for j, p in enumerate(specs):
+        sd = math.sqrt(cov[j, j]) if np.isfinite(cov[j, j]) and cov[j, j] >= 0 else math.inf
+        out[p.name] = [theta[j] - Z95 * sd, theta[j] + Z95 * sd]
+    return out
+
+
+def sensor_intervals(beta: list[float], cov: np.ndarray) -> dict[str, list[float]]:
+    k = cov.shape[0]
+    sg = math.sqrt(max(cov[k - 2, k - 2], 0.0))
+    so = math.sqrt(max(cov[k - 1, k - 1], 0.0))
+    g, o = 1.0 + beta[0], beta[1]
+    return {"gain": [g - Z95 * sg, g + Z95 * sg], "offset_A": [o - Z95 * so, o + Z95 * so]}
+
+
+def parameter_checks(cand: Candidate, specs: list[ParamSpec], theta: list[float], ivals: dict) -> tuple[bool, bool, list[str]]:
+    """(away from bounds, intervals exclude 'no effect', reasons) for the candidate's own parameters."""
+    reasons = []
+    away = True
+    excludes = False
+    if cand.sensor:
+        g, o = ivals["gain"], ivals["offset_A"]
+        excludes = not (g[0] <= 1.0 <= g[1]) or not (o[0] <= 0.0 <= o[1])
+        if not excludes:
+            reasons.append("gain interval contains 1 and offset interval contains 0")
+        return True, excludes, reasons
+    for p, v in zip(specs, theta):
+        if p.effect != cand.id:
+            continue
+        if v - p.lo < BOUND_MARGIN * p.span or p.hi - v < BOUND_MARGIN * p.span:
+            away = False
+            reasons.append(f"{p.name} = {v:.4g} at its bound [{p.lo:g}, {p.hi:g}]")
+        lo, hi = ivals[p.name]
+        if p.neutral is not None:
+            if not lo <= p.neutral <= hi:
+                excludes = True
+            else:
+                reasons.append(f"{p.name} interval [{lo:.4g}, {hi:.4g}] contains the no-effect value {p.neutral:g}")
+    if not any(p.neutral is not None for p in specs if p.effect == cand.id):
+        excludes = True
+    return away, excludes, reasons
+
+
+def signature_match(improvement: np.ndarray, wins: dict[str, np.ndarray], expected: tuple[str, ...]) -> dict:
+    """Share of the removed error (per time sample) that lies in the candidate's expected windows."""
+    m = np.zeros(improvement.size, bool)
+    for name in expected:
+        m |= wins[name]
+    total = float(np.sum(improvement))
+    tshare = float(np.mean(m))
+    share = float(np.sum(improvement[m])) / total if total > 0 else 0.0
+    enrich = share / tshare if tshare > 0 else 0.0
+    ok = total > 0 and share >= SIGNATURE_MIN_SHARE and enrich >= SIGNATURE_MIN_ENRICHMENT
+    per = {}
+    for name, w in wins.items():
+        ts = float(np.mean(w))
+        sh = float(np.sum(improvement[w])) / total if total > 0 else 0.0
+        per[name] = round(sh / ts, 3) if ts > 0 else None
+    return {"expected_windows": list(expected), "share_in_expected": round(share, 4), "time_share": round(tshare, 4),
+            "enrichment": round(enrich, 3), "matches": bool(ok), "enrichment_by_window": per}
+
+
+@dataclass
+class Verdict:
+    candidate: Candidate
+    step: int
+    delta_bic: float
+    delta_bic_grid: float
+    null_threshold: float
+    cv_gain: float
+    parameters: dict
+    intervals: dict
+    away_from_bounds: bool
+    excludes_no_effect: bool
+    signature: dict
+    reasons: list[str] = field(default_factory=list)
+    fit: object = None
+    specs: list = field(default_factory=list)
+    ambiguous_with: list[str] = field(default_factory=list)
+
+    @property
+    def accepted(self) -> bool:
+        return (self.delta_bic_grid > self.null_threshold and self.delta_bic_grid > 0 and self.cv_gain > 0
+                and self.away_from_bounds and self.excludes_no_effect and self.signature.get("matches", False))
+
+    def failed_tests(self) -> list[str]:
+        out = []
+        if not (self.delta_bic_grid > self.null_threshold and self.delta_bic_grid > 0):
+            out.append(f"BIC gain {self.delta_bic_grid:.1f} under the null threshold {self.null_threshold:.1f}")
+        if not self.cv_gain > 0:
+            out.append(f"held-out blocks not improved (cv gain {self.cv_gain:+.4f})")
+        if not self.away_from_bounds or not self.excludes_no_effect:
+            out.extend(self.reasons)
+        if not self.signature.get("matches", False):
+            out.append(f"signature: {self.signature.get('share_in_expected', 0):.0%} of the removed error in "
+                       f"{'/'.join(self.candidate.signature)} windows")
+        return out
+
+
+def told_apart(best: Verdict, other: Verdict) -> bool:
+    """The best candidate explains the data clearly better than the other (BIC difference beyond noise)."""
+    return best.delta_bic - other.delta_bic >= max(AMBIGUITY_BIC, other.null_threshold, best.null_threshold)

@@ -1,0 +1,96 @@
+"""Replay a measured record's inputs through a model configuration.
+
+The measured speed command and load force become ``points`` profiles (piecewise linear between
+the samples), the run lasts as long as the record, and the simulated outputs are read back on the
+measured time base. The EMCU monitors are off during a replay: diagnosis compares tracking
+behaviour, and a monitor tripping on a model mismatch would freeze the replay and hide it.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from model import units
+from model.params import EFFECTS, Config
+from model.result import SimResult
+from model.scenario import Scenario
+from model.simulator import SimulationDiverged, simulate
+
+from ..errors import SimulationDiverged as VerifyDiverged
+from .data import Measured
+
+FIT_CHANNELS = ("trim_speed_mm_s", "motor_current_A")      # compared in every fit (required columns)
+REPORT_CHANNELS = ("nut_position_mm", "motor_speed_rpm", "lvdt_secondary_mm",
+                   "ratchet_upper_blocked", "ratchet_lower_blocked")  # compared when the record has them
+FIT_DT = 5e-5  # s: within 0.5 % of the default step on every index, 2.5x faster (model/simulator.py)
+
+
+POINT_TOL = 1e-5  # of the signal's peak: inputs are replayed to within this (linear stretches need no points)
+
+
+def breakpoints(t: np.ndarray, y: np.ndarray, tol: float) -> np.ndarray:
+    """Indices of the samples a piecewise-linear replay needs (Ramer-Douglas-Peucker, max error tol).
+
+    A commanded triangle or a constant load collapses to its corners; a noisy signal keeps its samples."""
+    keep = np.zeros(t.size, bool)
+    keep[0] = keep[-1] = True
+    stack = [(0, t.size - 1)]
+    while stack:
+        a, b = stack.pop()
+        if b - a < 2:
+            continue
+        seg = slice(a + 1, b)
+        line = y[a] + (y[b] - y[a]) * (t[seg] - t[a]) / (t[b] - t[a])
+        dev = np.abs(y[seg] - line)
+        k = int(np.argmax(dev))
+        if dev[k] > tol:
+            m = a + 1 + k
+            keep[m] = True
+            stack.append((a, m))
+            stack.append((m, b))
+    return np.flatnonzero(keep)
+
+
+def _points(t: np.ndarray, y: np.ndarray) -> list[list[float]]:
+    idx = breakpoints(t, y, POINT_TOL * max(float(np.max(np.abs(y))), 1e-12))
+    return np.column_stack([t[idx], y[idx]]).tolist()
+
+
+def scenario_for(measured: Measured) -> Scenario:
+    t = measured.t
+    cmd = _points(t, measured["speed_cmd_mm_s"])
+    load = _points(t, measured["load_force_N"])
+    return Scenario(duration_s=float(t[-1]), command={"shape": "points", "points": cmd},
+                    load={"shape": "points", "points": load}, monitors=False)
+
+
+def configure(base: Config, assignment: dict[str, dict[str, float]]) -> Config:
+    """``base`` with each effect of ``assignment`` switched on at its parameters (units of the names)."""
+    cfg = base.copy()
+    for effect, values in assignment.items():
+        if effect not in EFFECTS:
+            continue  # nuisance (sensor) candidates act on the outputs, not on the model
+        cfg.effects[effect] = True
+        for name, value in values.items():
+            pkey, unit = EFFECTS[effect][name]
+            p = cfg.params[pkey]
+            cfg.set(pkey, units.from_si(units.to_si(float(value), unit), p.unit), origin=f"diagnosis {effect}")
+    return cfg
+
+
+@dataclass
+class Replay:
+    outputs: dict[str, np.ndarray]   # simulated channel on the measured time base
+    result: SimResult
+
+
+def replay(cfg: Config, measured: Measured, scenario: Scenario | None = None, dt: float = FIT_DT,
+           channels=FIT_CHANNELS) -> Replay:
+    scenario = scenario or scenario_for(measured)
+    try:
+        res = simulate(cfg, scenario, dt=dt)
+    except SimulationDiverged as exc:
+        raise VerifyDiverged(f"replay of {measured.path}: {exc}") from None
+    out = {ch: np.interp(measured.t, res.t, res[ch]) for ch in channels if ch in res.channels}
+    return Replay(out, res)
