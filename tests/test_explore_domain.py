@@ -134,3 +134,17 @@ def test_fault_strategy_needs_kinds_and_a_time_band_that_leaves_room_to_freeze(t
         """)
     with pytest.raises(InputError, match="only the fault strategy injects faults"):
         domain_of(req)
+
+
+def test_an_exploration_block_is_not_normative_content_and_leaves_the_review_stamp(tmp_path):
+    from verification.fingerprint import review_stamp
+
+    shipped = next(r for r in load_requirements().requirements if r.id == "THSA-SAF-003")
+    d = tmp_path / "reqs"
+    d.mkdir()
+    text = shipped.path.read_text()
+    assert "\nexploration:\n" in text
+    (d / "THSA-SAF-003.yaml").write_text(text.split("\nexploration:\n")[0] + "\n")
+    (bare,) = load_requirements(d).requirements
+    assert bare.explore is None and shipped.explore is not None
+    assert review_stamp(bare) == review_stamp(shipped) == shipped.reviewed

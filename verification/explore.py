@@ -23,7 +23,7 @@ import os
 import random
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Iterable, Mapping
 
@@ -519,7 +519,3 @@ def link_case(req_path: Path, case_id: str) -> bool:
         lines.insert(end, f"{indent}- {case_id}\n")
     req_path.write_text("".join(lines), encoding="utf-8")
     return True
-
-
-def with_examples(task: Task, n: int, seed: int | None = None) -> Task:
-    return replace(task, examples=n, seed=task.seed if seed is None else seed)
