@@ -67,7 +67,7 @@ def lines_of(path: Path) -> list[int]:
 def cluster(n: int):
     from distributed import Client, LocalCluster
 
-    c = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR)
+    c = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=logging.ERROR)
     return c, Client(c)
 
 

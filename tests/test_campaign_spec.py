@@ -151,3 +151,31 @@ def test_a_line_torn_by_a_crash_is_dropped_and_cut_on_resume(tmp_path):
     assert store.path.read_text().endswith("}\n")
     again.append([{"index": 2, "params": {}, "requirements": {}, "metrics": {}, "error": None}])
     assert [line[:12] for line in store.path.read_text().splitlines()] == ['{"error": nu'] * 3
+
+
+def test_conditions_generate_scenarios_from_the_cases_profiles(tmp_path):
+    from verification.campaign import vary_case
+    from verification.campaign_run import replay_case
+
+    text = GOOD.replace("scenarios: [track-up-tension, paper-5.2-triangular-speed]",
+                        "scenarios: [track-up-tension, paper-5.2-triangular-speed]\n"
+                        "conditions:\n  load.value: {distribution: uniform, bounds: [10000, 29000]}")
+    spec = load_spec(write(tmp_path, text))
+    assert spec.keys[-1] == "load.value" and spec.conditions[0].unit == "N"
+    v = sample_values(spec)
+    assert v.shape == (64, 6) and 10000 <= v[:, 5].min() and v[:, 5].max() <= 29000
+    case = vary_case(spec.cases[0], {"load.value": 12345.0})
+    assert case.scenario.load == {"shape": "constant", "value": 12345.0} and spec.cases[0].raw["load"]["value"] == 20000.0
+    rec = {"index": 3, "params": dict(zip(spec.keys, [0.0045, 500.0, 0.7, 5.3e7, 0.007, 12345.0]))}
+    raw = replay_case(spec, rec, "track-up-tension", "THSA-PER-001")
+    assert raw["load"]["value"] == 12345.0 and "load.value" not in raw["sets"] and raw["sets"]["noback.F_p"] == 500.0
+
+
+def test_a_condition_every_scenario_lacks_is_an_error(tmp_path):
+    text = GOOD.replace("scenarios: [track-up-tension, paper-5.2-triangular-speed]",
+                        "scenarios: [track-up-tension, paper-5.1-triangular-load]\n"
+                        "conditions:\n  load.value: {distribution: uniform, bounds: [10000, 29000]}")
+    with pytest.raises(InputError) as exc:
+        load_spec(write(tmp_path, text))
+    assert "scenario 'paper-5.1-triangular-load' has no numeric load field 'value'" in str(exc.value)
+    assert exc.value.field == "conditions.load.value" and exc.value.line == 12

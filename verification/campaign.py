@@ -20,6 +20,14 @@ or case files) and the parameter distributions, in the unit the parameter file s
       load_path.k_p_u: {distribution: triangular, tolerance: 15%}     # mode at the nominal value
       screw.f_c: {distribution: normal, tolerance: 0.001, sigma: 0.0005}  # absolute, in the file's unit
 
+Operating conditions can be drawn too: ``conditions`` maps a profile field of the scenarios
+(``command.<field>`` in mm/s, ``load.<field>`` in N, e.g. ``load.value`` of a constant load or
+``command.amplitude``) to a distribution with absolute ``bounds``; every scenario must have that
+field, and each sample runs the scenarios with the drawn value (generated scenarios)::
+
+    conditions:
+      load.value: {distribution: uniform, bounds: [15000, 29000]}
+
 ``tolerance`` is relative when written with ``%``, absolute (file unit) otherwise; ``bounds``
 gives the absolute interval. Normal distributions are truncated to their bounds (``sigma``
 defaults to a third of the half-width, ``mean`` to the nominal value); triangular ones peak at
@@ -55,7 +63,8 @@ CAMPAIGNS_DIR = Path(verification.__file__).parent / "campaigns"
 DESIGNS = ("lhs", "sobol")
 DISTRIBUTIONS = ("normal", "uniform", "triangular")
 TOP_FIELDS = ("id", "title", "description", "samples", "seed", "design", "dt_s", "config", "requirements",
-              "scenarios", "parameters")
+              "scenarios", "parameters", "conditions")
+PROFILE_UNITS = {"command": "mm/s", "load": "N"}
 REQUIRED = ("id", "title", "requirements", "scenarios", "parameters")
 PARAM_FIELDS = ("distribution", "tolerance", "bounds", "sigma", "mean", "mode", "reason")
 TARGET_FIELDS = ("target", "confidence")
@@ -139,10 +148,12 @@ class Spec:
     parameters: tuple[Distribution, ...]
     description: str = ""
     raw: dict = field(default_factory=dict, compare=False)
+    conditions: tuple[Distribution, ...] = ()
 
     @property
     def keys(self) -> list[str]:
-        return [d.key for d in self.parameters]
+        """Every sampled variable: the model parameters, then the operating conditions."""
+        return [d.key for d in self.parameters + self.conditions]
 
     def with_overrides(self, samples: int | None = None, seed: int | None = None) -> "Spec":
         from dataclasses import replace
@@ -274,6 +285,62 @@ def _distribution(key: str, raw: Any, cfg, w: _Where) -> Distribution:
     return Distribution(key, kind, nominal, p.unit, low, high, mean, sigma, mode, str(raw.get("reason", "")))
 
 
+def vary_case(case: Case, conditions: dict[str, float]) -> Case:
+    """The case with its profile fields (``command.amplitude``, ``load.value``, ...) set to the given values."""
+    from .cases import parse_case
+
+    if not conditions:
+        return case
+    raw = dict(case.raw)
+    for key, value in conditions.items():
+        part, name = key.split(".", 1)
+        raw[part] = {**raw[part], name: float(value)}
+    return parse_case(raw, case.path, case.lines)
+
+
+def _condition(key: str, raw: Any, cases: tuple[Case, ...], w: _Where) -> Distribution:
+    where = ("conditions", key)
+    part, _, name = key.partition(".")
+    if part not in PROFILE_UNITS or not name:
+        raise w.error("a condition is a profile field: command.<field> (mm/s) or load.<field> (N), e.g. load.value", *where)
+    if not isinstance(raw, dict):
+        raise w.error("expected a mapping such as {distribution: uniform, bounds: [low, high]}", *where)
+    for k in raw:
+        if k not in PARAM_FIELDS or k == "tolerance":
+            raise w.error(f"unknown field{_hint(k, [f for f in PARAM_FIELDS if f != 'tolerance'])}"
+                          + (" (a condition takes absolute 'bounds')" if k == "tolerance" else ""), *where, k)
+    kind = raw.get("distribution")
+    if kind not in DISTRIBUTIONS:
+        raise w.error(f"expected one of {', '.join(DISTRIBUTIONS)}, got {kind!r}{_hint(kind, DISTRIBUTIONS)}",
+                      *where, "distribution")
+    b = raw.get("bounds")
+    unit = PROFILE_UNITS[part]
+    if not (isinstance(b, list) and len(b) == 2 and all(_is_number(x) for x in b)) or not float(b[0]) < float(b[1]):
+        raise w.error(f"expected [low, high] in {unit} with low < high, got {b!r}", *where, "bounds")
+    low, high = float(b[0]), float(b[1])
+    for case in cases:
+        prof = case.raw.get(part)
+        if not isinstance(prof, dict) or not _is_number(prof.get(name)):
+            raise w.error(f"scenario '{case.id}' has no numeric {part} field '{name}' (its {part}: {prof!r})", *where)
+        for value in (low, high):
+            try:
+                vary_case(case, {key: value})
+            except InputError as exc:
+                raise w.error(f"scenario '{case.id}' with {key} = {value:g}: {exc}", *where, "bounds") from None
+    mid = 0.5 * (low + high)
+    mean = sigma = mode = None
+    if kind == "normal":
+        mean = float(raw.get("mean", mid))
+        sigma = float(raw["sigma"]) if _is_number(raw.get("sigma")) and raw["sigma"] > 0 else (high - low) / 6.0
+        if not low <= mean <= high:
+            raise w.error(f"mean {mean:g} lies outside [{low:g}, {high:g}]", *where, "mean")
+    elif kind == "triangular":
+        mode = float(raw.get("mode", mid))
+        if not low <= mode <= high:
+            raise w.error(f"mode {mode:g} lies outside [{low:g}, {high:g}]", *where, "mode")
+    return Distribution(key, kind, mid, unit, low, high, mean, sigma, mode, str(raw.get("reason", "")))
+
+
 def _target(rid: str, raw: Any, w: _Where) -> Target | None:
     where = ("requirements", rid)
     if raw is None or raw == {}:
@@ -393,9 +460,13 @@ def parse_spec(raw: Any, path: Path, lines: dict[tuple, int] | None = None, requ
             raise w.error(f"case '{case.id}' runs configuration '{case.config}', which has no parameter '{missing[0]}'",
                           "scenarios", i)
     checks = _checks(raw["requirements"], cases, requirements_dir, w)
+    conds_raw = raw.get("conditions") or {}
+    if not isinstance(conds_raw, dict):
+        raise w.error("expected a mapping of profile field: distribution", "conditions")
+    conditions = tuple(_condition(str(k), v, cases, w) for k, v in conds_raw.items())
     return Spec(id=str(raw["id"]), title=str(raw["title"]), path=Path(path), samples=int(samples), seed=int(seed),
                 design=design, dt_s=None if dt is None else float(dt), config=config, checks=checks, cases=cases,
-                parameters=dists, description=str(raw.get("description", "")), raw=raw)
+                parameters=dists, description=str(raw.get("description", "")), raw=raw, conditions=conditions)
 
 
 def load_spec(ref: str | Path, requirements_dir: Path | None = None) -> Spec:
@@ -435,6 +506,7 @@ def unit_design(design: str, dims: int, samples: int, seed: int) -> np.ndarray:
 
 
 def sample_values(spec: Spec) -> np.ndarray:
-    """(samples, parameters) values in the file units; row i is sample i."""
-    u = unit_design(spec.design, len(spec.parameters), spec.samples, spec.seed)
-    return np.column_stack([d.ppf(u[:, j]) for j, d in enumerate(spec.parameters)])
+    """(samples, variables) values in the file units (parameters, then conditions); row i is sample i."""
+    dists = spec.parameters + spec.conditions
+    u = unit_design(spec.design, len(dists), spec.samples, spec.seed)
+    return np.column_stack([d.ppf(u[:, j]) for j, d in enumerate(dists)])

@@ -133,7 +133,7 @@ def _client(scheduler: str | None, jobs: int | None):
             raise InputError(f"cannot reach the Dask scheduler at {scheduler}: {exc}", field="--scheduler") from None
         return client, None
     n = jobs or os.cpu_count() or 1
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                            silence_logs=logging.ERROR)
     return Client(cluster), cluster
 
@@ -165,9 +165,13 @@ def execute_dask(job: Job, todo: list[int], values: np.ndarray, on_records: Call
     info = RunInfo(address=str(client.scheduler.address) if scheduler else "local")
     try:
         client.register_plugin(_warm_plugin())
-        if not client.scheduler_info()["workers"]:
-            client.wait_for_workers(1, timeout=120)
-        workers = sum(w["nthreads"] for w in client.scheduler_info()["workers"].values())
+        if not client.nthreads():
+            try:
+                client.wait_for_workers(1, timeout=120)
+            except TimeoutError:
+                raise InputError(f"no worker joined the scheduler at {scheduler} within 120 s "
+                                 f"(start some with `dask worker {scheduler} --nthreads 1`)", field="--scheduler") from None
+        workers = max(1, sum(client.nthreads().values()))
         info.workers = workers
         queue = list(todo)
         pos = 0
@@ -198,10 +202,11 @@ def execute_dask(job: Job, todo: list[int], values: np.ndarray, on_records: Call
             info.compute_s += out["compute_s"]
             if out["warm_s"]:
                 info.warm_s.append(round(out["warm_s"], 3))
-            if out["records"]:
-                per_sample_s = max(out["compute_s"] / len(out["records"]), 1e-4)
+            per_sample_s = max(info.compute_s / max(info.computed, 1), 1e-4)
             on_records(out["records"])
             fut.release()
+            workers = max(1, sum(client.nthreads().values()))  # workers may join or leave an existing cluster
+            info.workers = max(info.workers, workers)
             while pos < len(queue) and in_flight < IN_FLIGHT_PER_WORKER * workers:
                 submit()
         info.wall_s = time.perf_counter() - start
@@ -238,7 +243,7 @@ def execute_here(job: Job, todo: list[int], values: np.ndarray, on_records: Call
 def manifest(spec: Spec) -> dict:
     return {"schema": "thsa-campaign/1", "id": spec.id, "spec": str(spec.path), "fingerprint": spec.fingerprint(),
             "samples": spec.samples, "seed": spec.seed, "design": spec.design, "dt_s": spec.dt_s,
-            "parameters": [d.as_dict() for d in spec.parameters], "cases": [c.id for c in spec.cases],
+            "parameters": [d.as_dict() for d in spec.parameters + spec.conditions], "cases": [c.id for c in spec.cases],
             "requirements": [ch.requirement for ch in spec.checks]}
 
 
@@ -301,10 +306,14 @@ def run_campaign(spec: Spec, out: Path, *, scheduler: str | None = None, jobs: i
 # ---------------------------------------------------------------- replayable worst samples
 def replay_case(spec: Spec, record: dict, case_id: str, requirement: str) -> dict:
     """A case YAML mapping that `verify simulate --case FILE --dt <dt_s>` runs with the sample's parameters."""
+    from .campaign import vary_case
+
+    conds = {d.key for d in spec.conditions}
     case = next(c for c in spec.cases if c.id == case_id)
+    case = vary_case(case, {k: v for k, v in record["params"].items() if k in conds})
     raw = {k: v for k, v in case.raw.items() if k not in ("sets", "seed", "generated_by")}
     sets = dict(case.raw.get("sets") or {})
-    sets.update({k: float(v) for k, v in record["params"].items()})
+    sets.update({k: float(v) for k, v in record["params"].items() if k not in conds})
     raw["id"] = f"campaign-{spec.id}-{case_id}-s{record['index']}"
     raw["title"] = f"{case.title} [campaign {spec.id}, sample {record['index']}, worst for {requirement}]"
     raw["sets"] = sets

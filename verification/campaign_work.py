@@ -13,7 +13,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
-from .campaign import Check, Spec
+from .campaign import Check, Spec, vary_case
 from .cases import Case
 from .errors import InputError, SimulationDiverged
 from .evaluate import FAIL, judge
@@ -42,10 +42,11 @@ class Job:
     cases: tuple[Case, ...]
     checks: tuple[Check, ...]
     dt_s: float | None
+    conditions: tuple[str, ...] = ()  # the keys that are scenario profile fields, not model parameters
 
     @classmethod
     def from_spec(cls, spec: Spec) -> "Job":
-        return cls(tuple(spec.keys), spec.cases, spec.checks, spec.dt_s)
+        return cls(tuple(spec.keys), spec.cases, spec.checks, spec.dt_s, tuple(d.key for d in spec.conditions))
 
     def metrics_needed(self) -> dict[str, set[str]]:
         out: dict[str, set[str]] = {c.id: set() for c in self.cases}
@@ -82,13 +83,14 @@ def run_sample(job: Job, index: int, values) -> dict:
     from .evidence import run_case
 
     params = {k: float(v) for k, v in zip(job.keys, values)}
-    sets = sets_of(job.keys, values)
+    sets = sets_of([k for k in job.keys if k not in job.conditions], [params[k] for k in job.keys if k not in job.conditions])
+    conditions = {k: params[k] for k in job.conditions}
     needed = job.metrics_needed()
     start = time.perf_counter()
     metrics: dict[str, dict] = {}
     try:
         for case in job.cases:
-            run = run_case(case, config=base_config(case.config), sets=sets, dt=job.dt_s)
+            run = run_case(vary_case(case, conditions), config=base_config(case.config), sets=sets, dt=job.dt_s)
             metrics[case.id] = {m: run.metrics.get(m) for m in sorted(needed[case.id])}
     except (SimulationDiverged, InputError) as exc:
         return {"index": int(index), "params": params, "error": str(exc), "requirements": {}, "metrics": metrics,
