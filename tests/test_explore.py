@@ -150,3 +150,19 @@ def test_verify_run_fails_a_requirement_whose_exploration_is_falsified_and_links
     assert f'href="{ex["counterexample"]}"' in (out / "traceability.html").read_text()
     cov = (out / "coverage.html").read_text()
     assert "Exploration: what the generated scenarios reached" in cov and f'href="{ex["counterexample"]}"' in cov
+
+
+def test_deep_profile_keeps_failures_in_the_example_database_and_replays_them_first(tmp_path, monkeypatch):
+    from dataclasses import replace
+
+    from verification import explore as E
+
+    monkeypatch.chdir(tmp_path)  # the database lives in ./.hypothesis/examples
+    monkeypatch.setitem(E.PROFILES, "deep", replace(E.PROFILES["deep"], max_shrinks=5))  # keep the test short
+    tasks = tasks_for([req("THSA-SAF-003")], "deep", 8, None, WEAK_NOBACK, None)
+    first = run_tasks(tasks, jobs=1)[0]
+    assert first["falsified"] and first["examples_to_falsify"] > 1  # Hypothesis opens with the simplest scenario: no load
+    assert (tmp_path / ".hypothesis" / "examples").is_dir()
+    again = run_tasks(tasks, jobs=1)[0]
+    assert again["falsified"] and again["examples_to_falsify"] == 1  # the saved counterexample runs before any new one
+    assert first["seed"] != again["seed"]  # deep draws a fresh seed each run (and records it)

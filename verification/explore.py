@@ -253,7 +253,10 @@ def _search_hypothesis(task: Task, ex: Explorer, bands) -> tuple[Falsified | Non
                                                HealthCheck.filter_too_much])(given(scenarios(task.domain, bands))(prop))
         key = f"{task.requirement}|{task.domain.fingerprint()}|{ex.cfg.fingerprint()}"
         test._hypothesis_internal_database_key = hashlib.sha384(key.encode()).digest()
-        return hseed(seed)(test)
+        test = hseed(seed)(test)
+        if db is not None:  # @seed switches the database off; the deep profile wants both (seeded search, saved failures)
+            test._hypothesis_internal_use_settings = settings(test._hypothesis_internal_use_settings, database=db)
+        return test
 
     if task.continue_after_failure:
         build(raising=False)()
