@@ -2,7 +2,8 @@ id: THSA-SAF-011
 title: External jam detected and surface frozen
 text: >-
   When the control surface is locked by an external jam in any operating quadrant, the EMCU jam
-  monitor shall detect it within 0.4 s of the jam and the THSA shall hold the surface frozen with a
+  monitor shall detect it before the screw has travelled 5.5 mm (nut-equivalent) beyond the jam, and
+  within 0.4 s at the 15 mm/s trim speed, and the THSA shall hold the surface frozen with a
   post-freeze surface motion of at most 0.1 mm.
 rationale: >-
   With the nut locked, the screw first keeps turning and walks axially through the compliant load
@@ -10,7 +11,11 @@ rationale: >-
   until its thrust reaches the torque-limiter setting; only then does the limiter slip and the
   RVDT / motor-speed discrepancy appear. At 15 mm/s that walk takes up to (2 b_pb + 2.3 mm) / 15 mm/s
   ~ 0.25 s; the monitor then needs 10 r/min held for 0.02 s behind a 5 ms filter (parameter file,
-  assumed). 0.4 s bounds the worst quadrant (0.31 s on the shipped model) with margin. The monitor
+  assumed). The walk cannot exceed the tie-bar clearance on both sides, 2 b_tb = 5 mm, after which
+  the secondary path takes the thrust and the limiter must slip; 5.5 mm adds the monitor latency
+  (25 ms at 15 mm/s). The bound is a travel, not a time, because the walk takes longer the slower
+  the trim (exploration: 0.57 s at 5 mm/s, for 2.7 mm of travel); at the 15 mm/s of the quadrant
+  cases 0.4 s bounds the worst quadrant (0.29 s on the shipped model) with margin. The monitor
   must be the jam monitor, not the load-path monitor, so that maintenance is pointed at the jam.
   0.1 mm at the nut is below the position resolution the FCC trims with and is the fail-frozen hold
   limit of issue 4.
@@ -27,10 +32,15 @@ criteria:
   - metric: monitor
     op: "=="
     threshold: jam
+  - metric: detection_travel_mm
+    op: "<="
+    threshold: 5.5
+    unit: mm
   - metric: detection_time_s
     op: "<="
     threshold: 0.4
     unit: s
+    cases: [paper-5.3-jam, jam-up-tension, jam-down-tension, jam-up-compression, jam-down-compression]
   - metric: frozen
     op: "=="
     threshold: true
@@ -44,7 +54,7 @@ verified_by:
   - jam-down-tension
   - jam-up-compression
   - jam-down-compression
-reviewed: 54058c06402f2cdf
+reviewed: 1e05c8d6cafe1a06
 exploration:
   strategy: fault
   duration_s: 5

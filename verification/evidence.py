@@ -106,6 +106,15 @@ def simulation_metrics(case: Case, cfg: Config, res: SimResult) -> dict:
     out["post_freeze_drift_mm"] = _r(s["post_freeze_drift"] * 1e3) if out["frozen"] else None
     out["freeze_stopping_distance_mm"] = (_r(abs(s["x_freeze"] - s["x_detect"]) * 1e3)
                                           if (out["frozen"] and detected and math.isfinite(s["x_freeze"])) else None)
+    # Screw travel (nut-equivalent, from the RVDT) between the fault and its detection: with the nut
+    # locked, the screw walks axially through the compliant load path until its thrust makes the
+    # torque limiter slip; the tie-bar clearance bounds that walk at 2 b_tb.
+    if detected and t_fault is not None:
+        w = (res.t >= t_fault) & (res.t <= s["det_time"])
+        rev_per_s = np.abs(res["rvdt_speed_rpm"][w]) / 60.0
+        out["detection_travel_mm"] = _r(float(np.sum(rev_per_s)) * (res.t[1] - res.t[0]) * cfg.si("screw.l_s") * 1e3)
+    else:
+        out["detection_travel_mm"] = None
     early = detected and (t_fault is None or s["det_time"] < t_fault)
     out["false_alarms"] = 1 if early else 0
     b1, b2 = s["brake1_time"], s["brake2_time"]

@@ -47,6 +47,7 @@ METRICS: dict[str, MetricInfo] = {m.name: m for m in [
     # Faults and monitoring (section 3.4 / 5.3)
     _m("detected", "", "bool", "A monitor detected a fault."),
     _m("detection_time_s", "s", "float", "Time from the first injected fault to detection."),
+    _m("detection_travel_mm", "mm", "float", "Screw travel (nut-equivalent, from the RVDT) between the first fault and its detection."),
     _m("monitor", "", "str", "Which monitor fired first: 'jam', 'load_path' or 'none'."),
     _m("frozen", "", "bool", "Both channels in fail/frozen with both POBs engaged at the end of the run."),
     _m("post_freeze_drift_mm", "mm", "float", "Surface motion once frozen: max |x - x_freeze| after both POBs engaged and stopped the drive."),
