@@ -55,14 +55,14 @@ class Candidate:
         return [{self.id: {p.name: float(v) for p, v in zip(self.params, combo)}} for combo in combos]
 
 
-GRIDS = {
-    "clearance_deg": (0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.5, 8.0, 10.0, 13.0, 16.0, 20.0),
-    "b_pb_mm": (0.02, 0.05, 0.1, 0.15, 0.25, 0.35, 0.5, 0.65, 0.8, 1.0, 1.3, 1.6, 2.0),
-    "backlash_deg": (0.05, 0.1, 0.2, 0.3, 0.45, 0.6, 0.8, 1.0, 1.3, 1.7, 2.2, 3.0, 4.0, 5.0),
-    "f_c": (0.0005, 0.001, 0.002, 0.003, 0.0045, 0.006, 0.008, 0.01, 0.013, 0.017, 0.022, 0.03, 0.04, 0.05),
-    "f_v_Nms_rad": (2e-5, 5e-5, 1e-4, 1.5e-4, 2.2e-4, 3e-4, 4e-4, 5.5e-4, 7.5e-4, 1e-3, 1.4e-3, 2e-3, 3e-3),
-    "mu_s_m": (2.5e-3, 3.5e-3, 5.5e-3, 7e-3, 9e-3, 1.2e-2, 1.6e-2, 2.0e-2),
-    "omega_st_rpm": (2.0, 6.0, 15.0, 40.0, 100.0),
+GRIDS = {  # the smallest values are at the noise level of a typical record: they make the null informative
+    "clearance_deg": (0.05, 0.1, 0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.5, 8.0, 10.0, 13.0, 16.0, 20.0),
+    "b_pb_mm": (0.005, 0.01, 0.02, 0.05, 0.1, 0.15, 0.25, 0.35, 0.5, 0.65, 0.8, 1.0, 1.3, 1.6, 2.0),
+    "backlash_deg": (0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.45, 0.6, 0.8, 1.0, 1.3, 1.7, 2.2, 3.0, 4.0, 5.0),
+    "f_c": (0.0001, 0.0002, 0.0005, 0.001, 0.002, 0.003, 0.0045, 0.006, 0.008, 0.01, 0.013, 0.017, 0.022, 0.03, 0.04, 0.05),
+    "f_v_Nms_rad": (5e-6, 1e-5, 2e-5, 5e-5, 1e-4, 1.5e-4, 2.2e-4, 3e-4, 4e-4, 5.5e-4, 7.5e-4, 1e-3, 1.4e-3, 2e-3, 3e-3),
+    "mu_s_m": (2.5e-3, 4.0e-3, 5.0e-3, 6.5e-3, 8.5e-3, 1.1e-2, 1.5e-2, 2.0e-2),
+    "omega_st_rpm": (3.0, 10.0, 30.0, 100.0),
 }
 SIGNATURES = {
     "noback_rotary_backlash": ("speed_reversal", "load_reversal"),
@@ -144,9 +144,12 @@ def key(assignment: dict) -> tuple:
     return tuple(sorted((e, tuple(sorted((n, round(v, 12)) for n, v in vals.items()))) for e, vals in assignment.items()))
 
 
-def grid_neighbours(points: list[dict], ssr: np.ndarray, specs: list[ParamSpec], n_starts: int = 2) -> list[list[float]]:
-    """Starting points for the refinement: the best grid point and the best one of another basin."""
+def grid_neighbours(points: list[dict], ssr: np.ndarray, specs: list[ParamSpec], n_starts: int = 2,
+                    ssr0: float | None = None) -> list[list[float]]:
+    """Starting points for the refinement: the best grid point, and the best one of another basin
+    when it comes within 10 % of the best one's gain (a second minimum worth refining)."""
     order = np.argsort(ssr)
+    best = float(ssr[order[0]])
     starts: list[list[float]] = []
     idx_of = []
     for k in order:
@@ -154,6 +157,8 @@ def grid_neighbours(points: list[dict], ssr: np.ndarray, specs: list[ParamSpec],
         ij = [p.grid.index(v) if v in p.grid else -10 for p, v in zip(specs, vals)]
         if any(max(abs(a - b) for a, b in zip(ij, prev)) <= 2 for prev in idx_of):
             continue
+        if starts and ssr0 is not None and float(ssr[k]) - best > 0.1 * max(ssr0 - best, 0.0):
+            break
         starts.append(vals)
         idx_of.append(ij)
         if len(starts) >= n_starts:

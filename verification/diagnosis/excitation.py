@@ -14,26 +14,62 @@ import numpy as np
 from scipy.signal import lfilter
 
 
-def excitation_case(seed: int, duration_s: float = 10.0, case_id: str | None = None) -> dict:
-    rng = np.random.default_rng(seed)
+def _draw(rng: np.random.Generator, duration_s: float) -> tuple[list, list, float]:
     pts = [[0.0, 0.0], [0.3, 0.0]]
     t = 0.3
     sign = 1.0 if rng.random() < 0.5 else -1.0
     while t < duration_s - 1.5:
         v = sign * rng.uniform(8.0, 15.0)
         dwell_v = sign * rng.uniform(0.4, 1.5)
-        ramp = abs(v) / rng.uniform(10.0, 30.0)
-        hold = rng.uniform(0.6, 1.4)
-        dwell = rng.uniform(0.4, 0.9)
+        ramp = abs(v) / rng.uniform(25.0, 45.0)
+        hold = rng.uniform(0.2, 0.5)
+        dwell = rng.uniform(0.3, 0.5)
         for dt, val in ((ramp, v), (hold, v), (ramp, dwell_v), (dwell, dwell_v)):
             t += dt
             pts.append([round(t, 4), round(float(val), 4)])
         sign = -sign
-    t_end = max(t + 0.5, duration_s)
     pts.append([round(t + 0.3, 4), 0.0])
+    t_end = round(max(t + 0.5, duration_s), 3)
+    # load: hold one sign, cross zero on a ramp, hold the other sign (and back if there is time)
     amp = float(rng.uniform(15000.0, 29000.0))
-    period = float(rng.uniform(0.45, 0.8) * duration_s)
-    phase = float(rng.uniform(0.0, period))
+    lsign = 1.0 if rng.random() < 0.5 else -1.0
+    ramp = float(rng.uniform(0.8, 2.0))
+    t1 = float(rng.uniform(0.35, 0.5)) * t_end
+    load = [[0.0, lsign * amp], [round(t1, 4), lsign * amp], [round(t1 + ramp, 4), -lsign * amp],
+            [t_end, -lsign * amp]]
+    return pts, load, t_end
+
+
+def _complete(pts: list, load: list, t_end: float) -> bool:
+    from model.profiles import sample
+    from .data import Measured
+    from .residuals import windows
+
+    t = np.arange(0.0, t_end, 0.001)
+    v = sample({"shape": "points", "points": pts}, t)
+    f = sample({"shape": "points", "points": load}, t)
+    w = windows(Measured("excitation", t, {"speed_cmd_mm_s": v, "load_force_N": f}))
+    if not all(np.count_nonzero(m) >= 200 for m in w.values()):
+        return False
+    # both kinds of reversal (opposing -> aiding and aiding -> opposing) under each load sign: two
+    # speed reversals while the load holds high, for tension and for compression
+    fmax = float(np.max(np.abs(f)))
+    rev = np.flatnonzero(np.sign(v[1:]) * np.sign(v[:-1]) < 0) + 1
+    for sgn in (1.0, -1.0):
+        if np.count_nonzero(sgn * f[rev] > 0.5 * fmax) < 2:
+            return False
+    return all(np.count_nonzero(up & tens) >= 300 for up in (v > 2, v < -2) for tens in (f > 5000, f < -5000))
+
+
+def excitation_case(seed: int, duration_s: float = 10.0, case_id: str | None = None) -> dict:
+    """A generated case (seeded) in which every window class and all four quadrants occur."""
+    rng = np.random.default_rng(seed)
+    for _ in range(200):
+        pts, load, t_end = _draw(rng, duration_s)
+        if _complete(pts, load, t_end):
+            break
+    else:  # pragma: no cover - the draw succeeds within a few tries for any duration >= 8 s
+        raise ValueError(f"no complete excitation found for seed {seed} and {duration_s} s")
     return {
         "id": case_id or f"excitation-{seed}",
         "title": "Diagnosis excitation: reversals with dwells under a load crossing zero",
@@ -42,10 +78,9 @@ def excitation_case(seed: int, duration_s: float = 10.0, case_id: str | None = N
         "generated_by": "verification.diagnosis.excitation.excitation_case",
         "seed": int(seed),
         "config": "baseline",
-        "duration_s": round(float(t_end), 3),
+        "duration_s": t_end,
         "command": {"shape": "points", "points": pts},
-        "load": {"shape": "triangle", "amplitude": round(amp, 1), "period_s": round(period, 3),
-                 "delay_s": round(-phase, 3)},
+        "load": {"shape": "points", "points": load},
         "faults": [],
         "verifies": [],
     }

@@ -135,7 +135,7 @@ def refine(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], fixed: d
             best = Fit([float(v) for v in x0], float(e @ e), list(map(float, beta)), 1,
                        merge(fixed, assignment_from(specs, x0)))
         sol = least_squares(fun, x0, jac=jac, bounds=(lo, hi), loss=ROBUST_LOSS, f_scale=F_SCALE,
-                            x_scale=span, max_nfev=max_nfev, xtol=1e-4, ftol=1e-6)
+                            x_scale=span, max_nfev=max_nfev, xtol=1e-3, ftol=1e-5)
         e, beta = residual(problem, noise, merge(fixed, assignment_from(specs, sol.x)), sensor, mask, z)
         fit = Fit([float(v) for v in sol.x], float(e @ e), list(map(float, beta)), int(sol.nfev),
                   merge(fixed, assignment_from(specs, sol.x)))

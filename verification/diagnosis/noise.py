@@ -11,11 +11,12 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.signal import lfilter
+from scipy.signal import lfilter, savgol_filter
 
 from .replay import FIT_CHANNELS
 
 AR_ORDER = 3
+HIGH_PASS_S = 0.15      # the AR model is fitted to what a 0.15 s quadratic smoother leaves: noise, not model error
 FLOOR_FRACTION = 1e-3   # noise never taken below 0.1 % of the channel's RMS (numerical / quantisation floor)
 
 
@@ -87,12 +88,23 @@ def _fit_ar(r: np.ndarray, order: int) -> tuple[np.ndarray, float]:
     return a, robust_sigma(innov)
 
 
-def coloured_model(residual: np.ndarray, meas: np.ndarray, order: int = AR_ORDER) -> NoiseModel:
-    """Noise model from the residual of the best model found (its systematic part is small)."""
+def high_pass(r: np.ndarray, dt: float) -> np.ndarray:
+    w = max(int(round(HIGH_PASS_S / dt)) | 1, 7)
+    if r.size <= w:
+        return r - np.mean(r)
+    return r - savgol_filter(r, w, 2)
+
+
+def coloured_model(residual: np.ndarray, meas: np.ndarray, dt: float = 1e-3, order: int = AR_ORDER) -> NoiseModel:
+    """Noise model from the high-frequency content of the residual of the best model found.
+
+    A model error slower than HIGH_PASS_S is removed before the AR fit, so a discrepancy the
+    candidates have not yet explained is not mistaken for coloured noise (which would whiten it
+    away); the robust scale keeps short, sharp model errors out of the innovation level."""
     fl = floors(meas)
     sig, ar, white = {}, {}, {}
     for i, ch in enumerate(FIT_CHANNELS):
-        r = residual[i]
+        r = high_pass(residual[i], dt)
         white[ch] = max(high_frequency_sigma(r), fl[ch])
         a, s = _fit_ar(r, order)
         if s < fl[ch]:

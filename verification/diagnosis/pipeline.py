@@ -33,8 +33,8 @@ from .noise import NoiseModel, coloured_model, white_model
 from .replay import FIT_CHANNELS, FIT_DT, REPORT_CHANNELS, configure, replay
 
 PAIR_CANDIDATES = 3
-REFINE_NFEV = 30
-FOLD_NFEV = 15
+REFINE_NFEV = 20
+FOLD_NFEV = 8
 
 
 @dataclass
@@ -124,7 +124,7 @@ def evaluate_step(eng: Engine, noise: NoiseModel, current: ModelState, cands: li
         cv = D.cv_gain(e0_raw, B0, e_raw, Bs, blocks)
         specs = list(current.specs) + list(c.params)
         if c.params:
-            own = grid_neighbours(points[c.id], gs.ssr, list(c.params))
+            own = grid_neighbours(points[c.id], gs.ssr, list(c.params), ssr0=ssr0)
             starts = [list(current.theta) + s for s in own]
         else:
             starts = [list(current.theta)]
@@ -134,8 +134,10 @@ def evaluate_step(eng: Engine, noise: NoiseModel, current: ModelState, cands: li
     for p, null in zip(pending, nulls):
         p[5] = D.threshold(null, len(cands))
         p[4].d = None  # the grid's predictions are no longer needed
-    # Refine only where the grid shows a gain: elsewhere the best grid point is reported as it is.
-    todo = [i for i, (c, _s, _sp, _st, _g, _t, dbic_grid, _cv) in enumerate(pending) if dbic_grid > 0 or c.sensor]
+    # Refine only what can still be accepted (the grid's BIC and cross-validation tests decide): elsewhere
+    # the best grid point is reported as it is.
+    todo = [i for i, (c, _s, _sp, _st, _g, thr, dbic_grid, cv) in enumerate(pending)
+            if dbic_grid > max(thr, 0.0) and cv > 0]
     tasks = [(noise, pending[i][2], {}, pending[i][1], pending[i][3], None, REFINE_NFEV, True) for i in todo]
     refined = dict(zip(todo, eng.refine_many(tasks)))
     verdicts = []
@@ -183,10 +185,13 @@ def select(eng: Engine, noise: NoiseModel, cands: list[Candidate], seed: int, wi
     verdicts = list(v1)
     acc = sorted([v for v in v1 if v.accepted], key=lambda v: -v.delta_bic)
     if not acc:
-        return verdicts, [], ModelState()
+        return verdicts, [], ModelState(), noise
     best = acc[0]
     state = _state_from(best, [best.candidate.id])
     causes = [best]
+    # The refined best fit leaves less systematic error than the grid point the noise was first taken
+    # from: its residual gives the noise model of the pair step and of the gain table.
+    noise = coloured_model(eng.problem.meas - _state_outputs(eng, state), eng.problem.meas, eng.problem.measured.dt)
     rest = [v.candidate for v in acc[1:PAIR_CANDIDATES + 1]]
     second = []
     if rest:
@@ -218,7 +223,15 @@ def select(eng: Engine, noise: NoiseModel, cands: list[Candidate], seed: int, wi
                 best.ambiguous_with.append(other.candidate.id)
                 other.ambiguous_with.append(best.candidate.id)
                 causes.append(other)
-    return verdicts, causes, state
+    return verdicts, causes, state, noise
+
+
+def _state_outputs(eng: Engine, state: ModelState) -> np.ndarray:
+    Y = eng.problem.predict(state.assign).copy()
+    if state.sensor:
+        i = FIT_CHANNELS.index("motor_current_A")
+        Y[i] = Y[i] * (1.0 + state.beta[0]) + state.beta[1]
+    return Y
 
 
 def _prediction(eng: Engine, state: ModelState, channels) -> tuple[dict, object]:
@@ -294,8 +307,8 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
                         i = FIT_CHANNELS.index("motor_current_A")
                         Y[i] += _beta[0] * Y[i] + _beta[1]
                     best_ssr, best_res = s, P.meas - Y
-        noise = coloured_model(best_res, P.meas)
-        verdicts, causes, state = select(eng, noise, cands, seed, wins, n_rep)
+        noise = coloured_model(best_res, P.meas, measured.dt)
+        verdicts, causes, state, noise = select(eng, noise, cands, seed, wins, n_rep)
         t_sel = time.perf_counter()
         all_ch = FIT_CHANNELS + REPORT_CHANNELS
         base_pred, base_res = _prediction(eng, ModelState(), all_ch)

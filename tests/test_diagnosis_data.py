@@ -1,0 +1,171 @@
+"""Measured-data input checks and the statistical building blocks of diagnosis (fast, no fits)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from verification.cli import main
+from verification.diagnosis import decision as D
+from verification.diagnosis.candidates import candidates
+from verification.diagnosis.data import read_measured
+from verification.diagnosis.excitation import add_sensor_noise, excitation_case
+from verification.diagnosis.noise import coloured_model
+from verification.diagnosis.replay import breakpoints
+from verification.diagnosis.residuals import windows
+from verification.errors import InputError
+from model.params import resolve
+from model.profiles import sample
+
+HEADER = "time_s,speed_cmd_mm_s,load_force_N,trim_speed_mm_s,motor_current_A"
+
+
+def _csv(tmp_path, rows: list[str], header: str = HEADER, meta: str = "# source: rig 3\n"):
+    p = tmp_path / "rig.csv"
+    p.write_text(meta + header + "\n" + "\n".join(rows) + "\n")
+    return p
+
+
+def _good_rows(n: int = 300) -> list[str]:
+    return [f"{i * 0.001:.3f},{5.0},{1000.0},{4.9},{1.0}" for i in range(n)]
+
+
+def test_reads_metadata_and_starts_the_time_base_at_zero(tmp_path):
+    rows = [f"{10 + i * 0.001:.3f},5,1000,4.9,1.0" for i in range(300)]
+    m = read_measured(_csv(tmp_path, rows))
+    assert m.metadata == {"source": "rig 3"}
+    assert m.t[0] == 0.0 and m.t_offset_s == pytest.approx(10.0)
+    assert m.dt == pytest.approx(0.001)
+    assert set(m.channels) == {"speed_cmd_mm_s", "load_force_N", "trim_speed_mm_s", "motor_current_A"}
+
+
+@pytest.mark.parametrize("mutate, line, column, words", [
+    (lambda h, r: (h.replace(",motor_current_A", ""), [x.rsplit(",", 1)[0] for x in r]), 2, "motor_current_A", "missing"),
+    (lambda h, r: (h, r[:10] + ["0.010,5,nan,4.9,1.0"] + r[11:]), 13, "load_force_N", "NaN"),
+    (lambda h, r: (h, r[:20] + ["0.005,5,1000,4.9,1.0"] + r[21:]), 23, "time_s", "does not increase"),
+    (lambda h, r: (h, r[:30] + ["0.0305,5,1000,4.9,1.0"] + r[31:]), 33, "time_s", "irregular"),
+    (lambda h, r: (h, r[:40] + ["0.040,5,1000,4.9,2500"] + r[41:]), 43, "motor_current_A", "unit"),
+    (lambda h, r: (h, r[:50] + ["0.050,5,1000,4.9,abc"] + r[51:]), 53, "motor_current_A", "not a number"),
+    (lambda h, r: (h.replace("load_force_N", "load_force_kN"), r), 2, "load_force_kN", "unit"),
+])
+def test_bad_measured_data_names_file_line_and_column(tmp_path, mutate, line, column, words):
+    header, rows = mutate(HEADER, _good_rows())
+    p = _csv(tmp_path, rows, header)
+    with pytest.raises(InputError) as exc:
+        read_measured(p)
+    msg = str(exc.value)
+    assert msg.startswith(f"{p}:{line}: field '{column}'"), msg
+    assert words in msg
+
+
+def test_cli_rejects_bad_data_with_one_line_and_exit_2(tmp_path, capsys):
+    rows = _good_rows()
+    rows[5] = "0.005,5,1000,,1.0"
+    p = _csv(tmp_path, rows)
+    assert main(["diagnose", str(p), "--json"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and f"{p}:8" in err[0] and "trim_speed_mm_s" in err[0]
+
+
+def test_cli_rejects_unknown_candidate_and_unknown_baseline(tmp_path, capsys):
+    p = _csv(tmp_path, _good_rows())
+    assert main(["diagnose", str(p), "--effects", "noback_rotary_backlesh"]) == 2
+    assert "did you mean 'noback_rotary_backlash'" in capsys.readouterr().err
+    assert main(["diagnose", str(p), "--baseline", "fullest"]) == 2
+    assert "--baseline" in capsys.readouterr().err
+
+
+def test_replayed_inputs_keep_only_the_breakpoints_of_piecewise_linear_signals():
+    t = np.arange(0, 10.0, 0.001)
+    y = np.interp(t, [0, 1, 4, 4.5, 10], [0, 12, 12, -3, -3])
+    idx = breakpoints(t, y, 1e-6)
+    assert len(idx) <= 8
+    assert np.max(np.abs(np.interp(t, t[idx], y[idx]) - y)) <= 1e-6
+    noisy = y + np.random.default_rng(0).normal(0, 0.05, t.size)
+    idx = breakpoints(t, noisy, 1e-4)
+    assert np.max(np.abs(np.interp(t, t[idx], noisy[idx]) - noisy)) <= 1e-4
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3, 4])
+def test_excitation_cases_reach_every_operating_phase(seed):
+    raw = excitation_case(seed, 10.0)
+    t = np.arange(0, raw["duration_s"], 0.001)
+    v = sample(raw["command"], t)
+    f = sample(raw["load"], t)
+
+    from verification.diagnosis.data import Measured
+    w = windows(Measured("x", t, {"speed_cmd_mm_s": v, "load_force_N": f}))
+    for name in ("speed_reversal", "load_reversal", "aiding_high_load", "opposing_high_load", "low_speed", "steady"):
+        assert w[name].any(), name
+    for up in (v > 1, v < -1):
+        for tension in (f > 1000, f < -1000):
+            assert np.any(up & tension)
+
+
+def test_whitening_turns_correlated_sensor_noise_into_unit_white_noise():
+    rng = np.random.default_rng(5)
+    n = 20000
+    cols = add_sensor_noise({"trim_speed_mm_s": np.zeros(n), "motor_current_A": np.zeros(n)},
+                            {"trim_speed_mm_s": 0.02, "motor_current_A": 0.05}, rng,
+                            {"trim_speed_mm_s": (0.05, 0.95), "motor_current_A": (0.03, 0.9)})
+    res = np.vstack([cols["trim_speed_mm_s"], cols["motor_current_A"]])
+    nm = coloured_model(res, res + 10.0)
+    w = nm.stack(res)
+    assert np.std(w) == pytest.approx(1.0, abs=0.05)
+    half = w.size // 2
+    for part in (w[:half], w[half:]):
+        r1 = float(np.corrcoef(part[1:], part[:-1])[0, 1])
+        assert abs(r1) < 0.05
+    # the AR model sees the noise above the 0.15 s high-pass: most, not all, of a 20 ms-correlated part
+    assert 0.7 * math.hypot(0.02, 0.05) < nm.marginal_sigma("trim_speed_mm_s") <= 1.05 * math.hypot(0.02, 0.05)
+
+
+def test_null_statistic_of_a_single_direction_is_a_chi_square_minus_the_bic_penalty():
+    rng = np.random.default_rng(1)
+    N = 4000
+    u = rng.normal(size=N)
+    u /= np.linalg.norm(u)
+    # a fine one-sided profile grid along one effect direction: the best point's gain is (eps.u)^2 when eps.u > 0
+    gs = D.GridStats(d=np.array([a * u for a in np.linspace(0.02, 4.0, 200)]), Q=None, Q0=None, ssr=np.zeros(200), ssr0=0.0)
+    null = D.null_statistics([gs], [1], N, rng, n_rep=2000)[0] + math.log(N)
+    assert np.mean(null < 1e-9) > 0.4  # half the draws point away from the effect: gain 0
+    assert np.quantile(null, 0.95) == pytest.approx(2.71, abs=0.6)  # one-sided chi2_1 (mixture) quantile
+
+
+def test_blocked_cross_validation_rewards_a_real_effect_and_not_a_noise_fit():
+    rng = np.random.default_rng(2)
+    n = 5000
+    blocks = D.block_ids(n, 1, 0.001)
+    effect = np.where((np.arange(n) % 1000) < 200, 1.0, 0.0)
+    noise = rng.normal(size=n)
+    e0 = effect + noise
+    grid = [e0 - a * effect for a in (0.5, 1.0, 1.5)]
+    assert D.cv_gain(e0, None, grid, [None] * 3, blocks) > 0.1
+    spurious = rng.normal(size=n)
+    e0 = noise
+    grid = [e0 - a * spurious * 0.05 for a in (0.5, 1.0)]
+    assert D.cv_gain(e0, None, grid, [None] * 2, blocks) <= 0.002
+
+
+def test_interval_containing_no_effect_or_a_bound_estimate_is_rejected():
+    c = next(c for c in candidates(resolve("baseline")) if c.id == "noback_rotary_backlash")
+    specs = list(c.params)
+    away, excl, _ = D.parameter_checks(c, specs, [4.0], {"clearance_deg": [3.5, 4.5]})
+    assert away and excl
+    away, excl, reasons = D.parameter_checks(c, specs, [0.4], {"clearance_deg": [-0.2, 1.0]})
+    assert not excl and "no-effect" in reasons[0]
+    away, excl, _ = D.parameter_checks(c, specs, [19.99], {"clearance_deg": [19.5, 20.4]})
+    assert not away
+
+
+def test_signature_matches_only_when_the_removed_error_lies_in_the_expected_windows():
+    n = 1000
+    wins = {k: np.zeros(n, bool) for k in ("speed_reversal", "load_reversal", "low_speed", "steady",
+                                           "aiding_high_load", "opposing_high_load")}
+    wins["speed_reversal"][100:200] = True
+    wins["steady"][300:900] = True
+    improvement = np.zeros(n)
+    improvement[120:180] = 1.0
+    assert D.signature_match(improvement, wins, ("speed_reversal",))["matches"]
+    assert not D.signature_match(improvement, wins, ("steady",))["matches"]
