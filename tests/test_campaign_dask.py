@@ -187,3 +187,15 @@ def test_verify_run_hook_gives_statistical_verdicts_on_an_existing_scheduler(spe
     samples = next((tmp_path / "report" / "campaigns").iterdir()) / "samples.jsonl"
     before = samples.read_text()
     assert hook(["THSA-PER-001"], {}) == got and samples.read_text() == before  # unchanged campaign: nothing recomputed
+
+
+def test_a_saltelli_campaign_reports_sobol_indices(spec_file, tmp_path):
+    from reports.campaign_report import render_campaign
+
+    path = spec_file.parent / "short-saltelli.yaml"
+    path.write_text(yaml.safe_dump(dict(SPEC, design="saltelli")))  # 4 variables: 24 = 4 x (4 + 2) samples
+    res = run_campaign(load_spec(path), tmp_path / "s", here=True, progress=False)
+    sob = res["statistics"]["requirements"]["THSA-PER-001"]["sobol"]
+    assert sorted(r["parameter"] for r in sob) == sorted(SPEC["parameters"])
+    assert all(r["total"] >= sob[-1]["total"] for r in sob)
+    assert "Sobol indices of the margin" in render_campaign(res, {})

@@ -179,3 +179,12 @@ def test_a_condition_every_scenario_lacks_is_an_error(tmp_path):
         load_spec(write(tmp_path, text))
     assert "scenario 'paper-5.1-triangular-load' has no numeric load field 'value'" in str(exc.value)
     assert exc.value.field == "conditions.load.value" and exc.value.line == 12
+
+
+def test_a_saltelli_design_needs_n_times_variables_plus_two_samples(tmp_path):
+    err = error_of(tmp_path, "design: lhs", "design: saltelli")  # 5 variables: 7 x 2^m samples
+    assert err.field == "samples" and "n x 7" in str(err) and "224" in str(err)
+    spec = load_spec(write(tmp_path, GOOD.replace("design: lhs", "design: saltelli").replace("samples: 64", "samples: 224")))
+    assert spec.sobol_base == 32 and sample_values(spec).shape == (224, 5)
+    with pytest.raises(InputError, match="power of two"):
+        spec.with_overrides(samples=230)

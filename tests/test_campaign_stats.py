@@ -89,3 +89,22 @@ def test_a_diverged_sample_keeps_a_target_from_passing():
     recs[5] = {"index": 5, "params": {"p.a": 5.0}, "error": "diverged", "requirements": {}}
     bad = campaign_statistics(recs, ["p.a"], [Check("R-1", (), Target(1e-3))])["requirements"]["R-1"]
     assert bad["verdict"]["status"] == "inconclusive" and "diverged" in bad["verdict"]["reason"]
+
+
+def test_saltelli_design_gives_sobol_indices_of_the_margin():
+    from verification.campaign import unit_design
+
+    n, keys = 256, ["p.a", "p.b", "p.c"]
+    u = unit_design("saltelli", 3, n * 5, seed=4)
+    assert u.shape == (n * 5, 3)
+    assert np.array_equal(u[2 * n:3 * n, 1:], u[:n, 1:]) and np.array_equal(u[2 * n:3 * n, 0], u[n:2 * n, 0])  # AB_0
+    recs = [{"index": i, "params": dict(zip(keys, row)), "error": None,
+             "requirements": {"R-1": {"margin": float(row[0] + 0.1 * row[1]), "failed": False, "case": "x", "metric": "m"}}}
+            for i, row in enumerate(u)]
+    st = campaign_statistics(recs, keys, [Check("R-1", (), None)], sobol_base=n)["requirements"]["R-1"]
+    sob = {r["parameter"]: r for r in st["sobol"]}
+    assert [r["parameter"] for r in st["sobol"]] == keys  # largest total index first
+    assert sob["p.a"]["first_order"] == pytest.approx(1 / 1.01, abs=0.05)  # additive: S_a = 1 / (1 + 0.1^2)
+    assert sob["p.b"]["total"] == pytest.approx(0.01 / 1.01, abs=0.01) and abs(sob["p.c"]["total"]) < 0.005
+    no = campaign_statistics(recs, keys, [Check("R-1", (), None)])["requirements"]["R-1"]
+    assert no["sobol"] is None

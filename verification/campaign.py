@@ -7,7 +7,7 @@ or case files) and the parameter distributions, in the unit the parameter file s
     title: Manufacturing tolerances of the no-back and the load path
     samples: 2000              # default; `--samples N` overrides
     seed: 20261212             # default; `--seed S` overrides
-    design: lhs                # lhs (Latin hypercube) | sobol (scrambled), scipy.stats.qmc
+    design: lhs                # lhs (Latin hypercube) | sobol (scrambled) | saltelli, scipy.stats.qmc
     dt_s: 5.0e-5               # solver step of every run (default: the configuration's)
     requirements:              # ids, or id: {target: P, confidence: C} for a statistical verdict
       THSA-PER-001: {target: 1.0e-3, confidence: 0.95}
@@ -33,6 +33,11 @@ gives the absolute interval. Normal distributions are truncated to their bounds 
 defaults to a third of the half-width, ``mean`` to the nominal value); triangular ones peak at
 ``mode`` (default the nominal value). The nominal value is the one of the spec's ``config``
 (default ``full``). A sampled value is applied after the case's own ``sets``.
+
+``design: saltelli`` draws the A, B and AB_i matrices of Saltelli's scheme from one scrambled
+Sobol sequence, so the statistics also give first-order and total Sobol indices of each margin;
+``samples`` must then be n x (variables + 2) with n a power of two. Every row is still a draw
+from the joint distribution, so the probability estimates hold as for the other designs.
 
 Sample ``i`` is row ``i`` of one design drawn for the whole campaign from (design, seed, samples),
 so its parameter values do not depend on how the work is split between workers or machines.
@@ -60,7 +65,7 @@ from .errors import InputError
 from .requirements import Criterion, Requirement, load_requirements
 
 CAMPAIGNS_DIR = Path(verification.__file__).parent / "campaigns"
-DESIGNS = ("lhs", "sobol")
+DESIGNS = ("lhs", "sobol", "saltelli")
 DISTRIBUTIONS = ("normal", "uniform", "triangular")
 TOP_FIELDS = ("id", "title", "description", "samples", "seed", "design", "dt_s", "config", "requirements",
               "scenarios", "parameters", "conditions")
@@ -160,8 +165,17 @@ class Spec:
 
         if samples is not None and not 1 <= samples <= MAX_SAMPLES:
             raise InputError(f"must be between 1 and {MAX_SAMPLES}", field="--samples")
+        if samples is not None and self.design == "saltelli":
+            why = saltelli_problem(samples, len(self.keys))
+            if why:
+                raise InputError(why, field="--samples")
         return replace(self, samples=self.samples if samples is None else int(samples),
                        seed=self.seed if seed is None else int(seed))
+
+    @property
+    def sobol_base(self) -> int | None:
+        """n of the Saltelli design (samples = n x (variables + 2)), None for the other designs."""
+        return self.samples // (len(self.keys) + 2) if self.design == "saltelli" else None
 
     def fingerprint(self) -> str:
         """Everything the samples are computed from: spec, design, cases, criteria and model parameters."""
@@ -464,6 +478,10 @@ def parse_spec(raw: Any, path: Path, lines: dict[tuple, int] | None = None, requ
     if not isinstance(conds_raw, dict):
         raise w.error("expected a mapping of profile field: distribution", "conditions")
     conditions = tuple(_condition(str(k), v, cases, w) for k, v in conds_raw.items())
+    if design == "saltelli":
+        why = saltelli_problem(int(samples), len(dists) + len(conditions))
+        if why:
+            raise w.error(why, "samples")
     return Spec(id=str(raw["id"]), title=str(raw["title"]), path=Path(path), samples=int(samples), seed=int(seed),
                 design=design, dt_s=None if dt is None else float(dt), config=config, checks=checks, cases=cases,
                 parameters=dists, description=str(raw.get("description", "")), raw=raw, conditions=conditions)
@@ -493,10 +511,30 @@ def load_spec(ref: str | Path, requirements_dir: Path | None = None) -> Spec:
 
 
 # ---------------------------------------------------------------- the design
+def saltelli_problem(samples: int, dims: int) -> str | None:
+    n, rest = divmod(samples, dims + 2)
+    if rest == 0 and n >= 2 and n & (n - 1) == 0:
+        return None
+    options = ", ".join(str((dims + 2) * 2 ** m) for m in range(5, 10))
+    return (f"a saltelli design of {dims} variables needs n x {dims + 2} samples with n a power of two "
+            f"(e.g. {options}); got {samples}")
+
+
 def unit_design(design: str, dims: int, samples: int, seed: int) -> np.ndarray:
-    """(samples, dims) points in [0, 1): scrambled Sobol or Latin hypercube, from the seed alone."""
+    """(samples, dims) points in [0, 1): scrambled Sobol, Latin hypercube or Saltelli's
+    [A; B; AB_0; ...; AB_{d-1}] (AB_i: A with column i taken from B), from the seed alone."""
     from scipy.stats import qmc
 
+    if design == "saltelli":
+        n = samples // (dims + 2)
+        base = qmc.Sobol(d=2 * dims, scramble=True, seed=seed).random(n)
+        a, b = base[:, :dims], base[:, dims:]
+        blocks = [a, b]
+        for i in range(dims):
+            ab = a.copy()
+            ab[:, i] = b[:, i]
+            blocks.append(ab)
+        return np.vstack(blocks)
     if design == "sobol":
         engine = qmc.Sobol(d=dims, scramble=True, seed=seed)
         with warnings.catch_warnings():  # a prefix of a 2^m Sobol sequence is still a valid design

@@ -288,7 +288,7 @@ def run_campaign(spec: Spec, out: Path, *, scheduler: str | None = None, jobs: i
     missing = store.missing()
     if missing:
         raise RuntimeError(f"campaign ended with {len(missing)} samples missing (first: {missing[:5]})")
-    stats = campaign_statistics(records.values(), spec.keys, spec.checks)
+    stats = campaign_statistics(records.values(), spec.keys, spec.checks, spec.sobol_base)
     results = {
         "schema": RESULTS_SCHEMA,
         "generated_at": datetime.now(timezone.utc).replace(microsecond=0).isoformat(),

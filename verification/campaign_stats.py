@@ -5,7 +5,8 @@
   ("P(violation) <= p_u with 95 % confidence"); with zero failures in N it is 1 - (1 - C)^(1/N),
   about 3/N at 95 %, never zero;
 - the distribution of the normalised margin (quantiles, histogram);
-- the sensitivity of the margin to each parameter: Spearman rank correlation, largest |rho| first;
+- the sensitivity of the margin to each parameter: Spearman rank correlation, largest |rho| first,
+  and with a Saltelli design the first-order and total Sobol indices, largest total first;
 - the worst samples (smallest margin first).
 
 The numbers depend only on the records (read back from the campaign file, sorted by index), so a
@@ -99,7 +100,23 @@ def histogram(margins: np.ndarray, bins: int = HISTOGRAM_BINS) -> dict:
     return {"edges": [float(e) for e in edges], "counts": [int(c) for c in counts]}
 
 
-def requirement_statistics(rid: str, records: list[Mapping], keys: list[str], target=None) -> dict:
+def sobol(margins: np.ndarray, n: int, keys: list[str]) -> list[dict] | None:
+    """First-order and total Sobol indices from a Saltelli design's margins (rows A, B, AB_0..AB_d-1)."""
+    from scipy.stats import sobol_indices
+
+    d = len(keys)
+    if margins.size != n * (d + 2) or not np.all(np.isfinite(margins)) or np.ptp(margins) == 0:
+        return None
+    f_a, f_b = margins[:n][None, :], margins[n:2 * n][None, :]
+    f_ab = margins[2 * n:].reshape(d, 1, n)
+    res = sobol_indices(func={"f_A": f_a, "f_B": f_b, "f_AB": f_ab}, n=n)
+    first, total = np.reshape(res.first_order, (-1, d))[0], np.reshape(res.total_order, (-1, d))[0]
+    rows = [{"parameter": k, "first_order": float(first[j]), "total": float(total[j])} for j, k in enumerate(keys)]
+    return sorted(rows, key=lambda r: (-r["total"], r["parameter"]))
+
+
+def requirement_statistics(rid: str, records: list[Mapping], keys: list[str], target=None,
+                           sobol_base: int | None = None) -> dict:
     ok = [r for r in records if not r.get("error")]
     n = len(ok)
     margins = np.array([r["requirements"][rid]["margin"] for r in ok], dtype=float)
@@ -121,6 +138,7 @@ def requirement_statistics(rid: str, records: list[Mapping], keys: list[str], ta
             "histogram": histogram(margins),
         },
         "sensitivity": sensitivity(values, keys, margins) if n else [],
+        "sobol": sobol(margins, sobol_base, keys) if sobol_base and n == len(records) else None,
         "worst": [{"index": r["index"], "margin": r["requirements"][rid]["margin"], "failed": r["requirements"][rid]["failed"],
                    "case": r["requirements"][rid]["case"],
                    "metric": r["requirements"][rid]["metric"], "params": r["params"]} for r in order],
@@ -136,11 +154,13 @@ def requirement_statistics(rid: str, records: list[Mapping], keys: list[str], ta
     return out
 
 
-def campaign_statistics(records: Iterable[Mapping], keys: list[str], checks) -> dict:
-    """Statistics of every requirement of the campaign; records are sorted by index first."""
+def campaign_statistics(records: Iterable[Mapping], keys: list[str], checks, sobol_base: int | None = None) -> dict:
+    """Statistics of every requirement of the campaign; records are sorted by index first.
+    ``sobol_base``: n of a Saltelli design, for Sobol indices (None: no indices)."""
     recs = sorted(records, key=lambda r: r["index"])
     return {
         "samples": len(recs),
         "errors": [{"index": r["index"], "error": r["error"]} for r in recs if r.get("error")][:50],
-        "requirements": {ch.requirement: requirement_statistics(ch.requirement, recs, keys, ch.target) for ch in checks},
+        "requirements": {ch.requirement: requirement_statistics(ch.requirement, recs, keys, ch.target, sobol_base)
+                         for ch in checks},
     }
