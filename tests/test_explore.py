@@ -127,6 +127,25 @@ def test_promote_links_the_case_both_ways_and_drops_the_mutation(weak_noback, tm
         promote(res["counterexample"], cases_dir=cases, requirements_dir=reqs)
 
 
+def test_promote_into_a_requirement_whose_criteria_name_their_cases_keeps_the_tree_consistent(tmp_path):
+    from verification.integrity import check
+
+    found = tmp_path / "found"
+    res = explore("THSA-SAF-012", 2, BLIND_JAM_MONITOR, found)
+    reqs, cases = tmp_path / "requirements", tmp_path / "cases"
+    shutil.copytree(ROOT / "requirements", reqs)
+    shutil.copytree(ROOT / "verification" / "cases", cases, ignore=shutil.ignore_patterns("found"))
+    out = promote(res["counterexample"], cases_dir=cases, requirements_dir=reqs)
+    assert out["criteria_extended"] == ["detected", "monitor", "detection_time_s", "frozen", "post_freeze_drift_mm"]
+    item = next(r for r in load_requirements(reqs).requirements if r.id == "THSA-SAF-012")
+    cid = Path(out["case"]).stem
+    judged = [c.metric for c in item.criteria if cid in c.cases]
+    assert judged == out["criteria_extended"]  # the harmless-jam sweep criterion stays on its analysis case
+    checked = check(reqs, cases)
+    assert not checked.errors, checked.errors
+    assert "THSA-SAF-012" in checked.suspects  # its links changed: it needs `verify review`
+
+
 def test_verify_run_fails_a_requirement_whose_exploration_is_falsified_and_links_the_scenario(tmp_path):
     reqs = tmp_path / "requirements"
     shutil.copytree(ROOT / "requirements", reqs)

@@ -100,6 +100,8 @@ def _promote(args) -> int:
     print(f"promoted {args.promote} -> {out['case']} (verifies {out['requirement']})")
     if out["dropped_model_sets"]:
         print(f"  dropped the explore-time model overrides: {', '.join(out['dropped_model_sets'])}")
+    if out["criteria_extended"]:
+        print(f"  the criteria on {', '.join(out['criteria_extended'])} now also judge the promoted case")
     if out["linked"]:
         print(f"  appended the case to verified_by in {out['requirement_file']}; the item is now suspect: "
               f"review it with `verify review {out['requirement']}`")

@@ -465,7 +465,7 @@ def promote(path: str | Path, cases_dir: Path | None = None, requirements_dir: P
     line): its review stamp then no longer matches and it must be reviewed again.
     """
     from .cases import load_case, read_case_file
-    from .requirements import default_requirements_dir
+    from .requirements import default_requirements_dir, parse_requirement, read_yaml
 
     src = Path(path)
     case = load_case(src)
@@ -493,8 +493,54 @@ def promote(path: str | Path, cases_dir: Path | None = None, requirements_dir: P
     dst.write_text(yaml.safe_dump(raw, sort_keys=False, default_flow_style=None, width=110), encoding="utf-8")
     read_case_file(dst)  # the promoted file must load as a case
     linked = link_case(req_path, case.id)
+    data, node, _problem = read_yaml(req_path)
+    item, _probs = parse_requirement(data, node, req_path)
+    dom = domain_of(item) if item is not None else None
+    extended = judge_on_case(req_path, case.id, set(dom.criteria)) if dom is not None and dom.criteria else []
     return {"case": str(dst), "requirement": rid, "requirement_file": str(req_path), "linked": linked,
-            "dropped_model_sets": sorted(model_keys)}
+            "criteria_extended": extended, "dropped_model_sets": sorted(model_keys)}
+
+
+def judge_on_case(req_path: Path, case_id: str, metrics: set[str]) -> list[str]:
+    """Add ``case_id`` to the ``cases:`` restriction of the criteria named by the domain's ``criteria``
+    (the ones exploration judged), so the promoted case is judged by the criteria that found it.
+    Unrestricted criteria apply to it anyway; criteria restricted on purpose to other cases (and not
+    named by the domain) are left alone. Edits only those lists, in place; returns the metrics extended."""
+    text = req_path.read_text(encoding="utf-8")
+    root = yaml.compose(text, Loader=yaml.SafeLoader)
+    crit = next((v for k, v in root.value if k.value == "criteria"), None) if isinstance(root, yaml.MappingNode) else None
+    if not isinstance(crit, yaml.SequenceNode):
+        return []
+    edits = []  # (offset in the text, text to insert)
+    lines = text.splitlines(keepends=True)
+    starts = [0]
+    for ln in lines:
+        starts.append(starts[-1] + len(ln))
+    done = []
+    for item in crit.value:
+        if not isinstance(item, yaml.MappingNode):
+            continue
+        fields = {k.value: v for k, v in item.value}
+        metric = getattr(fields.get("metric"), "value", None)
+        cases = fields.get("cases")
+        if not isinstance(cases, yaml.SequenceNode) or metric not in metrics:
+            continue
+        if case_id in [c.value for c in cases.value]:
+            continue
+        if cases.flow_style:
+            end = starts[cases.end_mark.line] + cases.end_mark.column - 1  # the closing ']'
+            edits.append((end, (", " if cases.value else "") + case_id))
+        else:
+            row = cases.value[-1].start_mark.line
+            prefix = lines[row][: cases.value[-1].start_mark.column]  # e.g. "      - "
+            nl = "" if lines[row].endswith("\n") else "\n"
+            edits.append((starts[row + 1], f"{nl}{prefix}{case_id}\n"))
+        done.append(str(metric))
+    for offset, ins in sorted(edits, reverse=True):
+        text = text[:offset] + ins + text[offset:]
+    if edits:
+        req_path.write_text(text, encoding="utf-8")
+    return done
 
 
 def link_case(req_path: Path, case_id: str) -> bool:
