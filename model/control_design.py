@@ -14,8 +14,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
-import control
 import numpy as np
 
 
@@ -40,13 +40,19 @@ def reflected_inertia(J_M, J_s, J_rw, m_hs, lead, i_g):
 
 
 def plant(J_eq, b_eq, k_t, omega_i, T_s):
+    import control  # imported on first design: it pulls in scipy.signal (~2 s per process)
+
     s = control.tf("s")
     num, den = control.pade(1.5 * T_s, 3)
     delay = control.tf(num, den)
     return k_t / (J_eq * s + b_eq) * omega_i / (s + omega_i) * delay
 
 
+@lru_cache(maxsize=256)
 def design_speed_pi(J_eq, b_eq, k_t, omega_i, T_s, omega_c, pm_deg) -> SpeedLoopDesign:
+    """PI gains for crossover ``omega_c`` (rad/s) and phase margin ``pm_deg``; cached per argument set."""
+    import control
+
     P = plant(J_eq, b_eq, k_t, omega_i, T_s)
     Pj = complex(control.evalfr(P, 1j * omega_c))
     phi_p = math.degrees(np.angle(Pj))
