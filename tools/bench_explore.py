@@ -39,6 +39,10 @@ MUTANTS = [
      "jam speed threshold above any jam discrepancy (the position discrepancy monitor still watches)"),
     ("blind-jam-monitor", "THSA-SAF-012", ("monitor.jam_speed_threshold=2000", "monitor.jam_angle_threshold=10000"),
      "both jam monitor thresholds above what a jam produces"),
+    ("blind-jam-speed-ext", "THSA-SAF-011", ("monitor.jam_speed_threshold=2000",),
+     "as blind-jam-speed, external jams"),
+    ("blind-jam-monitor-ext", "THSA-SAF-011", ("monitor.jam_speed_threshold=2000", "monitor.jam_angle_threshold=10000"),
+     "as blind-jam-monitor, external jams"),
     ("slow-speed-loop", "THSA-PER-001", ("control.omega_c=8",), "speed-loop crossover 8 rad/s instead of 115"),
     ("slow-speed-loop-subtle", "THSA-PER-001", ("control.omega_c=22",),
      "speed-loop crossover 22 rad/s: E_vmax near 40 % only in the aiding quadrants at speed"),
@@ -61,15 +65,16 @@ def _trial(item):
     return name, sampler, s, r
 
 
-def mutation_checks(seeds: int, budget: int, jobs: int) -> list[dict]:
+def mutation_checks(seeds: int, budget: int, jobs: int, only=None) -> list[dict]:
     reqs = {r.id: r for r in load_requirements().requirements}
-    items = [it for name, rid, sets, _why in MUTANTS for it in _tasks_for_trials(reqs, name, rid, sets, seeds, budget)]
+    mutants = [m for m in MUTANTS if not only or m[0] in only]
+    items = [it for name, rid, sets, _why in mutants for it in _tasks_for_trials(reqs, name, rid, sets, seeds, budget)]
     results: dict[tuple, list] = {}
     with ProcessPoolExecutor(max_workers=jobs) as pool:
         for name, sampler, _s, r in pool.map(_trial, items):
             results.setdefault((name, sampler), []).append(r)
     rows = []
-    for name, rid, sets, why in MUTANTS:
+    for name, rid, sets, why in mutants:
         for sampler in ("hypothesis", "uniform"):
             rs = results[(name, sampler)]
             hits = [r for r in rs if r["falsified"]]
@@ -104,12 +109,17 @@ def main(argv=None) -> int:
     ap.add_argument("--throughput-examples", type=int, default=200, help="scenarios per requirement for the throughput run")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--only", choices=("mutants", "throughput"), default=None)
+    ap.add_argument("--mutants", default=None, metavar="NAME,...", help="run only these mutants (names above)")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
     out = {"machine": {"cores": os.cpu_count(), "load_average": list(os.getloadavg())}}
     if args.only in (None, "mutants"):
         t0 = time.perf_counter()
-        out["mutants"] = mutation_checks(args.seeds, args.budget, args.jobs)
+        only = set(args.mutants.split(",")) if args.mutants else None
+        unknown = (only or set()) - {m[0] for m in MUTANTS}
+        if unknown:
+            ap.error(f"unknown mutant(s): {', '.join(sorted(unknown))}; mutants: {', '.join(m[0] for m in MUTANTS)}")
+        out["mutants"] = mutation_checks(args.seeds, args.budget, args.jobs, only)
         out["mutants_wall_s"] = round(time.perf_counter() - t0, 1)
     if args.only in (None, "throughput"):
         out["throughput"] = throughput(args.throughput_examples, args.jobs)
