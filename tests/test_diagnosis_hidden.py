@@ -100,13 +100,24 @@ def test_hidden_pawl_clearance_is_named_first_recovered_and_cuts_the_heldout_err
     assert json.loads(capsys.readouterr().out)["config"].startswith("extended-")
 
 
-@pytest.mark.parametrize("draw_no", [0, 1])
-def test_hidden_effect_drawn_at_random_is_named_and_recovered(tmp_path, capsys, draw_no):
-    rng = rng_for(f"random effect {draw_no}")
-    effects = sorted(set(HIDDEN_RANGES) - {"noback_rotary_backlash"})
-    effect = effects[int(rng.integers(len(effects)))]
+# The confusable pairs of the brief: backlash vs compliance (gear mesh backlash vs the load path's
+# nonlinear compliance), Stribeck vs viscous friction. One member is hidden, drawn here.
+CONFUSABLE = {"backlash-vs-compliance": ("gear_backlash", "load_path_backlash"),
+              "stribeck-vs-viscous": ("noback_stribeck", "motor_viscous_friction")}
+
+
+@pytest.mark.parametrize("pair", sorted(CONFUSABLE))
+def test_confusable_effect_is_told_apart_or_reported_ambiguous_never_confidently_wrong(tmp_path, capsys, pair):
+    rng = rng_for(f"confusable {pair}")
+    effect = CONFUSABLE[pair][int(rng.integers(2))]
     values = draw(rng, effect)
     result = diagnose(capsys, measured(tmp_path, rng, [with_arg(effect, values)]))
+    causes = result["causes"]
+    assert causes, "nothing named"
+    top = causes[0]
+    if top["effect"] != effect:  # allowed only as an explicit ambiguity that lists the hidden effect
+        assert effect in top["evidence"]["ambiguous_with"], [(c["effect"], c["evidence"]["ambiguous_with"]) for c in causes]
+        return
     assert_found(result, effect, values)
     gain = result["gain"]
     assert gain["extended"]["heldout_error"] <= 0.7 * gain["baseline"]["heldout_error"]

@@ -15,7 +15,7 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import least_squares
+from scipy.optimize import least_squares, minimize_scalar
 
 from model.params import Config
 from model.scenario import Scenario
@@ -102,7 +102,7 @@ class Fit:
 
 
 def refine(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], fixed: dict, sensor: bool,
-           starts: list[list[float]], mask=None, max_nfev: int = 30) -> Fit:
+           starts: list[list[float]], mask=None, max_nfev: int = 30, profile: bool = True) -> Fit:
     """Bounded robust least squares from each start; the best (lowest Gaussian SSR) fit wins."""
     z = noise.stack(problem.meas)
     if not specs:
@@ -127,9 +127,15 @@ def refine(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], fixed: d
             cols.append((fun(th) - f0) / h)
         return np.column_stack(cols)
 
+    def robust_cost(theta):
+        e = fun(theta)
+        return float(0.5 * F_SCALE ** 2 * np.sum(2.0 * (np.sqrt(1.0 + (e / F_SCALE) ** 2) - 1.0)))
+
     best: Fit | None = None
     for x0 in starts:
         x0 = np.clip(np.asarray(x0, dtype=float), lo + 1e-9 * span, hi - 1e-9 * span)
+        if profile:
+            x0 = _profile_pass(robust_cost, x0, specs, lo, hi, span)
         e, beta = residual(problem, noise, merge(fixed, assignment_from(specs, x0)), sensor, mask, z)
         if best is None or float(e @ e) < best.ssr:  # a start (grid point) may beat the robust optimum in SSR
             best = Fit([float(v) for v in x0], float(e @ e), list(map(float, beta)), 1,
@@ -142,6 +148,32 @@ def refine(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], fixed: d
         if best is None or fit.ssr < best.ssr:
             best = fit
     return best
+
+
+def _profile_pass(cost, x0: np.ndarray, specs: list[ParamSpec], lo, hi, span) -> np.ndarray:
+    """One bounded Brent line search per parameter between the grid neighbours of its start.
+
+    Contact effects give narrow valleys (a backlash is often pinned to 1 % of its range) that a
+    coarse grid straddles and a Gauss-Newton step from the grid point overshoots."""
+    x = np.array(x0, dtype=float)
+    for j, p in enumerate(specs):
+        below = [g for g in p.grid if g < x[j] - 1e-12]
+        above = [g for g in p.grid if g > x[j] + 1e-12]
+        a = max(below[-1] if below else lo[j], lo[j])
+        b = min(above[0] if above else hi[j], hi[j])
+        if b - a <= 1e-9 * span[j]:
+            continue
+
+        def along(v, j=j):
+            th = x.copy()
+            th[j] = v
+            return cost(th)
+
+        sol = minimize_scalar(along, bounds=(a, b), method="bounded",
+                              options={"xatol": 2e-4 * span[j], "maxiter": 14})
+        if sol.fun < along(x[j]):
+            x[j] = float(np.clip(sol.x, lo[j] + 1e-9 * span[j], hi[j] - 1e-9 * span[j]))
+    return x
 
 
 def covariance(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], fit: Fit, fixed: dict, sensor: bool):
@@ -194,7 +226,8 @@ def _predict_task(assignment):
 
 def _refine_task(args):
     noise, specs, fixed, sensor, starts, mask, max_nfev, want_cov = args
-    fit = refine(_PROBLEM, noise, specs, fixed, sensor, starts, mask, max_nfev)
+    # a fit on a fold's training blocks starts at the full-record optimum: no line search needed
+    fit = refine(_PROBLEM, noise, specs, fixed, sensor, starts, mask, max_nfev, profile=mask is None)
     cov = covariance(_PROBLEM, noise, specs, fit, fixed, sensor) if want_cov else None
     return fit, cov
 

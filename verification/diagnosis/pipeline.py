@@ -32,7 +32,7 @@ from .fitting import Engine, Fit, residual, sensor_basis
 from .noise import NoiseModel, coloured_model, white_model
 from .replay import FIT_CHANNELS, FIT_DT, REPORT_CHANNELS, configure, replay
 
-PAIR_CANDIDATES = 3
+PAIR_CANDIDATES = 6
 REFINE_NFEV = 20
 FOLD_NFEV = 8
 
@@ -192,7 +192,11 @@ def select(eng: Engine, noise: NoiseModel, cands: list[Candidate], seed: int, wi
     # The refined best fit leaves less systematic error than the grid point the noise was first taken
     # from: its residual gives the noise model of the pair step and of the gain table.
     noise = coloured_model(eng.problem.meas - _state_outputs(eng, state), eng.problem.meas, eng.problem.measured.dt)
-    rest = [v.candidate for v in acc[1:PAIR_CANDIDATES + 1]]
+    # Pairs: the best one with each other candidate that gained on its grid alone, accepted alone or
+    # not (a second effect can fail alone while the first one's error dominates the residual; and its
+    # rank alone says little: a candidate that mimics the first one ranks high and adds nothing).
+    ranked = sorted([v for v in v1 if v is not best and v.delta_bic_grid > 0], key=lambda v: -v.delta_bic_grid)
+    rest = [v.candidate for v in ranked[:PAIR_CANDIDATES]]
     second = []
     if rest:
         v2 = evaluate_step(eng, noise, state, rest, 2, seed, wins, n_rep)
@@ -298,7 +302,7 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
         z = white.stack(P.meas)
         best_res, best_ssr = P.meas - Y0, math.inf
         for a in [{}] + all_pts:
-            for sensor in ((False, True) if any(c.sensor for c in cands) else (False,)):
+            for sensor in ((False, True) if (not a and any(c.sensor for c in cands)) else (False,)):
                 e, _beta = residual(P, white, a, sensor, None, z)
                 s = float(e @ e)
                 if s < best_ssr:
