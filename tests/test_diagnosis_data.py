@@ -110,15 +110,20 @@ def test_whitening_turns_correlated_sensor_noise_into_unit_white_noise():
                             {"trim_speed_mm_s": 0.02, "motor_current_A": 0.05}, rng,
                             {"trim_speed_mm_s": (0.05, 0.95), "motor_current_A": (0.03, 0.9)})
     res = np.vstack([cols["trim_speed_mm_s"], cols["motor_current_A"]])
-    nm = coloured_model(res, res + 10.0)
+    nm = coloured_model(res, res + 10.0, high_pass_first=False)  # a final residual: noise alone
     w = nm.stack(res)
     assert np.std(w) == pytest.approx(1.0, abs=0.05)
-    half = w.size // 2
-    for part in (w[:half], w[half:]):
-        r1 = float(np.corrcoef(part[1:], part[:-1])[0, 1])
-        assert abs(r1) < 0.05
-    # the AR model sees the noise above the 0.15 s high-pass: most, not all, of a 20 ms-correlated part
-    assert 0.7 * math.hypot(0.02, 0.05) < nm.marginal_sigma("trim_speed_mm_s") <= 1.05 * math.hypot(0.02, 0.05)
+    for part in (w[:n], w[n:]):
+        for lag in (1, 2, 10):
+            assert abs(float(np.corrcoef(part[lag:], part[:-lag])[0, 1])) < 0.03
+    assert nm.marginal_sigma("trim_speed_mm_s") == pytest.approx(math.hypot(0.02, 0.05), rel=0.1)
+    # Before the model is known, the AR model sees the noise above a 0.15 s high-pass only: most of a
+    # 20 ms-correlated part, none of a slow model error.
+    hp = coloured_model(res, res + 10.0)
+    assert 0.7 * math.hypot(0.02, 0.05) < hp.marginal_sigma("trim_speed_mm_s") <= 1.05 * math.hypot(0.02, 0.05)
+    t = np.arange(n) * 0.001
+    drift = res + np.vstack([0.5 * np.sin(2 * np.pi * 0.3 * t), np.zeros(n)])  # slow model error
+    assert coloured_model(drift, drift + 10.0).marginal_sigma("trim_speed_mm_s") < 1.05 * math.hypot(0.02, 0.05)
 
 
 def test_null_statistic_of_a_single_direction_is_a_chi_square_minus_the_bic_penalty():

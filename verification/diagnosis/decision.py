@@ -213,6 +213,7 @@ class Verdict:
     fit: object = None
     specs: list = field(default_factory=list)
     ambiguous_with: list[str] = field(default_factory=list)
+    confirmation: "Verdict | None" = None   # the final re-test against the rest of the model
 
     @property
     def accepted(self) -> bool:

@@ -15,7 +15,7 @@ from scipy.signal import lfilter, savgol_filter
 
 from .replay import FIT_CHANNELS
 
-AR_ORDER = 3
+AR_ORDER = 10      # long enough to follow the low-frequency plateau of 10-50 ms correlated sensor noise
 HIGH_PASS_S = 0.15      # the AR model is fitted to what a 0.15 s quadratic smoother leaves: noise, not model error
 FLOOR_FRACTION = 1e-3   # noise never taken below 0.1 % of the channel's RMS (numerical / quantisation floor)
 
@@ -95,16 +95,19 @@ def high_pass(r: np.ndarray, dt: float) -> np.ndarray:
     return r - savgol_filter(r, w, 2)
 
 
-def coloured_model(residual: np.ndarray, meas: np.ndarray, dt: float = 1e-3, order: int = AR_ORDER) -> NoiseModel:
+def coloured_model(residual: np.ndarray, meas: np.ndarray, dt: float = 1e-3, order: int = AR_ORDER,
+                   high_pass_first: bool = True) -> NoiseModel:
     """Noise model from the high-frequency content of the residual of the best model found.
 
     A model error slower than HIGH_PASS_S is removed before the AR fit, so a discrepancy the
     candidates have not yet explained is not mistaken for coloured noise (which would whiten it
-    away); the robust scale keeps short, sharp model errors out of the innovation level."""
+    away); the robust scale keeps short, sharp model errors out of the innovation level. With
+    ``high_pass_first=False`` (the residual of a final model, which should be noise alone) the AR
+    model also sees the slow part of the noise, which an offset or a gain would otherwise absorb."""
     fl = floors(meas)
     sig, ar, white = {}, {}, {}
     for i, ch in enumerate(FIT_CHANNELS):
-        r = high_pass(residual[i], dt)
+        r = high_pass(residual[i], dt) if high_pass_first else residual[i] - np.median(residual[i])
         white[ch] = max(high_frequency_sigma(r), fl[ch])
         a, s = _fit_ar(r, order)
         if s < fl[ch]:

@@ -46,6 +46,10 @@ def cause_record(v) -> dict:
             "interval_excludes_no_effect": v.excludes_no_effect,
             "ambiguous_with": list(v.ambiguous_with),
             "kind": "sensor calibration" if v.candidate.sensor else "physical effect",
+            "confirmation": None if v.confirmation is None else {
+                "delta_bic": v.confirmation.delta_bic, "null_threshold": v.confirmation.null_threshold,
+                "cv_gain": v.confirmation.cv_gain, "accepted": v.confirmation.accepted,
+                "noise": "AR model of the final residual, slow part included"},
         },
     }
 
@@ -87,7 +91,7 @@ def summary(d: Diagnosis, data_path: str) -> str:
     conc = d.discrepancy["concentration"]
     L.append(f"  residual concentrates in {conc['peak_window_s'][0]:g}-{conc['peak_window_s'][1]:g} s "
              f"({conc['peak_share']:.0%} of its energy in {conc['window_s']:g} s)")
-    L.append("candidates (step, BIC gain vs null threshold, cv gain, verdict):")
+    L.append("candidates (step 1 alone, 2 paired with the best, 3 final re-test; BIC gain vs null threshold, cv gain):")
     for v in d.verdicts:
         verdict = "ACCEPTED" if v.accepted else "rejected: " + "; ".join(v.failed_tests()[:2])
         L.append(f"  {v.step} {v.candidate.id:<24} {v.delta_bic:12.1f} vs {v.null_threshold:9.1f}  "

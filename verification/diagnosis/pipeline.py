@@ -26,7 +26,7 @@ from model.params import Config
 
 from . import decision as D
 from . import residuals as R
-from .candidates import Candidate, ParamSpec, candidates, grid_neighbours, merge
+from .candidates import SENSOR, Candidate, ParamSpec, candidates, grid_neighbours, merge
 from .data import Measured
 from .fitting import Engine, Fit, residual, sensor_basis
 from .noise import NoiseModel, coloured_model, white_model
@@ -230,6 +230,42 @@ def select(eng: Engine, noise: NoiseModel, cands: list[Candidate], seed: int, wi
     return verdicts, causes, state, noise
 
 
+def _without(state: ModelState, effect: str) -> ModelState:
+    """The model less one member, the others at their fitted values."""
+    if effect == SENSOR:
+        return ModelState(dict(state.assign), list(state.specs), list(state.theta), False, [0.0, 0.0],
+                          [m for m in state.members if m != effect])
+    keep = [j for j, p in enumerate(state.specs) if p.effect != effect]
+    return ModelState({e: v for e, v in state.assign.items() if e != effect}, [state.specs[j] for j in keep],
+                      [state.theta[j] for j in keep], state.sensor, list(state.beta),
+                      [m for m in state.members if m != effect])
+
+
+def confirm(eng: Engine, cands: list[Candidate], causes: list, state: ModelState, seed: int, wins: dict, n_rep: int):
+    """Re-test each member of the final model against the others, with the noise model of the final
+    residual taken whole (no high-pass): if the model is right that residual is the noise, slow part
+    included, so the tests are honest; a member that no longer passes is dropped."""
+    noise = coloured_model(eng.problem.meas - _state_outputs(eng, state), eng.problem.meas,
+                           eng.problem.measured.dt, high_pass_first=False)
+    by_id = {c.id: c for c in cands}
+    checks = []
+    for member in list(state.members):
+        rest = _without(state, member)
+        v = evaluate_step(eng, noise, rest, [by_id[member]], 3, seed, wins, n_rep)[0]
+        checks.append(v)
+        for c in causes:
+            if c.candidate.id == member:
+                c.confirmation = v
+        if not v.accepted:
+            state = rest
+    kept = set(state.members)
+    causes = [c for c in causes if c.candidate.id in kept or
+              (c.ambiguous_with and any(a in kept for a in c.ambiguous_with))]
+    for c in causes:
+        c.ambiguous_with = [a for a in c.ambiguous_with if a in kept or any(x.candidate.id == a for x in causes)]
+    return checks, causes, state, noise
+
+
 def _state_outputs(eng: Engine, state: ModelState) -> np.ndarray:
     Y = eng.problem.predict(state.assign).copy()
     if state.sensor:
@@ -313,6 +349,9 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
                     best_ssr, best_res = s, P.meas - Y
         noise = coloured_model(best_res, P.meas, measured.dt)
         verdicts, causes, state, noise = select(eng, noise, cands, seed, wins, n_rep)
+        if causes:
+            checks, causes, state, noise = confirm(eng, cands, causes, state, seed, wins, n_rep)
+            verdicts.extend(checks)
         t_sel = time.perf_counter()
         all_ch = FIT_CHANNELS + REPORT_CHANNELS
         base_pred, base_res = _prediction(eng, ModelState(), all_ch)
