@@ -23,6 +23,7 @@ from model.scenario import Scenario
 from .candidates import ParamSpec, assignment_from, key, merge
 from .data import Measured
 from .noise import NoiseModel
+from ..errors import SimulationDiverged as VerifyDiverged
 from .replay import FIT_CHANNELS, FIT_DT, configure, replay, scenario_for
 
 ROBUST_LOSS = "soft_l1"
@@ -30,6 +31,7 @@ F_SCALE = 3.0          # whitened units: residual samples beyond ~3 sigma count 
 JAC_STEP = 0.005       # forward-difference step, fraction of the parameter's physical range
 CI_STEP = 0.01         # central-difference step for the Jacobian-based intervals
 CACHE = 256
+DIVERGED_OFFSET = 1e3  # mm/s and A added to the outputs of a diverging candidate configuration
 
 
 class Problem:
@@ -53,9 +55,16 @@ class Problem:
         if k in self._cache:
             self._cache.move_to_end(k)
             return self._cache[k]
-        rep = replay(configure(self.base, assignment), self.measured, self.scenario, self.dt)
+        try:
+            rep = replay(configure(self.base, assignment), self.measured, self.scenario, self.dt)
+            Y = np.vstack([rep.outputs[ch] for ch in FIT_CHANNELS])
+        except VerifyDiverged:
+            if not assignment:
+                raise  # the base model itself cannot replay the record: an error for the user
+            # a candidate setting that diverges is a model that cannot be right: it scores as a fit
+            # off by far more than any measured discrepancy, so no grid or fit ever chooses it
+            Y = self.predict({}) + DIVERGED_OFFSET
         self.n_sims += 1
-        Y = np.vstack([rep.outputs[ch] for ch in FIT_CHANNELS])
         self.remember(assignment, Y)
         return Y
 
