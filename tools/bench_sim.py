@@ -1,0 +1,265 @@
+"""Benchmark of the compiled simulator, its step-size convergence, and a solve_ivp (LSODA) cross-check.
+
+For both paper scenarios (configuration ``full``) this prints:
+
+1. the compiled kernel's wall time (warm: one run discarded so numba's compilation / cache load is
+   excluded; median of several runs), real-time factor and steps per second;
+2. step-size convergence: the paper's indexes at the configured dt and at dt/2, with the relative
+   change of each (issue 2 asks for under 1 %);
+3. the same scenario integrated by ``scipy.integrate.solve_ivp(method='LSODA')`` on the plain-Python
+   transcription of the same equations (tools/ivp_reference.py), with the speed ratio, the index
+   agreement (``verification.metrics`` on both results) and the agreement of the sampled signals;
+   and, to show where the E_vmax difference comes from, the kernel's E_vmax at dt/2, dt/4, dt/8
+   (it converges to the LSODA value); and the reference's sensitivity to its own
+   regularisation constants.
+
+Timings are from a machine whose two cores are shared with other work: treat them as pessimistic.
+The load average is printed with them. Exit status 1 if a check fails (convergence >= 1 %,
+or kernel / LSODA disagreement beyond the stated tolerances), else 0.
+
+    python tools/bench_sim.py            # full run, a few minutes at most
+    python tools/bench_sim.py --quick    # one timing run, 6 s LSODA windows, no diagnosis sections
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import statistics
+import sys
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from model.result import SimResult  # noqa: E402
+from model.simulator import simulate  # noqa: E402
+from tools.ivp_reference import integrate  # noqa: E402
+from verification.cases import load_case  # noqa: E402
+from verification.evidence import case_config  # noqa: E402
+from verification.metrics import paper_indexes  # noqa: E402
+
+CASES = ("paper-5.1-triangular-load", "paper-5.2-triangular-speed")
+INDEXES = ("I_mo_A", "I_ma_A", "E_vmax_pct", "E_vmean_pct", "t_bf_l_s", "t_bf_u_s", "t_fb_l_s", "t_fb_u_s")
+CONVERGENCE_LIMIT_PCT = 1.0
+# Kernel vs LSODA reference: currents within 2 %, E_vmax within 5 % (a peak at a contact transient:
+# the kernel's first-order step error and the continuous EMCU of the reference), E_vmean (a mean error near zero, in % of the amplitude) within 0.01
+# percentage points, switching clocks within 5 ms (1 ms log resolution).
+AGREE_PCT = {"I_mo_A": 2.0, "I_ma_A": 2.0, "E_vmax_pct": 5.0}
+AGREE_ABS = {"E_vmean_pct": 0.01}
+AGREE_CLOCK_S = 0.005
+RTF_TARGET = 100.0          # issue 2: the 5.2 scenario at least 100x faster than real time
+
+
+def rel_pct(a, b):
+    """Relative change of b from a in %, None if either is missing; 0 when both are zero."""
+    if a is None or b is None:
+        return None
+    if a == b:
+        return 0.0
+    return abs(b - a) / max(abs(a), abs(b)) * 100.0
+
+
+def fmt(v, nd=4):
+    if v is None:
+        return "-"
+    if isinstance(v, float) and not math.isfinite(v):
+        return "nan"
+    return f"{v:.{nd}f}"
+
+
+def truncate(res: SimResult, t_end: float) -> SimResult:
+    """The first ``t_end`` seconds of a result (channels and events), for a windowed comparison."""
+    keep = res.t <= t_end + 1e-9
+    return replace(res, t=res.t[keep], channels={k: v[keep] for k, v in res.channels.items()},
+                   events=[e for e in res.events if e[0] <= t_end + 1e-9], sim_time_s=t_end)
+
+
+def kernel_timing(cfg, scenario, repeats):
+    simulate(cfg, scenario)                         # warm: numba compilation or cache load
+    walls, totals = [], []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        res = simulate(cfg, scenario)
+        totals.append(time.perf_counter() - start)
+        walls.append(res.wall_s)
+    return res, statistics.median(walls), statistics.median(totals)
+
+
+def index_table(rows, head, out):
+    out(f"    {'index':<12}" + "".join(f"{h:>14}" for h in head))
+    for name, vals in rows:
+        out(f"    {name:<12}" + "".join(f"{v:>14}" for v in vals))
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--quick", action="store_true", help="one timing run, 6 s LSODA windows, no step / regularisation diagnosis")
+    ap.add_argument("--repeats", type=int, default=None, help="timing runs of the kernel (default 7, quick 1)")
+    ap.add_argument("--ivp-window", type=float, default=None,
+                    help="integrate only the first S seconds with LSODA (default: the whole scenario; quick: 6)")
+    ap.add_argument("--rtol", type=float, default=1e-6, help="LSODA relative tolerance (absolute: per state)")
+    args = ap.parse_args(argv)
+    repeats = args.repeats or (1 if args.quick else 7)
+    window = args.ivp_window if args.ivp_window is not None else (6.0 if args.quick else None)
+    out = print
+    ok = True
+    t_start = time.perf_counter()
+
+    la = os.getloadavg()
+    out("THSA simulator benchmark (tools/bench_sim.py" + (" --quick" if args.quick else "") + ")")
+    out(f"machine: {os.cpu_count()} CPUs, load average {la[0]:.1f} / {la[1]:.1f} / {la[2]:.1f} at start "
+        "(cores shared with other work: timings are pessimistic)")
+    cases = [load_case(cid) for cid in CASES]
+    cfgs = [case_config(c) for c in cases]
+    dt = cfgs[0].solver["dt"].si
+    out(f"configuration: full (fingerprint {cfgs[0].fingerprint()[:12]}), kernel dt = {dt:g} s, "
+        f"EMCU dt_ctrl = {cfgs[0].effective('control.dt_ctrl'):g} s, log period {cfgs[0].solver['log_dt'].si:g} s")
+
+    # ---------------------------------------------------------------- 1. kernel speed
+    out("")
+    out(f"1. Compiled kernel (numba), warm (first run discarded), median of {repeats} run(s)")
+    out(f"    {'case':<28}{'sim s':>7}{'steps':>10}{'kernel s':>10}{'RTF':>8}{'Msteps/s':>10}{'ns/step':>9}"
+        f"{'simulate() s':>14}")
+    base = {}
+    for case, cfg in zip(cases, cfgs):
+        res, wall, total = kernel_timing(cfg, case.scenario, repeats)
+        steps = int(round(case.duration_s / dt))
+        base[case.id] = (res, wall)
+        out(f"    {case.id:<28}{case.duration_s:>7.1f}{steps:>10d}{wall:>10.4f}{case.duration_s / wall:>7.0f}x"
+            f"{steps / wall / 1e6:>10.2f}{wall / steps * 1e9:>9.0f}{total:>14.4f}")
+    rtf52 = cases[1].duration_s / base[CASES[1]][1]
+    verdict = "PASS" if rtf52 >= RTF_TARGET else "FAIL"
+    out(f"    target (issue 2): {CASES[1]} at >= {RTF_TARGET:.0f}x real time on one core: {rtf52:.0f}x {verdict}")
+    out("    simulate() s = the whole call: parameters, speed-loop design (python-control), input sampling, kernel")
+
+    # ---------------------------------------------------------------- 2. step convergence
+    out("")
+    out(f"2. Step-size convergence: indexes at dt = {dt:g} s and dt/2 = {dt / 2:g} s")
+    worst_all = 0.0
+    for case, cfg in zip(cases, cfgs):
+        amp = case.amplitude_mm_s
+        a = paper_indexes(base[case.id][0], amp)
+        b = paper_indexes(simulate(cfg, case.scenario, dt=dt / 2), amp)
+        out(f"  {case.id}")
+        rows = []
+        worst = 0.0
+        for k in INDEXES:
+            r = rel_pct(a[k], b[k])
+            if (a[k] is None) != (b[k] is None):
+                r = math.inf
+            worst = max(worst, r or 0.0)
+            rows.append((k, (fmt(a[k]), fmt(b[k]), "-" if r is None else f"{r:.3f} %")))
+        index_table(rows, ("dt", "dt/2", "rel. change"), out)
+        out(f"    largest change {worst:.3f} % (limit {CONVERGENCE_LIMIT_PCT:g} %): "
+            f"{'PASS' if worst < CONVERGENCE_LIMIT_PCT else 'FAIL'}")
+        worst_all = max(worst_all, worst)
+    ok &= worst_all < CONVERGENCE_LIMIT_PCT
+    out("    (switching clocks are recorded at the 1 ms log samples, so they move in 1 ms quanta)")
+
+    # ---------------------------------------------------------------- 3. solve_ivp LSODA
+    out("")
+    out(f"3. scipy.integrate.solve_ivp(method='LSODA'), plain-Python RHS (tools/ivp_reference.py), rtol = "
+        f"{args.rtol:g}, per-state atol")
+    if window is not None:
+        out(f"   window: the first {window:g} s of each scenario (inputs of the full scenario; the kernel's "
+            "result is cut at the same time)")
+    out(f"    {'case':<28}{'window s':>9}{'LSODA s':>9}{'RTF':>8}{'nfev':>9}{'njev':>7}{'us/RHS':>8}"
+        f"{'LSODA/kernel':>14}")
+    ivp = {}
+    for case, cfg in zip(cases, cfgs):
+        t_end = case.duration_s if window is None else min(window, case.duration_s)
+        runs = [integrate(cfg, case.scenario, t_end=t_end, rtol=args.rtol) for _ in range(1 if args.quick else 3)]
+        r = runs[-1]
+        wall = statistics.median(x.wall_s for x in runs)
+        k_wall = base[case.id][1] * t_end / case.duration_s
+        nfev = int(r.summary["nfev"])
+        ivp[case.id] = (r, t_end)
+        out(f"    {case.id:<28}{t_end:>9.1f}{wall:>9.3f}{t_end / wall:>7.1f}x{nfev:>9d}{int(r.summary['njev']):>7d}"
+            f"{wall / nfev * 1e6:>8.1f}{wall / k_wall:>13.1f}x")
+    out("    LSODA/kernel = LSODA wall time / compiled-kernel wall time for the same window (kernel time pro rata)")
+    out("    nfev includes the finite-difference Jacobian columns (about 30 calls per njev)")
+    out("    agreement tolerances: currents 2 %, E_vmax 5 %, E_vmean 0.01 percentage point, clocks 5 ms")
+
+    for case, cfg in zip(cases, cfgs):
+        r, t_end = ivp[case.id]
+        k = truncate(base[case.id][0], t_end)
+        amp = case.amplitude_mm_s
+        a, b = paper_indexes(k, amp), paper_indexes(r, amp)
+        out("")
+        out(f"  {case.id}: paper indexes, kernel (dt = {dt:g} s) vs LSODA reference, first {t_end:g} s")
+        rows = []
+        for name in INDEXES:
+            if name.startswith("t_"):
+                d = None if (a[name] is None or b[name] is None) else abs(a[name] - b[name])
+                bad = (a[name] is None) != (b[name] is None) or (d is not None and d > AGREE_CLOCK_S)
+                rows.append((name, (fmt(a[name], 3), fmt(b[name], 3), "-" if d is None else f"{d * 1e3:.0f} ms")))
+            elif name in AGREE_ABS:
+                d = None if (a[name] is None or b[name] is None) else abs(a[name] - b[name])
+                bad = (a[name] is None) != (b[name] is None) or (d is not None and d > AGREE_ABS[name])
+                rows.append((name, (fmt(a[name]), fmt(b[name]), "-" if d is None else f"{d:.4f} pt")))
+            else:
+                d = rel_pct(a[name], b[name])
+                bad = (a[name] is None) != (b[name] is None) or (d is not None and d > AGREE_PCT[name])
+                rows.append((name, (fmt(a[name]), fmt(b[name]), "-" if d is None else f"{d:.2f} %")))
+            ok &= not bad
+            if bad:
+                rows[-1] = (rows[-1][0], rows[-1][1][:2] + (rows[-1][1][2] + " FAIL",))
+        index_table(rows, ("kernel", "LSODA", "difference"), out)
+        n = min(len(k.t), len(r.t))
+        for ch, unit in (("trim_speed_mm_s", "mm/s"), ("motor_current_A", "A"), ("noback_lower_torque_Nm", "N*m"),
+                         ("nut_position_mm", "mm")):
+            diff = k[ch][:n] - r[ch][:n]
+            j = int(np.argmax(np.abs(diff)))
+            out(f"    {ch:<24} max |diff| {abs(diff[j]):9.4f} {unit:<5} at t = {k.t[j]:6.3f} s, rms {np.sqrt(np.mean(diff ** 2)):8.4f}"
+                f" (signal range {np.ptp(k[ch][:n]):8.3f})")
+        same = [e[:2] for e in k.events] == [e[:2] for e in r.events]
+        out(f"    ratchet switching events identical (time and kind, 1 ms samples): {'yes' if same else 'no'}")
+
+    if not args.quick:
+        out("")
+        out("  E_vmax of the kernel at smaller steps (first-order convergence towards the LSODA value):")
+        for case, cfg in zip(cases, cfgs):
+            t_end = ivp[case.id][1]
+            b = paper_indexes(ivp[case.id][0], case.amplitude_mm_s)["E_vmax_pct"]
+            parts = []
+            for div in (1, 2, 4, 8):
+                res = base[case.id][0] if div == 1 else simulate(cfg, case.scenario, dt=dt / div)
+                a = paper_indexes(truncate(res, t_end), case.amplitude_mm_s)["E_vmax_pct"]
+                parts.append(f"dt/{div}: {fmt(a, 3)} ({rel_pct(b, a):.2f} %)")
+            out(f"    {case.id:<28} LSODA {fmt(b, 3)}; kernel " + ", ".join(parts))
+        out("    the peak error sits at a contact transient (5.1: load-path backlash crossing; 5.2: pawl engagement"
+            " at the reversal)")
+        out("")
+        out("  The reference's own regularisation (tools/ivp_reference.py): largest index change against its defaults")
+        variants = (("s_breakaway", 0.8), ("s_breakaway", 0.97), ("tau_project", 1e-5), ("p_layer", 1e-5),
+                    ("w_eff_band", 0.002))
+        for case in cases:
+            cfg = case_config(case)
+            r0, t_end = ivp[case.id]
+            a = paper_indexes(r0, case.amplitude_mm_s)
+            parts = []
+            for key, val in variants:
+                b = paper_indexes(integrate(cfg, case.scenario, t_end=t_end, rtol=args.rtol, **{key: val}),
+                                  case.amplitude_mm_s)
+                worst = max((rel_pct(a[n], b[n]) or 0.0) for n in AGREE_PCT)
+                d_mean = abs((a["E_vmean_pct"] or 0.0) - (b["E_vmean_pct"] or 0.0))
+                clocks = max((abs(a[n] - b[n]) for n in INDEXES if n.startswith("t_") and a[n] is not None
+                              and b[n] is not None), default=0.0)
+                same = all((a[n] is None) == (b[n] is None) for n in INDEXES)
+                parts.append(f"{key}={val:g}: {worst:.3f} %, E_vmean {d_mean:.4f} pt, clocks {clocks * 1e3:.0f} ms"
+                             + ("" if same else ", an event appears/disappears"))
+            out(f"    {case.id}")
+            for part in parts:
+                out(f"      {part}")
+
+    out("")
+    out(f"overall: {'PASS' if ok else 'FAIL'}; benchmark wall time {time.perf_counter() - t_start:.0f} s")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
