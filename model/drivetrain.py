@@ -58,6 +58,14 @@ MAX_TRAVEL = 0.5          # m of nut travel
 MAX_CURRENT = 200.0       # A
 
 
+TINY = 1e-200  # below this a decaying state is flushed to zero: subnormal floats cost ~100x per operation
+
+
+@njit(cache=True, inline="always")
+def _ftz(x):
+    return 0.0 if abs(x) < TINY else x
+
+
 @njit(cache=True)
 def _event(events, summary, t, code, value):
     n = int(summary[S_n_events])
@@ -422,6 +430,11 @@ def run_kernel(p, x0, cmd, load, faults, n_steps, log, events, summary):
         c_n = d_sn * a_x * a_x + (d_sec if rn_closed else 0.0) + c_stop + c_snf * sa * sa
         f_n = -F_nb * a_x - F_snt * sa - F_rn - F_L + F_stop
         v_n += dt * f_n / (m_hs + dt * c_n)
+
+        # Resting wheels and unloaded bristles decay geometrically under the implicit damping:
+        # flush them to zero before they reach the (slow) subnormal range.
+        w_u = _ftz(w_u); w_l = _ftz(w_l); F_ru = _ftz(F_ru); F_rl = _ftz(F_rl)
+        F_du = _ftz(F_du); F_dl = _ftz(F_dl); F_br = _ftz(F_br); w_m = _ftz(w_m); w_s = _ftz(w_s)
 
         # ------------------------------------------------------------ position update
         th_m += dt * w_m
