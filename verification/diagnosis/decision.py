@@ -133,6 +133,12 @@ def cv_gain(e0: np.ndarray, B0, ek: list[np.ndarray], Bk: list, blocks: np.ndarr
     return 1.0 - held_c / held0 if held0 > 0 else 0.0
 
 
+def base_heldout(e0: np.ndarray, B0, blocks: np.ndarray, folds: int = N_FOLDS) -> list[float]:
+    """Held-out SSR of the current model on each fold (its sensor coefficients refitted without it)."""
+    s0 = _block_sums(e0, B0, blocks, folds)
+    return [_heldout(*s0, j)[0] for j in range(folds)]
+
+
 def intervals(specs: list[ParamSpec], theta: list[float], cov: np.ndarray) -> dict[str, list[float]]:
     out = {}
     for j, p in enumerate(specs):

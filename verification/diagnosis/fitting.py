@@ -186,11 +186,12 @@ def _profile_pass(cost, x0: np.ndarray, specs: list[ParamSpec], lo, hi, span) ->
 
 
 def covariance(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], fit: Fit, fixed: dict, sensor: bool):
-    """Jacobian-based covariance of (theta..., [gain - 1, offset]) at the fit, scaled by SSR / (n - k)."""
+    """Jacobian-based covariance of (theta..., [gain - 1, offset]) at the fit, scaled by SSR / (n - k),
+    and the Jacobian itself (d whitened residual / d parameter)."""
     z = noise.stack(problem.meas)
     cols = []
     for j, p in enumerate(specs):
-        h = CI_STEP * p.span
+        h = min(CI_STEP * p.span, CI_STEP * abs(fit.theta[j]) + 1e-4 * p.span)  # local: contact valleys are narrow
         up = list(fit.theta)
         dn = list(fit.theta)
         up[j] = min(p.hi, up[j] + h)
@@ -208,7 +209,7 @@ def covariance(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], fit:
         cov = np.linalg.inv(J.T @ J) * s2
     except np.linalg.LinAlgError:
         cov = np.full((k, k), np.inf)
-    return cov
+    return cov, J
 
 
 def _fixed_beta_residual(problem, noise, assignment, sensor, beta, z):
@@ -237,8 +238,21 @@ def _refine_task(args):
     noise, specs, fixed, sensor, starts, mask, max_nfev, want_cov = args
     # a fit on a fold's training blocks starts at the full-record optimum: no line search needed
     fit = refine(_PROBLEM, noise, specs, fixed, sensor, starts, mask, max_nfev, profile=mask is None)
-    cov = covariance(_PROBLEM, noise, specs, fit, fixed, sensor) if want_cov else None
-    return fit, cov
+    cov, J = covariance(_PROBLEM, noise, specs, fit, fixed, sensor) if want_cov else (None, None)
+    return fit, cov, J
+
+
+def heldout_ssr(problem: Problem, noise: NoiseModel, specs, sensor: bool, start, train: np.ndarray, max_nfev: int) -> float:
+    """Refit on the training samples (from ``start``), return the SSR on the others."""
+    fit = refine(problem, noise, specs, {}, sensor, [list(start)], train, max_nfev, profile=False)
+    e = _fixed_beta_residual(problem, noise, fit.assignment, sensor, fit.beta, noise.stack(problem.meas))
+    held = e[~train]
+    return float(held @ held)
+
+
+def _cv_task(args):
+    noise, specs, sensor, start, train, max_nfev = args
+    return heldout_ssr(_PROBLEM, noise, specs, sensor, start, train, max_nfev)
 
 
 class Engine:
@@ -262,12 +276,19 @@ class Engine:
             self.problem.remember(a, Y)
         return out
 
-    def refine_many(self, tasks: list[tuple]) -> list[tuple[Fit, np.ndarray | None]]:
+    def refine_many(self, tasks: list[tuple]) -> list[tuple]:
         if self._pool is None:
             global _PROBLEM
             _PROBLEM = self.problem
             return [_refine_task(t) for t in tasks]
         return list(self._pool.map(_refine_task, tasks))
+
+    def cv_many(self, tasks: list[tuple]) -> list[float]:
+        if self._pool is None:
+            global _PROBLEM
+            _PROBLEM = self.problem
+            return [_cv_task(t) for t in tasks]
+        return list(self._pool.map(_cv_task, tasks))
 
     def close(self) -> None:
         if self._pool is not None:

@@ -137,13 +137,22 @@ def evaluate_step(eng: Engine, noise: NoiseModel, current: ModelState, cands: li
     # Refine only what can still be accepted (the grid's BIC and cross-validation tests decide): elsewhere
     # the best grid point is reported as it is.
     todo = [i for i, (c, _s, _sp, _st, _g, thr, dbic_grid, cv) in enumerate(pending)
-            if dbic_grid > max(thr, 0.0) and cv > 0]
+            if dbic_grid > max(thr, 0.0)]
     tasks = [(noise, pending[i][2], {}, pending[i][1], pending[i][3], None, REFINE_NFEV, True) for i in todo]
     refined = dict(zip(todo, eng.refine_many(tasks)))
+    # Blocked cross-validation of the refined fits: refit on the other folds from the full-record
+    # optimum, error on the held-out fold (the grid's per-fold choice is erratic in narrow valleys).
+    cv_tasks = [(noise, pending[i][2], pending[i][1], refined[i][0].theta, blocks != j, FOLD_NFEV)
+                for i in todo for j in range(D.N_FOLDS)]
+    held = eng.cv_many(cv_tasks) if cv_tasks else []
+    held0 = sum(D.base_heldout(e0_raw, B0, blocks))
+    cv_refined = {i: (1.0 - sum(held[k * D.N_FOLDS:(k + 1) * D.N_FOLDS]) / held0 if held0 > 0 else 0.0)
+                  for k, i in enumerate(todo)}
     verdicts = []
     for i, (c, sensor, specs, starts, gs, thr, dbic_grid, cv) in enumerate(pending):
         if i in refined:
-            fit, cov = refined[i]
+            fit, cov, _J = refined[i]
+            cv = cv_refined[i]
         else:
             k = int(np.argmin(gs.ssr))
             a = points[c.id][k]
@@ -298,7 +307,7 @@ def _heldout(eng: Engine, noise: NoiseModel, state: ModelState | None) -> dict:
         tasks = [(noise, state.specs, {}, state.sensor, [list(state.theta)], stacked != j, FOLD_NFEV, False)
                  for j in range(folds)]
         fits = eng.refine_many(tasks)
-        for fit, _ in fits:
+        for fit, _cov, _J in fits:
             Y = P.predict(fit.assignment).copy()
             if state.sensor:
                 i = FIT_CHANNELS.index("motor_current_A")
