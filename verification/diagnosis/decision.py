@@ -6,8 +6,9 @@ accepted only if every test passes:
 1. information criterion: its grid-profile BIC gain ``SSR_0 - min_k SSR_k - p ln n`` beats the
    ``1 - alpha / m`` quantile of the same statistic over replicates of the fitted current model
    with the measured noise (a fixed BIC threshold flags effects on clean, long records);
-2. blocked cross-validation: choosing its grid point on the other time blocks lowers the error on
-   each held-out block, summed over blocks (``cv_gain > 0``);
+2. blocked cross-validation: refitted on the other folds (time segments dealt in turn), it lowers
+   the error on the held-out fold, summed over folds (``cv_gain > 0``); candidates not refined are
+   cross-validated on their grid (the grid point chosen on the training folds);
 3. its fitted parameters are away from their physical bounds and their 95 % intervals exclude the
    value meaning "no effect";
 4. its residual signature matches: the error it removes lies where its physics acts.

@@ -10,6 +10,8 @@
 3. step 2: the best accepted candidate plus each of the next best ones (pairs), fitted jointly,
    tested against replicates of the fitted single-effect model;
 4. causes: the accepted ones; alternatives that the data do not tell apart are listed as ambiguous;
+   step 3 re-tests each member of the final model against the others with the noise model of the
+   final residual taken whole (slow noise included) and drops what no longer passes;
 5. gain: baseline vs extended vs measured (fit %, NRMSE, held-out error on time blocks refitted
    without them, the paper's indexes).
 """
@@ -17,7 +19,6 @@ from __future__ import annotations
 
 import math
 import time
-import zlib
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -26,7 +27,7 @@ from model.params import Config
 
 from . import decision as D
 from . import residuals as R
-from .candidates import SENSOR, Candidate, ParamSpec, candidates, grid_neighbours, merge
+from .candidates import SENSOR, Candidate, candidates, grid_neighbours, merge
 from .data import Measured
 from .fitting import Engine, Fit, residual, sensor_basis
 from .noise import NoiseModel, coloured_model, white_model
@@ -134,8 +135,8 @@ def evaluate_step(eng: Engine, noise: NoiseModel, current: ModelState, cands: li
     for p, null in zip(pending, nulls):
         p[5] = D.threshold(null, len(cands))
         p[4].d = None  # the grid's predictions are no longer needed
-    # Refine only what can still be accepted (the grid's BIC and cross-validation tests decide): elsewhere
-    # the best grid point is reported as it is.
+    # Refine only what can still be accepted (the grid's BIC test decides): elsewhere the best grid
+    # point is reported as it is, with the grid's cross-validation.
     todo = [i for i, (c, _s, _sp, _st, _g, thr, dbic_grid, cv) in enumerate(pending)
             if dbic_grid > max(thr, 0.0)]
     tasks = [(noise, pending[i][2], {}, pending[i][1], pending[i][3], None, REFINE_NFEV, True) for i in todo]
