@@ -174,3 +174,35 @@ def test_signature_matches_only_when_the_removed_error_lies_in_the_expected_wind
     improvement[120:180] = 1.0
     assert D.signature_match(improvement, wins, ("speed_reversal",))["matches"]
     assert not D.signature_match(improvement, wins, ("steady",))["matches"]
+
+
+def test_diagnosis_report_is_self_contained_and_escapes_what_it_shows():
+    from reports.diagnosis_report import render_diagnosis
+
+    t = np.arange(0, 2.0, 0.001)
+    ch = {"trim_speed_mm_s": np.sin(t), "motor_current_A": np.cos(t), "speed_cmd_mm_s": np.sin(t), "load_force_N": 1e3 * t}
+    sig = {c: {w: {"time_share": 0.1, "energy_share": 0.2, "enrichment": 2.0} for w in
+               ("speed_reversal", "load_reversal", "aiding_high_load", "opposing_high_load", "low_speed", "steady")}
+           for c in ("trim_speed_mm_s", "motor_current_A")}
+    white = {c: {"lags_s": [0.0, 0.001], "acf": [1.0, 0.1], "bound_99": 0.05, "acf_outside_fraction": 0.5,
+                 "ccf_speed_cmd_mm_s": {"max_abs": 0.1, "at_lag_s": 0.0}, "ccf_load_force_N": {"max_abs": 0.2, "at_lag_s": 0.01}}
+             for c in ("trim_speed_mm_s", "motor_current_A")}
+    disc = {"signature": sig, "signature_extended": sig, "whiteness": white, "whiteness_extended": white,
+            "concentration": {"peak_window_s": [0.5, 0.6], "peak_share": 0.4, "window_s": 0.1},
+            "noise": {"motor_current_A": {"marginal_sigma": 0.05, "white_sigma": 0.05, "ar": [0.1]}}}
+    entry = {"channels": {"motor_current_A": {"fit_pct": 90.0, "nrmse": 0.1, "max_error": 1.0}},
+             "heldout_rmse": {"motor_current_A": 0.1}, "heldout_error": 2.0, "indexes": {}}
+    result = {"causes": [{"effect": "<script>alert(1)</script>", "parameters": {"x": 1.0}, "intervals": {"x": [0.9, 1.1]},
+                          "evidence": {"physics": "a & b", "delta_bic": 50.0, "null_threshold": 1.0, "cv_gain": 0.5,
+                                       "signature": {"share_in_expected": 0.9, "expected_windows": ["steady"], "enrichment": 2.0},
+                                       "ambiguous_with": [], "kind": "physical effect"}}],
+              "candidates": [], "gain": {"baseline": entry, "extended": {**entry, "heldout_reduction_pct": 50.0}, "measured": {"indexes": {}}}}
+    keys = ("I_mo_A", "I_ma_A", "E_vmax_pct", "E_vmean_pct", "t_bf_l_s", "t_bf_u_s", "t_fb_l_s", "t_fb_u_s")
+    for e in (entry, result["gain"]["extended"], result["gain"]["measured"]):
+        e["indexes"] = {k: None for k in keys}
+    html = render_diagnosis(result, {"t": t, "measured": ch, "baseline": ch, "extended": ch}, disc,
+                            {"data": "rig.csv", "base": "baseline", "duration_s": 2.0, "rate_hz": 1000.0, "seed": 0,
+                             "wall_s": 1.0, "jobs": 1, "when": "today"})
+    assert "<script>alert" not in html and "&lt;script&gt;alert(1)&lt;/script&gt;" in html
+    assert "a &amp; b" in html
+    assert html.count("<svg") == 4 and "src=" not in html and "<link" not in html
