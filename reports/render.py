@@ -59,6 +59,12 @@ def matrix_rows(requirements: list[Mapping]) -> list[dict]:
             crit = [c for c in r["criteria"] if c["case"] == cell["id"]]
             title = "; ".join(f"{c['metric']} {c['op']} {c['threshold']} {c['unit']}: {_value(c['value'])} ({c['status']})" for c in crit)
             out[cell["id"]] = {"status": cell["status"], "margin": cell["margin"], "title": title}
+        for c in r.get("campaigns") or []:  # a campaign column: its statistical verdict, linked to its report
+            cell = out.get(f"campaign:{c['campaign']}")
+            if cell is not None:
+                cell.update(href=c["report"], p_upper=c["p_upper"],
+                            title=f"P(violation) <= {_num(c['p_upper'])} ({100 * c['confidence']:g} %) with "
+                                  f"{c['failures']}/{c['samples']} failures, target {c['target']:g} ({c['status']})")
         return out
 
     def walk(rid: str, depth: int, via: str | None, trail: tuple) -> None:
@@ -78,8 +84,10 @@ def matrix_rows(requirements: list[Mapping]) -> list[dict]:
 def render_traceability(results: Mapping, plots: Mapping[str, str]) -> str:
     reqs = results["requirements"]
     columns = sorted({cell["id"] for r in reqs for cell in r["cases"]})
+    reports = {f"campaign:{c['campaign']}": c["report"] for r in reqs for c in r.get("campaigns") or []}
     return environment().get_template("traceability.html.j2").render(
         results=results, s=results["summary"], rows=matrix_rows(reqs), requirements=reqs, columns=columns,
+        campaign_reports=reports,
         cases=results["cases"], case_ids={c["id"] for c in results["cases"]},
         types=sorted({r["type"] for r in reqs}), levels=sorted({r["level"] for r in reqs}),
         plots={k: Markup(v) for k, v in plots.items()})

@@ -36,6 +36,14 @@ def register(sub) -> None:
     p.add_argument("--jobs", type=int, default=None, metavar="N", help="parallel processes (default: the core count)")
     p.add_argument("--no-explore", action="store_true",
                    help="skip the ci exploration profile of requirements with an 'exploration:' block")
+    p.add_argument("--campaigns", action="store_true",
+                   help="also run (or resume) every campaign spec that declares a P(violation) target, into OUT/campaigns/")
+    p.add_argument("--campaign-samples", type=int, default=None, metavar="N",
+                   help="samples per campaign (default: each spec's own count); with --campaigns")
+    p.add_argument("--campaign-specs", type=Path, default=None, metavar="DIR",
+                   help="campaign spec directory (default: verification/campaigns/); with --campaigns")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="run the campaigns on an existing Dask cluster, e.g. tcp://host:8786; with --campaigns")
     p.set_defaults(func=cmd_run)
 
     p = sub.add_parser("review", help="re-stamp reviewed items: rewrites only their 'reviewed:' line")
@@ -132,12 +140,26 @@ def cmd_run(args) -> int:
                 raise InputError(f"unknown requirement '{rid}'{suggest(rid, known)}", field="--only")
     if args.jobs is not None and args.jobs < 1:
         raise InputError("--jobs must be at least 1", field="--jobs")
+    for flag, value in (("--campaign-samples", args.campaign_samples), ("--campaign-specs", args.campaign_specs),
+                        ("--scheduler", args.scheduler)):
+        if value is not None and not args.campaigns:
+            raise InputError("needs --campaigns", field=flag)
+    if args.campaign_samples is not None and args.campaign_samples < 1:
+        raise InputError("must be at least 1", field="--campaign-samples")
+    if args.campaign_specs is not None and not args.campaign_specs.is_dir():
+        raise InputError("not a directory", path=str(args.campaign_specs), field="--campaign-specs")
     ensure_writable(args.out)
     show, tty = _progress()
     from .explore import run_hook  # issue 5: the ci exploration profile, counterexamples under OUT/found/
 
     explore = None if args.no_explore else run_hook(args.out, jobs=args.jobs, progress=show)
-    ev = run_requirements(checked, jobs=args.jobs, only=args.only, progress=show, explore=explore)
+    campaigns = None
+    if args.campaigns:
+        from .cli_campaign import run_hook as campaign_hook  # issue 7: statistical verdicts, under OUT/campaigns/
+
+        campaigns = campaign_hook(args.out, jobs=args.jobs, scheduler=args.scheduler, samples=args.campaign_samples,
+                                  specs_dir=args.campaign_specs, progress=True)
+    ev = run_requirements(checked, jobs=args.jobs, only=args.only, progress=show, explore=explore, campaigns=campaigns)
     if tty:
         print()
     results = write_artifacts(args.out, ev, checked)

@@ -19,6 +19,7 @@ from .requirements import Criterion, Requirement
 PASS, FAIL, NOT_RUN, JUSTIFIED = "pass", "fail", "not-run", "justified"
 SEVERITY = {FAIL: 3, NOT_RUN: 2, JUSTIFIED: 1, PASS: 0}
 EXPLORATION = "exploration"
+CAMPAIGN = "campaign:"  # pseudo-case column of a campaign's statistical verdict: campaign:<spec id>
 
 
 @dataclass
@@ -66,6 +67,7 @@ class RequirementVerdict:
     reason: str
     stamp: str
     exploration: dict | None = None
+    campaigns: list = field(default_factory=list)  # statistical verdicts of the campaigns naming it
 
     @property
     def id(self) -> str:
@@ -162,14 +164,32 @@ def _exploration_verdict(req: Requirement, result: Mapping) -> CriterionVerdict:
     return CriterionVerdict(req.id, crit, EXPLORATION, FAIL if falsified else PASS, falsified, n, n, why)
 
 
+def _campaign_verdict(req: Requirement, stamp: str, v: Mapping) -> CriterionVerdict:
+    """A campaign's statistical verdict (P(violation) <= target) counts as one more verdict; only a
+    demonstrated target passes (fail and inconclusive are FAIL). Margin (target - upper bound) / target."""
+    target, upper = float(v["target"]), float(v["p_upper"])
+    ok = v["status"] == PASS
+    n = (target - upper) / target
+    why = "" if ok else (f"P(violation) <= target not demonstrated: upper bound {upper:.3g} at "
+                         f"{100 * float(v['confidence']):g} % with {v['samples']} samples"
+                         + (f" ({v['reason']})" if v["status"] == FAIL else ""))
+    crit = Criterion("P(violation)", "<=", target, "", ())
+    case = f"{CAMPAIGN}{v['campaign']}"
+    return CriterionVerdict(req.id, crit, case, PASS if ok else FAIL, upper, target - upper, n, why,
+                            verdict_fingerprint(stamp, case, str(v.get("report", ""))))
+
+
 def worst(statuses) -> str:
     statuses = list(statuses)
     return max(statuses, key=SEVERITY.__getitem__) if statuses else NOT_RUN
 
 
 def evaluate(checked: Checked, outcomes: Mapping[str, CaseOutcome], only: set[str] | None = None,
-             exploration: Mapping[str, Mapping] | None = None) -> Evaluation:
-    """Verdicts for every requirement (or those in ``only`` and what they derive from them)."""
+             exploration: Mapping[str, Mapping] | None = None,
+             campaigns: Mapping[str, list] | None = None) -> Evaluation:
+    """Verdicts for every requirement (or those in ``only`` and what they derive from them).
+
+    ``campaigns`` maps a requirement id to its campaigns' statistical verdicts (cli_campaign.run_hook)."""
     reqs = {r.id: r for r in checked.requirements}
     kids = children_of(checked.requirements)
     selected = set(reqs) if only is None else closure(only, kids)
@@ -184,6 +204,8 @@ def evaluate(checked: Checked, outcomes: Mapping[str, CaseOutcome], only: set[st
         ex = (exploration or {}).get(rid)
         if ex is not None:
             own.append(_exploration_verdict(req, ex))
+        stats = sorted((campaigns or {}).get(rid, []), key=lambda c: c["campaign"])
+        own += [_campaign_verdict(req, stamp, c) for c in stats]
         child_vs = [visit(k) for k in kids.get(rid, []) if k in selected]
         statuses = [v.status for v in own] + [c.status for c in child_vs]
         evidence = worst(statuses)
@@ -204,7 +226,8 @@ def evaluate(checked: Checked, outcomes: Mapping[str, CaseOutcome], only: set[st
             reasons.insert(0, f"justified: {waiver.reason} (approved by {waiver.approved_by})")
         susp = checked.suspects.get(rid, [])
         v = RequirementVerdict(req, status, evidence, margin, own, [c.id for c in child_vs], bool(susp), list(susp),
-                               "; ".join(dict.fromkeys(reasons)), stamp, dict(ex) if ex is not None else None)
+                               "; ".join(dict.fromkeys(reasons)), stamp, dict(ex) if ex is not None else None,
+                               [dict(c) for c in stats])
         done[rid] = v
         return v
 

@@ -18,7 +18,7 @@ from typing import Any, Callable, Mapping
 
 from .coverage import compute_coverage, load_band
 from .errors import InputError, SimulationDiverged
-from .evaluate import EXPLORATION, FAIL, JUSTIFIED, NOT_RUN, CaseOutcome, Evaluation, closure, evaluate, needed_cases
+from .evaluate import CAMPAIGN, EXPLORATION, FAIL, JUSTIFIED, NOT_RUN, CaseOutcome, Evaluation, closure, evaluate, needed_cases
 from .fingerprint import case_definition_fingerprint
 from .integrity import Checked, children_of
 
@@ -197,7 +197,8 @@ def results_dict(ev: Evaluation, checked: Checked, generated_at: str | None = No
     for v in ev.requirements:
         r = v.requirement
         cells = []
-        for cid in sorted(set(r.verified_by) | ({EXPLORATION} if v.exploration is not None else set())):
+        extra = ({EXPLORATION} if v.exploration is not None else set()) | {f"{CAMPAIGN}{c['campaign']}" for c in v.campaigns}
+        for cid in sorted(set(r.verified_by) | extra):
             cell = v.cell(cid)
             cells.append({"id": cid, "status": cell[0] if cell else NOT_RUN, "margin": _num(cell[1]) if cell else None})
         reqs.append({
@@ -215,6 +216,7 @@ def results_dict(ev: Evaluation, checked: Checked, generated_at: str | None = No
             } for c in v.criteria],
             "cases": cells,
             "exploration": _finite(v.exploration) if v.exploration is not None else None,
+            "campaigns": [_finite(c) for c in v.campaigns],
         })
     cases = []
     for cid, oc in ev.outcomes.items():
@@ -306,11 +308,14 @@ def junit_xml(results: Mapping) -> str:
 # ---------------------------------------------------------------- the whole run
 def run_requirements(checked: Checked, *, evidence: Evidence | None = None, jobs: int | None = None,
                      only: list[str] | None = None, progress: Progress | None = None,
-                     explore: Callable[[list, Mapping], Mapping[str, Mapping]] | None = None) -> Evaluation:
+                     explore: Callable[[list, Mapping], Mapping[str, Mapping]] | None = None,
+                     campaigns: Callable[[list, Mapping], Mapping[str, list]] | None = None) -> Evaluation:
     """Run the cases linked to the selected requirements and evaluate them.
 
     ``explore``, when given, is called with the selected requirements and the cases and returns
     ``{requirement id: {"falsified", "worst_margin", "counterexample", ...}}`` (issue 5's hook).
+    ``campaigns``, likewise, returns ``{requirement id: [statistical verdict, ...]}`` (issue 7's
+    ``cli_campaign.run_hook``).
     """
     kids = children_of(checked.requirements)
     selected = closure(set(only), kids) if only else {r.id for r in checked.requirements}
@@ -319,7 +324,10 @@ def run_requirements(checked: Checked, *, evidence: Evidence | None = None, jobs
     exploration = None
     if explore is not None:
         exploration = explore([r for r in checked.requirements if r.id in selected], checked.cases)
-    return evaluate(checked, outcomes, set(only) if only else None, exploration)
+    statistical = None
+    if campaigns is not None:
+        statistical = campaigns([r for r in checked.requirements if r.id in selected], checked.cases)
+    return evaluate(checked, outcomes, set(only) if only else None, exploration, statistical)
 
 
 def ensure_writable(out: Path) -> Path:
