@@ -5,7 +5,9 @@ description: >-
   stiffnesses and the screw-nut friction spread over their manufacturing tolerances, run through
   the paper's two scenarios, the four tracking quadrants and the two limit-load holds. The
   question is not "can it fail" (verify explore) but "how likely, and what drives it".
-samples: 2000
+# 3000: zero failures in N samples bounds P(violation) by 1 - 0.05^(1/N) at 95 %, which is below
+# the 1e-3 targets only from N = 2995.
+samples: 3000
 seed: 20261212
 design: lhs
 # 5e-5 s is within 0.5 % of the default 2e-5 s step on every paper index and 2.5x faster.
