@@ -42,7 +42,7 @@ from .layout import (
     K_R_s, K_T_block, K_T_pob, K_T_rw, K_T_tl, K_U_dc, K_alpha, K_b_pb, K_b_rn, K_b_sn, K_b_tb, K_beta,
     K_brakes_initial, K_clearance, K_d_att, K_d_g, K_d_p, K_d_ds, K_d_pb, K_d_sec, K_d_sn, K_d_stop, K_drive_on,
     K_dt, K_dt_ctrl, K_eta, K_f_c, K_fv_tot, K_half_backlash_g, K_i_g, K_jam_a_thr, K_jam_t_thr, K_jam_w_thr,
-    K_k_att, K_k_disk, K_k_ds, K_k_e, K_k_g, K_k_p, K_k_pl, K_k_pu, K_k_sec, K_k_sn, K_v_sn_band, K_k_stop,
+    K_k_att, K_k_br, K_k_disk, K_k_ds, K_k_e, K_k_g, K_k_p, K_k_pl, K_k_pu, K_k_sec, K_k_sn, K_v_sn_band, K_k_stop,
     K_k_t, K_lead, K_log_every, K_lvdt_t_thr, K_lvdt_thr, K_m_b, K_m_hs, K_m_st, K_m_ug, K_monitors_on,
     K_mu_c, K_mu_s, K_a_cmd, K_tau_cmd, K_tau_f, K_t_eng1, K_t_eng2, K_w_st, MAX_EVENTS, N_CHANNELS, S_brake1_time,
     S_brake2_time, S_det_time, S_fail_code, S_fail_time, S_frozen, S_max_disc, S_max_lvdt, S_monitor,
@@ -91,7 +91,7 @@ def run_kernel(p, x0, cmd, load, faults, n_steps, log, events, summary):
     # ---------------------------------------------------------------- parameters (SI)
     J_M = p[K_J_M]; fv = p[K_fv_tot]; k_t = p[K_k_t]; k_e = p[K_k_e]; R_s = p[K_R_s]; L_s = p[K_L_s]
     U_dc = p[K_U_dc]; I_max = p[K_I_max]
-    T_pob = p[K_T_pob]; t_eng1 = p[K_t_eng1]; t_eng2 = p[K_t_eng2]
+    T_pob = p[K_T_pob]; k_br = p[K_k_br]; t_eng1 = p[K_t_eng1]; t_eng2 = p[K_t_eng2]
     i_g = p[K_i_g]; k_g = p[K_k_g]; d_g = p[K_d_g]; eta = p[K_eta]; T_tl = p[K_T_tl]; hb_g = p[K_half_backlash_g]
     F_p = p[K_F_p]; J_rw = p[K_J_rw]; T_rw = p[K_T_rw]; k_p = p[K_k_p]; d_p = p[K_d_p]; w_st = p[K_w_st]
     mu_s = p[K_mu_s]; mu_c = p[K_mu_c]; clearance = p[K_clearance]; T_block = p[K_T_block]; k_disk = p[K_k_disk]
@@ -119,7 +119,6 @@ def run_kernel(p, x0, cmd, load, faults, n_steps, log, events, summary):
     w_per_v = i_g / l2pi                 # motor rad/s per nut m/s
     # Bristle damping (critical on the light side of each contact).
     c_disk = 2.0 * math.sqrt(k_disk * J_rw)
-    k_br = 500.0                         # N*m/rad, presliding stiffness of the POB (motor shaft)
     c_br = 2.0 * math.sqrt(k_br * J_M)
     v_sn = v_sn_band                     # m/s, sliding-speed band of the screw-nut friction
 

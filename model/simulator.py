@@ -57,7 +57,7 @@ def build_parameters(cfg: Config, dt: float | None = None, drive: bool = True, b
         "J_M": e("motor.n_rotors") * e("motor.J_m"), "fv_tot": e("motor.n_rotors") * e("motor.f_v"),
         "k_t": e("motor.k_t"), "k_e": e("motor.k_e"), "R_s": e("motor.R_s"), "L_s": e("motor.L_s"),
         "U_dc": e("motor.U_dc"), "I_max": e("motor.I_max"),
-        "T_pob": e("brake.T_POB"), "t_eng1": e("brake.t_engage"), "t_eng2": e("brake.t_engage_backup"),
+        "T_pob": e("brake.T_POB"), "k_br": e("brake.k_stick"), "t_eng1": e("brake.t_engage"), "t_eng2": e("brake.t_engage_backup"),
         "i_g": e("gearbox.i"), "k_g": e("gearbox.k_g"), "d_g": e("gearbox.d_g"), "eta": e("gearbox.eta"),
         "T_tl": e("gearbox.T_tl"), "half_backlash_g": 0.5 * e("gearbox.backlash"),
         "F_p": e("noback.F_p"), "J_rw": e("noback.J_rw"), "T_rw": e("noback.T_rw"), "k_p": e("noback.k_p"),

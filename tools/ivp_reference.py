@@ -99,7 +99,6 @@ TAU_PROJECT = 1e-4     # s, relaxation of a bristle force above its limit
 F_MIN = 1e-3           # N*m, friction limit below which a bristle is relaxed to zero (unloaded disk)
 P_LAYER = 1e-4         # rad, boundary layer in which the pawl approach stops at -clearance
 W_EFF_BAND = 0.01      # rad/s of motor speed, blend of the gear efficiency's power-flow switch
-K_BRAKE = 500.0        # N*m/rad, POB presliding stiffness (the kernel's constant k_br)
 
 STATE = ("th_s", "w_s", "d_g", "w_m", "phi", "p_u", "w_u", "p_l", "w_l", "x_s", "v_s", "x_g", "v_g",
          "e_1", "e_2", "v_b", "v_n", "cur", "F_du", "F_dl", "F_ru", "F_rl", "F_br", "v_r", "v_f",
@@ -176,7 +175,8 @@ class Reference:
         self.l2pi = g("lead") / (2.0 * math.pi)
         self.w_per_v = self.i_g / self.l2pi
         self.c_disk = 2.0 * math.sqrt(self.k_disk * self.J_rw)
-        self.c_br = 2.0 * math.sqrt(K_BRAKE * self.J_M)
+        self.k_br = g("k_br")      # POB presliding stiffness (brake.k_stick)
+        self.c_br = 2.0 * math.sqrt(self.k_br * self.J_M)
         # Inputs on the EMCU sample grid, exactly as the kernel receives them; linear in between.
         n_ctrl = int(round(scenario.duration_s / self.dt_c)) + 1
         t_ctrl = np.arange(n_ctrl) * self.dt_c
@@ -296,7 +296,7 @@ class Reference:
 
         # Power-off brakes.
         if self.lim_br > 0.0:
-            dF_br, T_br = _bristle(F_br, w_m, K_BRAKE, self.c_br, self.lim_br, self.s_ba, self.tau)
+            dF_br, T_br = _bristle(F_br, w_m, self.k_br, self.c_br, self.lim_br, self.s_ba, self.tau)
         else:
             dF_br, T_br = 0.0, 0.0
 

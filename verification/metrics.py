@@ -5,8 +5,6 @@ Definitions follow the paper's section 5 wording where it has one.
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from model.result import SimResult
@@ -88,8 +86,3 @@ def paper_indexes(result: SimResult, amplitude: float) -> dict[str, float | None
     out.update(switching_clocks(result))
     return {k: (None if v is None else round(float(v), 6)) for k, v in out.items()}
 
-
-def _round(v, nd=6):
-    if v is None or (isinstance(v, float) and not math.isfinite(v)):
-        return None
-    return round(float(v), nd)

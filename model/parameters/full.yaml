@@ -25,6 +25,7 @@ parameters:
     n_rotors: {value: 2, unit: "-", source: "Section 2: primary (active) and backup (passive) MBA summed on one shaft; the passive rotor adds inertia and viscous loss"}
   brake:
     T_POB:    {value: 2.5, unit: N*m, source: Table 2}
+    k_stick:  {value: 500.0, unit: N*m/rad, source: "assumed: elasto-plastic presliding stiffness of the POB friction on the motor shaft (10 mrad of motor, 0.15 mrad of screw, at the 5 N*m of both brakes)"}
     t_engage: {value: 0.02, unit: s, source: "assumed: spring-applied power-off brake response time"}
     t_engage_backup: {value: 0.02, unit: s, source: "assumed: same brake type on the backup MBA"}
   gearbox:
