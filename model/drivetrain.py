@@ -26,14 +26,14 @@ import math
 import numpy as np
 from numba import njit
 
-from .components.contact import backlash_contact
-from .components.friction import elastoplastic, stribeck
-from .components.gearbox import mesh_and_limiter, motor_side_torque
-from .components.load_path import load_path_forces
-from .components.motor import current_step, pi_step
-from .components.noback import pawl_lower, pawl_upper
-from .components.screw_nut import ball_step
-from .layout import (
+from thsa_verify.model.components.contact import backlash_contact
+from thsa_verify.model.components.friction import elastoplastic, stribeck
+from thsa_verify.model.components.gearbox import mesh_and_limiter, motor_side_torque
+from thsa_verify.model.components.load_path import load_path_forces
+from thsa_verify.model.components.motor import current_step, pi_step
+from thsa_verify.model.components.noback import pawl_lower, pawl_upper
+from thsa_verify.model.components.screw_nut import ball_step
+from thsa_verify.model.layout import (
     C_F_L, C_F_prim, C_F_sec, C_N_l, C_N_u, C_T_dl, C_T_du, C_T_em, C_T_tl, C_blk_l, C_blk_u, C_brakes,
     C_cur_paper, C_disc_rpm, C_frozen, C_lvdt_rn_mm, C_lvdt_tb_mm, C_phi_deg, C_t, C_v_cmd, C_v_trim,
     C_w_m_rpm, C_w_s_rpm, C_x_n_mm, C_x_rel_mm, C_x_s_mm, E_BRAKE1, E_BRAKE2, E_DETECTED, E_FAULT,

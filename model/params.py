@@ -15,14 +15,34 @@ import hashlib
 import json
 import math
 from dataclasses import dataclass, field
+import os
 from pathlib import Path
 
 import numpy as np
 import yaml
 
-from . import units
+from thsa_verify.model import units
 
 PARAM_DIR = Path(__file__).parent / "parameters"
+ENV_CONFIG_DIRS = "THSA_VERIFY_CONFIG_DIRS"  # extra folders of named configurations, searched first
+
+
+def config_dirs() -> list[Path]:
+    """Folders where a configuration name (``full``, ``baseline``, ``mine``) is looked up, in order:
+    those of ``$THSA_VERIFY_CONFIG_DIRS`` (a verification project sets it), then the shipped ones."""
+    extra = [Path(s) for s in os.environ.get(ENV_CONFIG_DIRS, "").split(os.pathsep) if s]
+    out: list[Path] = []
+    for d in (*extra, PARAM_DIR):
+        if d.is_dir() and all(d.resolve() != o.resolve() for o in out):
+            out.append(d)
+    return out
+
+
+def named_config(ref: str) -> Path | None:
+    for d in config_dirs():
+        if (d / f"{ref}.yaml").exists():
+            return d / f"{ref}.yaml"
+    return None
 
 # Candidate effects (ids are part of the interface): effect parameter -> (parameter key, unit of the name).
 EFFECTS: dict[str, dict[str, tuple[str, str]]] = {
@@ -169,9 +189,9 @@ def load_config(ref: str | Path = "full") -> Config:
     """Load a configuration by name (``full``, ``baseline``) or by path to a YAML file."""
     path = Path(ref)
     if not (path.suffix in (".yaml", ".yml") or path.exists()):
-        path = PARAM_DIR / f"{ref}.yaml"
-        if not path.exists():
-            names = sorted(p.stem for p in PARAM_DIR.glob("*.yaml"))
+        path = named_config(str(ref))
+        if path is None:
+            names = sorted({p.stem for d in config_dirs() for p in d.glob("*.yaml")})
             raise ConfigError(f"unknown configuration '{ref}' (known: {', '.join(names)}; or give a YAML file)")
     elif not path.exists():
         raise ConfigError(f"{path}: configuration file not found")
@@ -188,7 +208,7 @@ def _load(path: Path, seen: tuple) -> Config:
         raise ConfigError(f"{path}: unknown key '{k}'{_did_you_mean(k, ['name', 'description', 'inherits', 'effects', 'parameters', 'solver'])}")
     if "inherits" in data:
         parent_ref = str(data["inherits"])
-        parent_path = Path(parent_ref) if parent_ref.endswith((".yaml", ".yml")) else PARAM_DIR / f"{parent_ref}.yaml"
+        parent_path = Path(parent_ref) if parent_ref.endswith((".yaml", ".yml")) else (named_config(parent_ref) or PARAM_DIR / f"{parent_ref}.yaml")
         if not parent_path.is_absolute() and not parent_path.exists():
             parent_path = path.parent / parent_ref
         base = _load(parent_path, seen + (path.resolve(),))

@@ -12,14 +12,14 @@ import time
 
 import numpy as np
 
-from . import layout as L
-from .components.load_path import load_path_forces
-from .control_design import design_speed_pi, reflected_inertia
-from .drivetrain import run_kernel
-from .params import Config
-from .profiles import sample
-from .result import PUBLIC_CHANNELS, SimResult
-from .scenario import Scenario
+from thsa_verify.model import layout as L
+from thsa_verify.model.components.load_path import load_path_forces
+from thsa_verify.model.control_design import design_speed_pi, reflected_inertia
+from thsa_verify.model.drivetrain import run_kernel
+from thsa_verify.model.params import Config
+from thsa_verify.model.profiles import sample
+from thsa_verify.model.result import PUBLIC_CHANNELS, SimResult
+from thsa_verify.model.scenario import Scenario
 
 EVENT_NAMES = {L.E_UPPER_BLOCKED: "upper_blocked", L.E_UPPER_FREE: "upper_free", L.E_LOWER_BLOCKED: "lower_blocked",
                L.E_LOWER_FREE: "lower_free", L.E_DETECTED: "detected", L.E_BRAKE1: "brake1", L.E_BRAKE2: "brake2",

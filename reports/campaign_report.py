@@ -17,7 +17,7 @@ matplotlib.use("Agg")
 from matplotlib.figure import Figure  # noqa: E402
 from markupsafe import Markup  # noqa: E402
 
-from .render import environment  # noqa: E402
+from thsa_verify.reports.render import environment  # noqa: E402
 
 RC = {"svg.hashsalt": "thsa-campaign", "svg.fonttype": "none", "font.size": 8, "path.simplify": True}
 

@@ -12,7 +12,7 @@ from typing import Any, Mapping
 from jinja2 import Environment, FileSystemLoader, StrictUndefined
 from markupsafe import Markup
 
-from .plots import case_svg
+from thsa_verify.reports.plots import case_svg
 
 TEMPLATES = Path(__file__).resolve().parent / "templates"
 

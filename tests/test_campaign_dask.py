@@ -15,8 +15,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from verification.campaign import load_spec
-from verification.campaign_run import Progress, run_campaign
+from thsa_verify.verification.campaign.spec import load_spec
+from thsa_verify.verification.campaign.run import Progress, run_campaign
 
 ROOT = Path(__file__).resolve().parent.parent
 SAMPLES = 24
@@ -124,7 +124,7 @@ def test_a_worker_killed_mid_campaign_loses_and_duplicates_no_sample(spec_file, 
 
 def test_resume_completes_a_killed_campaign_without_recomputing(spec_file, reference, tmp_path):
     out = tmp_path / "r"
-    args = [sys.executable, "-m", "verification.cli", "campaign", str(spec_file), "--out", str(out), "--jobs", "2",
+    args = [sys.executable, "-m", "thsa_verify.verification.cli.app", "campaign", str(spec_file), "--out", str(out), "--jobs", "2",
             "--batch", "1"]
     proc = subprocess.Popen(args, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     samples = out / "samples.jsonl"
@@ -151,14 +151,14 @@ def test_resume_completes_a_killed_campaign_without_recomputing(spec_file, refer
 
 
 def test_worst_samples_replay_with_verify_simulate(spec_file, reference):
-    from verification.campaign_run import write_replays
+    from thsa_verify.verification.campaign.run import write_replays
 
     spec = load_spec(spec_file)
     out = reference["out"]
     names = write_replays(spec, reference, out)
     worst = reference["statistics"]["requirements"]["THSA-PER-001"]["worst"][0]
     path = out / names["THSA-PER-001"][0]
-    proc = subprocess.run([sys.executable, "-m", "verification.cli", "simulate", "--case", str(path), "--dt", "5e-05", "--json"],
+    proc = subprocess.run([sys.executable, "-m", "thsa_verify.verification.cli.app", "simulate", "--case", str(path), "--dt", "5e-05", "--json"],
                           cwd=ROOT, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     m = json.loads(proc.stdout)["metrics"]
@@ -168,7 +168,7 @@ def test_worst_samples_replay_with_verify_simulate(spec_file, reference):
 
 
 def test_verify_run_hook_gives_statistical_verdicts_on_an_existing_scheduler(spec_file, reference, two_workers, tmp_path):
-    from verification.cli_campaign import run_hook
+    from thsa_verify.verification.cli.campaign import run_hook
 
     specs = tmp_path / "specs"
     specs.mkdir()
@@ -190,7 +190,7 @@ def test_verify_run_hook_gives_statistical_verdicts_on_an_existing_scheduler(spe
 
 
 def test_a_saltelli_campaign_reports_sobol_indices(spec_file, tmp_path):
-    from reports.campaign_report import render_campaign
+    from thsa_verify.reports.campaign_report import render_campaign
 
     path = spec_file.parent / "short-saltelli.yaml"
     path.write_text(yaml.safe_dump(dict(SPEC, design="saltelli")))  # 4 variables: 24 = 4 x (4 + 2) samples

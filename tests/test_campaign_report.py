@@ -5,9 +5,9 @@ import re
 
 from test_campaign_stats import records
 
-from reports.campaign_report import render_campaign
-from verification.campaign import Check, Target
-from verification.campaign_stats import campaign_statistics
+from thsa_verify.reports.campaign_report import render_campaign
+from thsa_verify.verification.campaign.spec import Check, Target
+from thsa_verify.verification.campaign.stats import campaign_statistics
 
 
 def results():

@@ -7,9 +7,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from verification.campaign import CAMPAIGNS_DIR, load_spec, sample_values, unit_design
-from verification.cli import main
-from verification.errors import InputError
+from thsa_verify.verification.campaign.spec import campaigns_dir, load_spec, sample_values, unit_design
+from thsa_verify.verification.cli.app import main
+from thsa_verify.verification.errors import InputError
 
 GOOD = """\
 id: t
@@ -46,7 +46,7 @@ def error_of(tmp_path: Path, old: str, new: str) -> InputError:
 
 
 def test_shipped_specs_load_and_name_the_mission_requirements():
-    specs = sorted(CAMPAIGNS_DIR.glob("*.yaml"))
+    specs = sorted(campaigns_dir().glob("*.yaml"))
     assert specs
     spec = load_spec("tolerances")
     assert {ch.requirement for ch in spec.checks} >= {"THSA-PER-001", "THSA-SAF-003", "THSA-SAF-004"}
@@ -123,8 +123,8 @@ def test_cli_prints_one_line_and_exits_2_on_a_bad_spec(tmp_path, capsys):
 
 
 def test_resume_refuses_a_campaign_started_with_another_seed(tmp_path):
-    from verification.campaign_run import manifest
-    from verification.campaign_store import SampleStore
+    from thsa_verify.verification.campaign.run import manifest
+    from thsa_verify.verification.campaign.store import SampleStore
 
     spec = load_spec(write(tmp_path, GOOD))
     store = SampleStore(tmp_path / "c", manifest(spec), resume=False)
@@ -138,8 +138,8 @@ def test_resume_refuses_a_campaign_started_with_another_seed(tmp_path):
 
 
 def test_a_line_torn_by_a_crash_is_dropped_and_cut_on_resume(tmp_path):
-    from verification.campaign_run import manifest
-    from verification.campaign_store import SampleStore
+    from thsa_verify.verification.campaign.run import manifest
+    from thsa_verify.verification.campaign.store import SampleStore
 
     spec = load_spec(write(tmp_path, GOOD))
     store = SampleStore(tmp_path / "c", manifest(spec), resume=False)
@@ -154,8 +154,8 @@ def test_a_line_torn_by_a_crash_is_dropped_and_cut_on_resume(tmp_path):
 
 
 def test_conditions_generate_scenarios_from_the_cases_profiles(tmp_path):
-    from verification.campaign import vary_case
-    from verification.campaign_run import replay_case
+    from thsa_verify.verification.campaign.spec import vary_case
+    from thsa_verify.verification.campaign.run import replay_case
 
     text = GOOD.replace("scenarios: [track-up-tension, paper-5.2-triangular-speed]",
                         "scenarios: [track-up-tension, paper-5.2-triangular-speed]\n"

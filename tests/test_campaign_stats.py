@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 from scipy.stats import binomtest
 
-from verification.campaign import Check, Target
-from verification.campaign_stats import (campaign_statistics, clopper_pearson_interval, clopper_pearson_upper,
+from thsa_verify.verification.campaign.spec import Check, Target
+from thsa_verify.verification.campaign.stats import (campaign_statistics, clopper_pearson_interval, clopper_pearson_upper,
                                          samples_needed, statistical_verdict)
 
 
@@ -92,7 +92,7 @@ def test_a_diverged_sample_keeps_a_target_from_passing():
 
 
 def test_saltelli_design_gives_sobol_indices_of_the_margin():
-    from verification.campaign import unit_design
+    from thsa_verify.verification.campaign.spec import unit_design
 
     n, keys = 256, ["p.a", "p.b", "p.c"]
     u = unit_design("saltelli", 3, n * 5, seed=4)

@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from verification.cli import main
+from thsa_verify.verification.cli.app import main
 
 
 def run(capsys, *argv):

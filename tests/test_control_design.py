@@ -2,9 +2,9 @@
 import control
 import pytest
 
-from model.control_design import design_speed_pi, plant
-from model.params import load_config, resolve
-from model.simulator import speed_loop
+from thsa_verify.model.control_design import design_speed_pi, plant
+from thsa_verify.model.params import load_config, resolve
+from thsa_verify.model.simulator import speed_loop
 
 
 def test_pi_design_achieves_the_target_crossover_and_phase_margin():

@@ -6,17 +6,17 @@ import math
 import numpy as np
 import pytest
 
-from verification.cli import main
-from verification.diagnosis import decision as D
-from verification.diagnosis.candidates import candidates
-from verification.diagnosis.data import read_measured
-from verification.diagnosis.excitation import add_sensor_noise, excitation_case
-from verification.diagnosis.noise import coloured_model
-from verification.diagnosis.replay import breakpoints
-from verification.diagnosis.residuals import windows
-from verification.errors import InputError
-from model.params import resolve
-from model.profiles import sample
+from thsa_verify.verification.cli.app import main
+from thsa_verify.verification.diagnosis import decision as D
+from thsa_verify.verification.diagnosis.candidates import candidates
+from thsa_verify.verification.diagnosis.data import read_measured
+from thsa_verify.verification.diagnosis.excitation import add_sensor_noise, excitation_case
+from thsa_verify.verification.diagnosis.noise import coloured_model
+from thsa_verify.verification.diagnosis.replay import breakpoints
+from thsa_verify.verification.diagnosis.residuals import windows
+from thsa_verify.verification.errors import InputError
+from thsa_verify.model.params import resolve
+from thsa_verify.model.profiles import sample
 
 HEADER = "time_s,speed_cmd_mm_s,load_force_N,trim_speed_mm_s,motor_current_A"
 
@@ -94,7 +94,7 @@ def test_excitation_cases_reach_every_operating_phase(seed):
     v = sample(raw["command"], t)
     f = sample(raw["load"], t)
 
-    from verification.diagnosis.data import Measured
+    from thsa_verify.verification.diagnosis.data import Measured
     w = windows(Measured("x", t, {"speed_cmd_mm_s": v, "load_force_N": f}))
     for name in ("speed_reversal", "load_reversal", "aiding_high_load", "opposing_high_load", "low_speed", "steady"):
         assert w[name].any(), name
@@ -177,7 +177,7 @@ def test_signature_matches_only_when_the_removed_error_lies_in_the_expected_wind
 
 
 def test_diagnosis_report_is_self_contained_and_escapes_what_it_shows():
-    from reports.diagnosis_report import render_diagnosis
+    from thsa_verify.reports.diagnosis_report import render_diagnosis
 
     t = np.arange(0, 2.0, 0.001)
     ch = {"trim_speed_mm_s": np.sin(t), "motor_current_A": np.cos(t), "speed_cmd_mm_s": np.sin(t), "load_force_N": 1e3 * t}

@@ -15,9 +15,9 @@ import zlib
 import numpy as np
 import pytest
 
-from model.params import load_config
-from verification.cli import main
-from verification.diagnosis.excitation import excitation_case, write_record
+from thsa_verify.model.params import load_config
+from thsa_verify.verification.cli.app import main
+from thsa_verify.verification.diagnosis.excitation import excitation_case, write_record
 
 DURATION_S = 8.0
 WHITE = {"trim_speed_mm_s": 0.05, "motor_current_A": 0.05, "load_force_N": 20.0}

@@ -10,9 +10,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-from verification import cli
-from verification.explore import promote, replay_margin, run_tasks, tasks_for
-from verification.requirements import load_requirements
+from thsa_verify.verification.cli import app as cli
+from thsa_verify.verification.exploration.explore import promote, replay_margin, run_tasks, tasks_for
+from thsa_verify.verification.requirements.items import load_requirements
 
 ROOT = Path(__file__).resolve().parent.parent
 WEAK_NOBACK = ("noback.mu_s=0.0005", "noback.mu_c=0.0004")
@@ -20,7 +20,7 @@ BLIND_JAM_MONITOR = ("monitor.jam_speed_threshold=2000", "monitor.jam_angle_thre
 
 
 def verify(*args):
-    return subprocess.run([sys.executable, "-m", "verification.cli", *args], capture_output=True, text=True, cwd=ROOT, timeout=600)
+    return subprocess.run([sys.executable, "-m", "thsa_verify.verification.cli.app", *args], capture_output=True, text=True, cwd=ROOT, timeout=600)
 
 
 def req(rid):
@@ -128,7 +128,7 @@ def test_promote_links_the_case_both_ways_and_drops_the_mutation(weak_noback, tm
 
 
 def test_promote_into_a_requirement_whose_criteria_name_their_cases_keeps_the_tree_consistent(tmp_path):
-    from verification.integrity import check
+    from thsa_verify.verification.requirements.integrity import check
 
     found = tmp_path / "found"
     res = explore("THSA-SAF-012", 2, BLIND_JAM_MONITOR, found)
@@ -157,7 +157,7 @@ def test_verify_run_fails_a_requirement_whose_exploration_is_falsified_and_links
     p.write_text(p.read_text().replace("  strategy: hold\n", f"  strategy: hold\n  config: {weak}\n").replace(
         "examples: {ci: 30, deep: 2000}", "examples: {ci: 6, deep: 2000}"))
     out = tmp_path / "out"
-    proc = subprocess.run([sys.executable, "-m", "verification.cli", "run", "--requirements", str(reqs), "--out", str(out),
+    proc = subprocess.run([sys.executable, "-m", "thsa_verify.verification.cli.app", "run", "--requirements", str(reqs), "--out", str(out),
                            "--only", "THSA-SAF-003"], capture_output=True, text=True, cwd=ROOT, timeout=600)
     assert proc.returncode == 1, proc.stderr[-2000:]
     (r,) = json.loads((out / "results.json").read_text())["requirements"]
@@ -174,7 +174,7 @@ def test_verify_run_fails_a_requirement_whose_exploration_is_falsified_and_links
 def test_deep_profile_keeps_failures_in_the_example_database_and_replays_them_first(tmp_path, monkeypatch):
     from dataclasses import replace
 
-    from verification import explore as E
+    from thsa_verify.verification.exploration import explore as E
 
     monkeypatch.chdir(tmp_path)  # the database lives in ./.hypothesis/examples
     monkeypatch.setitem(E.PROFILES, "deep", replace(E.PROFILES["deep"], max_shrinks=5))  # keep the test short

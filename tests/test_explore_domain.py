@@ -5,10 +5,10 @@ import textwrap
 
 import pytest
 
-from model.params import resolve
-from verification.errors import InputError
-from verification.exploration_domain import check_tolerances, domain_of
-from verification.requirements import load_requirements
+from thsa_verify.model.params import resolve
+from thsa_verify.verification.errors import InputError
+from thsa_verify.verification.exploration.domain import check_tolerances, domain_of
+from thsa_verify.verification.requirements.items import load_requirements
 
 EXPLORED = ("THSA-PER-001", "THSA-SAF-003", "THSA-SAF-004", "THSA-SAF-011", "THSA-SAF-012")
 
@@ -137,7 +137,7 @@ def test_fault_strategy_needs_kinds_and_a_time_band_that_leaves_room_to_freeze(t
 
 
 def test_an_exploration_block_is_not_normative_content_and_leaves_the_review_stamp(tmp_path):
-    from verification.fingerprint import review_stamp
+    from thsa_verify.verification.requirements.fingerprint import review_stamp
 
     shipped = next(r for r in load_requirements().requirements if r.id == "THSA-SAF-003")
     d = tmp_path / "reqs"

@@ -8,10 +8,10 @@ import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from model.profiles import sample
-from verification.cases import parse_case
-from verification.exploration_domain import Domain
-from verification.strategies import (UniformDraw, fault_lists, hold_loads, load_profiles, scenario, speed_profiles,
+from thsa_verify.model.profiles import sample
+from thsa_verify.verification.evidence.cases import parse_case
+from thsa_verify.verification.exploration.domain import Domain
+from thsa_verify.verification.exploration.strategies import (UniformDraw, fault_lists, hold_loads, load_profiles, scenario, speed_profiles,
                                      tolerance_sets)
 
 FAST = settings(max_examples=60, deadline=None, derandomize=True)

@@ -1,9 +1,9 @@
 """Fault injection (section 3.4) and the EMCU monitors: detect, freeze, hold; stay silent otherwise."""
 import pytest
 
-from verification.cases import load_case, parse_case
-from verification.errors import InputError
-from verification.evidence import run_case
+from thsa_verify.verification.evidence.cases import load_case, parse_case
+from thsa_verify.verification.errors import InputError
+from thsa_verify.verification.evidence.case_run import run_case
 
 
 def scenario(direction, load, faults, duration=5.0):

@@ -6,11 +6,11 @@ from pathlib import Path
 import yaml
 from test_requirements_support import crit, fake_case, write_item
 
-from verification import cli
-from verification.cli_requirements import restamp_text
-from verification.fingerprint import review_stamp
-from verification.integrity import check
-from verification.requirements import load_requirements
+from thsa_verify.verification.cli import app as cli
+from thsa_verify.verification.cli.requirements import restamp_text
+from thsa_verify.verification.requirements.fingerprint import review_stamp
+from thsa_verify.verification.requirements.integrity import check
+from thsa_verify.verification.requirements.items import load_requirements
 
 
 def msgs(checked, level="error"):

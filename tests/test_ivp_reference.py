@@ -20,10 +20,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from model.params import resolve
-from model.scenario import Fault, Scenario
-from model.simulator import simulate
-from tools.ivp_reference import Reference, integrate
+from thsa_verify.model.params import resolve
+from thsa_verify.model.scenario import Fault, Scenario
+from thsa_verify.model.simulator import simulate
+from thsa_verify.model.ivp_reference import Reference, integrate
 
 AMP = 15.0
 # Trim up then down through a reversal under a constant 29 kN tension: the lower ratchet frees,

@@ -4,10 +4,10 @@ import math
 import numpy as np
 import pytest
 
-from model.components.friction import elastoplastic, stribeck
-from model.params import resolve
-from model.scenario import Scenario
-from model.simulator import simulate
+from thsa_verify.model.components.friction import elastoplastic, stribeck
+from thsa_verify.model.params import resolve
+from thsa_verify.model.scenario import Scenario
+from thsa_verify.model.simulator import simulate
 
 
 @pytest.mark.parametrize("load", [29000.0, -29000.0])

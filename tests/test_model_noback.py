@@ -3,10 +3,10 @@ dynamics (friction disks, pawls, preload), not from a table."""
 import numpy as np
 import pytest
 
-from model.components.load_path import load_path_forces
-from model.params import resolve
-from model.scenario import Scenario
-from model.simulator import simulate
+from thsa_verify.model.components.load_path import load_path_forces
+from thsa_verify.model.params import resolve
+from thsa_verify.model.scenario import Scenario
+from thsa_verify.model.simulator import simulate
 
 F_P, K_DS, K_PU, K_PL, B_PB = 500.0, 1.5e6, 5.3e7, 6.7e7, 0.75e-3
 

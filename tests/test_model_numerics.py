@@ -2,10 +2,10 @@
 import numpy as np
 import pytest
 
-from model.params import resolve
-from model.scenario import Fault, Scenario
-from model.simulator import SimulationDiverged, simulate
-from verification.metrics import paper_indexes
+from thsa_verify.model.params import resolve
+from thsa_verify.model.scenario import Fault, Scenario
+from thsa_verify.model.simulator import SimulationDiverged, simulate
+from thsa_verify.verification.evidence.metrics import paper_indexes
 
 SC = Scenario(duration_s=14.0, command={"shape": "triangle", "amplitude": 15.0, "period_s": 24.0, "start_s": 0.5},
               load={"shape": "constant", "value": 29000.0})

@@ -1,8 +1,8 @@
 """The paper's validation scenarios (sections 5.1, 5.2): indexes near Tables 3-4."""
 import pytest
 
-from verification.cases import load_case
-from verification.evidence import run_case
+from thsa_verify.verification.evidence.cases import load_case
+from thsa_verify.verification.evidence.case_run import run_case
 
 PAPER = {
     # (case, withs): {index: (paper value, tolerance kind)}

@@ -3,7 +3,7 @@ import math
 
 import pytest
 
-from model.params import ConfigError, EFFECTS, load_config, resolve
+from thsa_verify.model.params import ConfigError, EFFECTS, load_config, resolve
 
 
 def test_table2_values_convert_to_si_once():

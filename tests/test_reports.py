@@ -9,11 +9,11 @@ import re
 import pytest
 from test_run_pipeline import run
 
-from reports.plots import case_svg
-from verification import cli
-from verification.diff import diff_results, regressions
-from verification.export import to_csv, to_reqif
-from verification.requirements import load_requirements
+from thsa_verify.reports.plots import case_svg
+from thsa_verify.verification.cli import app as cli
+from thsa_verify.verification.evidence.diff import diff_results, regressions
+from thsa_verify.verification.requirements.export import to_csv, to_reqif
+from thsa_verify.verification.requirements.items import load_requirements
 
 
 def test_requirement_text_with_html_is_shown_as_text(tmp_path):

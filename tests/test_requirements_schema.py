@@ -5,7 +5,7 @@ from pathlib import Path
 
 from test_requirements_support import crit, write_item
 
-from verification.requirements import load_requirements
+from thsa_verify.verification.requirements.items import load_requirements
 
 
 def problems(directory: Path) -> list[str]:

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import yaml
 
-from verification.metric_registry import METRICS
-from verification.requirements import default_requirements_dir, load_requirements
+from thsa_verify.verification.evidence.metric_registry import METRICS
+from thsa_verify.verification.requirements.items import default_requirements_dir, load_requirements
 
 MISSION_IDS = ["THSA-SAF-001", "THSA-SAF-002", "THSA-SAF-003", "THSA-PER-001"]
 

@@ -12,11 +12,11 @@ import pytest
 import yaml
 from test_requirements_support import crit, fake_case, fake_evidence, write_item
 
-from verification.campaign_stats import clopper_pearson_upper
-from verification.cli import main
-from verification.evaluate import evaluate
-from verification.integrity import check
-from verification.runner import run_cases, run_requirements, write_artifacts
+from thsa_verify.verification.campaign.stats import clopper_pearson_upper
+from thsa_verify.verification.cli.app import main
+from thsa_verify.verification.evidence.evaluate import evaluate
+from thsa_verify.verification.requirements.integrity import check
+from thsa_verify.verification.evidence.runner import run_cases, run_requirements, write_artifacts
 
 SAMPLES = 6
 CASE = {
@@ -59,7 +59,7 @@ def build(d: Path):
 
 
 def run(tmp: Path, specs: Path, out: Path, samples=None):
-    from verification.cli_campaign import run_hook
+    from thsa_verify.verification.cli.campaign import run_hook
 
     checked = build(tmp / "req")
     hook = run_hook(out, jobs=1, samples=samples, specs_dir=specs)

@@ -7,10 +7,12 @@ import xml.etree.ElementTree as ET
 import pytest
 from test_requirements_support import crit, fake_case, fake_evidence, write_item
 
-from verification import cli, integrity, runner
-from verification.cli_requirements import restamp_text
-from verification.fingerprint import review_stamp
-from verification.requirements import load_requirements
+from thsa_verify.verification.cli import app as cli
+from thsa_verify.verification.requirements import integrity
+from thsa_verify.verification.evidence import runner
+from thsa_verify.verification.cli.requirements import restamp_text
+from thsa_verify.verification.requirements.fingerprint import review_stamp
+from thsa_verify.verification.requirements.items import load_requirements
 
 
 @pytest.fixture

@@ -10,15 +10,15 @@ from pathlib import Path
 
 import pytest
 
-pytest.importorskip("verification.evidence")
-pytest.importorskip("verification.cases")
+pytest.importorskip("thsa_verify.verification.evidence.case_run")
+pytest.importorskip("thsa_verify.verification.evidence.cases")
 
 ROOT = Path(__file__).resolve().parent.parent
 MISSION_IDS = ["THSA-SAF-001", "THSA-SAF-002", "THSA-SAF-003", "THSA-PER-001"]
 
 
 def verify(*args, cwd=ROOT):
-    return subprocess.run([sys.executable, "-m", "verification.cli", *args], capture_output=True, text=True, cwd=cwd, timeout=900)
+    return subprocess.run([sys.executable, "-m", "thsa_verify.verification.cli.app", *args], capture_output=True, text=True, cwd=cwd, timeout=900)
 
 
 @pytest.fixture(scope="module")

@@ -6,15 +6,15 @@ import math
 import pytest
 from test_requirements_support import crit, fake_case, write_item
 
-from verification.evaluate import CaseOutcome, evaluate, judge
-from verification.integrity import check
-from verification.requirements import Criterion
-from verification.runner import outcome_from_run, run_cases, run_requirements
+from thsa_verify.verification.evidence.evaluate import CaseOutcome, evaluate, judge
+from thsa_verify.verification.requirements.integrity import check
+from thsa_verify.verification.requirements.items import Criterion
+from thsa_verify.verification.evidence.runner import outcome_from_run, run_cases, run_requirements
 from test_requirements_support import fake_evidence
 
-from verification.cli_requirements import restamp_text
-from verification.fingerprint import review_stamp
-from verification.requirements import load_requirements
+from thsa_verify.verification.cli.requirements import restamp_text
+from thsa_verify.verification.requirements.fingerprint import review_stamp
+from thsa_verify.verification.requirements.items import load_requirements
 
 
 def c(metric, op, threshold, unit="", scale=None):

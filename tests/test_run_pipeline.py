@@ -9,9 +9,9 @@ from pathlib import Path
 import pytest
 from test_requirements_support import crit, fake_case, fake_evidence, write_item
 
-from verification.evaluate import find_stale
-from verification.integrity import check
-from verification.runner import run_requirements, write_artifacts
+from thsa_verify.verification.evidence.evaluate import find_stale
+from thsa_verify.verification.requirements.integrity import check
+from thsa_verify.verification.evidence.runner import run_requirements, write_artifacts
 
 ARTIFACTS = ["coverage.html", "junit.xml", "results.json", "traceability.html"]
 

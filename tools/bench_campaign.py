@@ -54,9 +54,9 @@ def main() -> int:
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
 
-    from verification.campaign import load_spec
-    from verification.campaign_run import run_campaign
-    from verification.campaign_work import warm_up
+    from thsa_verify.verification.campaign.spec import load_spec
+    from thsa_verify.verification.campaign.run import run_campaign
+    from thsa_verify.verification.campaign.work import warm_up
 
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)

@@ -17,10 +17,10 @@ import tempfile
 import time
 from pathlib import Path
 
-from model.params import resolve
-from verification.diagnosis.data import read_measured
-from verification.diagnosis.excitation import excitation_case, write_record
-from verification.diagnosis.pipeline import diagnose
+from thsa_verify.model.params import resolve
+from thsa_verify.verification.diagnosis.data import read_measured
+from thsa_verify.verification.diagnosis.excitation import excitation_case, write_record
+from thsa_verify.verification.diagnosis.pipeline import diagnose
 
 HIDDEN = ["noback_rotary_backlash:clearance_deg=4", "screw_nut_friction:f_c=0.012"]
 TARGET_S = 180.0

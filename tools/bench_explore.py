@@ -24,10 +24,9 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from verification.explore import explore_task, run_tasks, tasks_for  # noqa: E402
-from verification.requirements import load_requirements  # noqa: E402
+from thsa_verify.verification.exploration.explore import explore_task, run_tasks, tasks_for  # noqa: E402
+from thsa_verify.verification.requirements.items import load_requirements  # noqa: E402
 
 # (name, requirement, model overrides, what the mutation breaks)
 MUTANTS = [

@@ -33,14 +33,13 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from model.result import SimResult  # noqa: E402
-from model.simulator import simulate  # noqa: E402
-from tools.ivp_reference import integrate  # noqa: E402
-from verification.cases import load_case  # noqa: E402
-from verification.evidence import case_config  # noqa: E402
-from verification.metrics import paper_indexes  # noqa: E402
+from thsa_verify.model.result import SimResult  # noqa: E402
+from thsa_verify.model.simulator import simulate  # noqa: E402
+from thsa_verify.model.ivp_reference import integrate  # noqa: E402
+from thsa_verify.verification.evidence.cases import load_case  # noqa: E402
+from thsa_verify.verification.evidence.case_run import case_config  # noqa: E402
+from thsa_verify.verification.evidence.metrics import paper_indexes  # noqa: E402
 
 CASES = ("paper-5.1-triangular-load", "paper-5.2-triangular-speed")
 INDEXES = ("I_mo_A", "I_ma_A", "E_vmax_pct", "E_vmean_pct", "t_bf_l_s", "t_bf_u_s", "t_fb_l_s", "t_fb_u_s")

@@ -20,10 +20,9 @@ import copy
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from verification.cases import load_case, parse_case  # noqa: E402
-from verification.evidence import run_case  # noqa: E402
+from thsa_verify.verification.evidence.cases import load_case, parse_case  # noqa: E402
+from thsa_verify.verification.evidence.case_run import run_case  # noqa: E402
 
 DT = 5e-5  # within 0.5 % of the default step on every index (tools/bench_sim.py)
 C51, C52 = "paper-5.1-triangular-load", "paper-5.2-triangular-speed"

@@ -16,10 +16,10 @@ import tempfile
 import time
 from pathlib import Path
 
-from model.params import resolve
-from verification.diagnosis.data import read_measured
-from verification.diagnosis.excitation import excitation_case, write_record
-from verification.diagnosis.pipeline import diagnose
+from thsa_verify.model.params import resolve
+from thsa_verify.verification.diagnosis.data import read_measured
+from thsa_verify.verification.diagnosis.excitation import excitation_case, write_record
+from thsa_verify.verification.diagnosis.pipeline import diagnose
 
 
 def main(argv=None) -> int:

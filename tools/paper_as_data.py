@@ -22,13 +22,13 @@ from pathlib import Path
 
 import numpy as np
 
-from model.params import EFFECTS, resolve
-from verification.cases import load_case
-from verification.diagnosis.data import read_measured
-from verification.diagnosis.excitation import add_sensor_noise
-from verification.diagnosis.pipeline import diagnose
-from verification.evidence import run_case
-from verification.measured import write_csv
+from thsa_verify.model.params import EFFECTS, resolve
+from thsa_verify.verification.evidence.cases import load_case
+from thsa_verify.verification.diagnosis.data import read_measured
+from thsa_verify.verification.diagnosis.excitation import add_sensor_noise
+from thsa_verify.verification.diagnosis.pipeline import diagnose
+from thsa_verify.verification.evidence.case_run import run_case
+from thsa_verify.verification.measured import write_csv
 
 TABLES = {
     3: ("paper-5.1-triangular-load", "load_path_backlash", "b_pb_mm"),

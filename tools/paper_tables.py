@@ -13,10 +13,9 @@ import argparse
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from verification.cases import load_case  # noqa: E402
-from verification.evidence import run_case  # noqa: E402
+from thsa_verify.verification.evidence.cases import load_case  # noqa: E402
+from thsa_verify.verification.evidence.case_run import run_case  # noqa: E402
 
 KEYS = ("t_bf_l_s", "t_fb_l_s", "I_mo_A", "I_ma_A", "E_vmax_pct", "E_vmean_pct")
 ROWS = [

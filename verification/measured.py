@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from model.result import SimResult
+from thsa_verify.model.result import SimResult
 
 REQUIRED = ("time_s", "speed_cmd_mm_s", "load_force_N", "trim_speed_mm_s", "motor_current_A")
 OPTIONAL = ("nut_position_mm", "motor_speed_rpm", "lvdt_secondary_mm", "ratchet_upper_blocked", "ratchet_lower_blocked")

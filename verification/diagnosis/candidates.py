@@ -14,8 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from model.params import EFFECT_BOUNDS, EFFECTS, Config
-from model import units
+from thsa_verify.model.params import EFFECT_BOUNDS, EFFECTS, Config
+from thsa_verify.model import units
 
 SENSOR = "current_sensor"
 

@@ -15,8 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
-from ..measured import OPTIONAL, REQUIRED
+from thsa_verify.verification.errors import InputError
+from thsa_verify.verification.measured import OPTIONAL, REQUIRED
 
 # Physical ranges well outside anything the THSA can produce: a value beyond them is a unit or
 # scaling error (kN for N, m/s for mm/s, mA for A), not a measurement.

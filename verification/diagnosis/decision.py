@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .candidates import Candidate, ParamSpec
+from thsa_verify.verification.diagnosis.candidates import Candidate, ParamSpec
 
 ALPHA = 0.05
 N_REPLICATES = 400

@@ -41,9 +41,9 @@ def _draw(rng: np.random.Generator, duration_s: float) -> tuple[list, list, floa
 
 
 def _complete(pts: list, load: list, t_end: float) -> bool:
-    from model.profiles import sample
-    from .data import Measured
-    from .residuals import windows
+    from thsa_verify.model.profiles import sample
+    from thsa_verify.verification.diagnosis.data import Measured
+    from thsa_verify.verification.diagnosis.residuals import windows
 
     t = np.arange(0.0, t_end, 0.001)
     v = sample({"shape": "points", "points": pts}, t)
@@ -74,7 +74,7 @@ def excitation_case(seed: int, duration_s: float = 10.0, case_id: str | None = N
         "id": case_id or f"excitation-{seed}",
         "title": "Diagnosis excitation: reversals with dwells under a load crossing zero",
         "kind": "simulation",
-        "source": "verification.diagnosis.excitation (generated)",
+        "source": "thsa_verify.verification.diagnosis.excitation (generated)",
         "generated_by": "verification.diagnosis.excitation.excitation_case",
         "seed": int(seed),
         "config": "baseline",
@@ -102,14 +102,14 @@ def write_record(case_raw: dict, path: Path, config: str = "baseline", withs=(),
                  sigma: dict[str, float] | None = None, correlated: dict[str, tuple[float, float]] | None = None,
                  dt: float | None = None) -> Path:
     """Simulate a case with hidden effects and write it, with sensor noise, as a measured CSV."""
-    from verification.cases import parse_case
-    from verification.evidence import run_case
-    from verification.measured import write_csv
+    from thsa_verify.verification.evidence.cases import parse_case
+    from thsa_verify.verification.evidence.case_run import run_case
+    from thsa_verify.verification.measured import write_csv
 
     case = parse_case(case_raw, Path(path).with_suffix(".yaml"))
     run = run_case(case, config=config, withs=list(withs), dt=dt)
     res = run.result
     noisy = add_sensor_noise({ch: res[ch] for ch in res.channels}, sigma or {}, np.random.default_rng(seed), correlated)
     res.channels.update(noisy)
-    write_csv(res, Path(path), {"source": "verification.diagnosis.excitation", "case": case.id})
+    write_csv(res, Path(path), {"source": "thsa_verify.verification.diagnosis.excitation", "case": case.id})
     return Path(path)

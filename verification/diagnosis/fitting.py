@@ -17,14 +17,14 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import least_squares, minimize_scalar
 
-from model.params import Config
-from model.scenario import Scenario
+from thsa_verify.model.params import Config
+from thsa_verify.model.scenario import Scenario
 
-from .candidates import ParamSpec, assignment_from, key, merge
-from .data import Measured
-from .noise import NoiseModel
-from ..errors import SimulationDiverged as VerifyDiverged
-from .replay import FIT_CHANNELS, FIT_DT, configure, replay, scenario_for
+from thsa_verify.verification.diagnosis.candidates import ParamSpec, assignment_from, key, merge
+from thsa_verify.verification.diagnosis.data import Measured
+from thsa_verify.verification.diagnosis.noise import NoiseModel
+from thsa_verify.verification.errors import SimulationDiverged as VerifyDiverged
+from thsa_verify.verification.diagnosis.replay import FIT_CHANNELS, FIT_DT, configure, replay, scenario_for
 
 ROBUST_LOSS = "soft_l1"
 F_SCALE = 3.0          # whitened units: residual samples beyond ~3 sigma count less (robust loss)

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.signal import lfilter, savgol_filter
 
-from .replay import FIT_CHANNELS
+from thsa_verify.verification.diagnosis.replay import FIT_CHANNELS
 
 AR_ORDER = 10      # long enough to follow the low-frequency plateau of 10-50 ms correlated sensor noise
 HIGH_PASS_S = 0.15      # the AR model is fitted to what a 0.15 s quadratic smoother leaves: noise, not model error

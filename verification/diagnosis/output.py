@@ -8,11 +8,11 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from model import units
-from model.params import EFFECTS, PARAM_DIR
+from thsa_verify.model import units
+from thsa_verify.model.params import EFFECTS, PARAM_DIR
 
-from .candidates import SENSOR
-from .pipeline import Diagnosis
+from thsa_verify.verification.diagnosis.candidates import SENSOR
+from thsa_verify.verification.diagnosis.pipeline import Diagnosis
 
 
 def _clean(x):

@@ -23,15 +23,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from model.params import Config
+from thsa_verify.model.params import Config
 
-from . import decision as D
-from . import residuals as R
-from .candidates import SENSOR, Candidate, candidates, grid_neighbours, merge
-from .data import Measured
-from .fitting import Engine, Fit, residual, sensor_basis
-from .noise import NoiseModel, coloured_model, white_model
-from .replay import FIT_CHANNELS, FIT_DT, REPORT_CHANNELS, configure, replay
+from thsa_verify.verification.diagnosis import decision as D
+from thsa_verify.verification.diagnosis import residuals as R
+from thsa_verify.verification.diagnosis.candidates import SENSOR, Candidate, candidates, grid_neighbours, merge
+from thsa_verify.verification.diagnosis.data import Measured
+from thsa_verify.verification.diagnosis.fitting import Engine, Fit, residual, sensor_basis
+from thsa_verify.verification.diagnosis.noise import NoiseModel, coloured_model, white_model
+from thsa_verify.verification.diagnosis.replay import FIT_CHANNELS, FIT_DT, REPORT_CHANNELS, configure, replay
 
 PAIR_CANDIDATES = 6
 REFINE_NFEV = 20

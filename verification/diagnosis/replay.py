@@ -11,14 +11,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from model import units
-from model.params import EFFECTS, Config
-from model.result import SimResult
-from model.scenario import Scenario
-from model.simulator import SimulationDiverged, simulate
+from thsa_verify.model import units
+from thsa_verify.model.params import EFFECTS, Config
+from thsa_verify.model.result import SimResult
+from thsa_verify.model.scenario import Scenario
+from thsa_verify.model.simulator import SimulationDiverged, simulate
 
-from ..errors import SimulationDiverged as VerifyDiverged
-from .data import Measured
+from thsa_verify.verification.errors import SimulationDiverged as VerifyDiverged
+from thsa_verify.verification.diagnosis.data import Measured
 
 FIT_CHANNELS = ("trim_speed_mm_s", "motor_current_A")      # compared in every fit (required columns)
 REPORT_CHANNELS = ("nut_position_mm", "motor_speed_rpm", "lvdt_secondary_mm",

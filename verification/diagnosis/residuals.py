@@ -14,9 +14,9 @@ import math
 
 import numpy as np
 
-from verification import metrics as M
+from thsa_verify.verification.evidence import metrics as M
 
-from .data import Measured
+from thsa_verify.verification.diagnosis.data import Measured
 
 WINDOW_CLASSES = ("speed_reversal", "load_reversal", "aiding_high_load", "opposing_high_load", "low_speed", "steady")
 REVERSAL_BEFORE_S, REVERSAL_AFTER_S = 0.1, 1.0

@@ -1,0 +1,1 @@
+"""Requirement items of the shipped THSA example project; installed as package data (`verify init`)."""

@@ -1,0 +1,1 @@
+"""The shipped THSA example project (package data for `verify init` and runs outside a project)."""

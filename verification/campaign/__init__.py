@@ -1,0 +1,1 @@
+"""Tolerance and Monte Carlo campaigns on Dask."""

@@ -1,0 +1,78 @@
+"""`verify diagnose DATA.csv`: what the simulation gets wrong on measured data, its cause, and the gain."""
+from __future__ import annotations
+
+import json
+from datetime import datetime, timezone
+from pathlib import Path
+
+from thsa_verify.model.params import ConfigError, load_config
+
+from thsa_verify.verification.diagnosis.candidates import known_ids
+from thsa_verify.verification.errors import InputError
+
+
+def register(sub) -> None:
+    p = sub.add_parser("diagnose", help="diagnose measured test-rig data: discrepancy, physical cause, extended model")
+    p.add_argument("data", metavar="DATA.csv", help="measured record in the brief's CSV format")
+    p.add_argument("--baseline", default="baseline", help="model to start from: full | baseline | FILE (default baseline)")
+    p.add_argument("--effects", default=None, metavar="ID,...",
+                   help=f"candidates to consider (default all: {', '.join(known_ids())})")
+    p.add_argument("--out", default=None, metavar="DIR", help="write DIR/diagnosis.html and DIR/extended-config.yaml")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--seed", type=int, default=0, help="seed of the null-distribution replicates")
+    p.add_argument("--jobs", type=int, default=None, help="worker processes (default: up to 2)")
+    p.set_defaults(func=run)
+
+
+def _effects(text: str | None) -> list[str] | None:
+    if text is None:
+        return None
+    ids = [s.strip() for s in text.split(",") if s.strip()]
+    known = known_ids()
+    for e in ids:
+        if e not in known:
+            import difflib
+            hint = difflib.get_close_matches(e, known, n=1)
+            more = f" (did you mean '{hint[0]}'?)" if hint else f" (known: {', '.join(known)})"
+            raise InputError(f"--effects: unknown candidate '{e}'{more}")
+    if not ids:
+        raise InputError("--effects: give at least one candidate id")
+    return ids
+
+
+def run(args) -> int:
+    from thsa_verify.verification.diagnosis.data import read_measured
+    from thsa_verify.verification.diagnosis.output import as_json, summary, write_extended_config
+    from thsa_verify.verification.diagnosis.pipeline import diagnose
+
+    effects = _effects(args.effects)
+    if args.jobs is not None and args.jobs < 1:
+        raise InputError("--jobs: at least 1")
+    out_dir = Path(args.out) if args.out else None
+    if out_dir is not None:
+        if out_dir.exists() and not out_dir.is_dir():
+            raise InputError("--out: exists and is not a folder", path=str(out_dir))
+        if not out_dir.resolve().parent.is_dir():
+            raise InputError("--out: its parent folder does not exist", path=str(out_dir))
+    try:
+        base = load_config(args.baseline)
+    except ConfigError as exc:
+        raise InputError(f"--baseline: {exc}") from None
+    measured = read_measured(args.data)
+    d = diagnose(measured, base, effects=effects, seed=args.seed, jobs=args.jobs)
+    result = as_json(d)
+    if out_dir is not None:
+        from thsa_verify.reports.diagnosis_report import write_diagnosis
+        out_dir.mkdir(exist_ok=True)
+        write_extended_config(d, args.data, out_dir / "extended-config.yaml")
+        meta = {"data": str(args.data), "base": d.base.name, "duration_s": measured.duration_s,
+                "rate_hz": 1.0 / measured.dt, "seed": args.seed, "wall_s": d.timing["wall_s"], "jobs": d.timing["jobs"],
+                "when": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")}
+        write_diagnosis(out_dir / "diagnosis.html", result, d.series, d.discrepancy, meta)
+    if args.json:
+        print(json.dumps(result))
+    else:
+        print(summary(d, args.data))
+        if out_dir is not None:
+            print(f"wrote {out_dir / 'diagnosis.html'} and {out_dir / 'extended-config.yaml'}")
+    return 0

@@ -1,0 +1,1 @@
+"""Cases, simulation evidence, metrics and requirement evaluation, coverage, result diffs."""

@@ -1,0 +1,164 @@
+"""Simulation evidence for one case: run it once, compute every metric from the one result.
+
+``run_case(case)`` resolves the model configuration (the case's ``config``, its ``withs`` and
+``sets``, then the caller's overrides), runs the simulator (or the analysis), and returns a
+:class:`CaseRun` with the metric values of :mod:`verification.metric_registry`, the operating
+quadrants and no-back modes the run reached, the injected faults and a fingerprint of everything
+the evidence was computed from.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from thsa_verify.model.params import Config, ConfigError, resolve
+from thsa_verify.model.result import SimResult
+from thsa_verify.model.simulator import SimulationDiverged as _ModelDiverged, simulate
+
+from thsa_verify.verification.evidence import metrics as M
+from thsa_verify.verification.evidence.analyses import ANALYSES
+from thsa_verify.verification.evidence.metric_registry import METRICS
+from thsa_verify.verification.evidence.cases import Case
+from thsa_verify.verification.errors import InputError, SimulationDiverged
+
+QUADRANTS = ("up-tension", "up-compression", "down-tension", "down-compression")
+MONITOR_NAMES = {0: "none", 1: "jam", 2: "load_path"}
+SOLVER_VERSION = "semi-implicit-euler/1"
+
+
+@dataclass
+class CaseRun:
+    case_id: str
+    metrics: dict[str, float | int | bool | str | None]
+    wall_s: float
+    fingerprint: str
+    config_name: str
+    result: SimResult | None = None
+    quadrants: dict[str, float] = field(default_factory=dict)
+    noback_modes: set = field(default_factory=set)
+    faults: list[dict] = field(default_factory=list)
+    details: dict = field(default_factory=dict)   # analysis detail (e.g. the jam sweep), shown with the evidence
+
+
+def case_config(case: Case, config: str | Config | None = None, sets=(), withs=()) -> Config:
+    try:
+        return resolve(config if config is not None else case.config,
+                       sets=list(case.sets) + list(sets), withs=list(case.withs) + list(withs))
+    except ConfigError as exc:
+        raise InputError(str(exc), path=case.path) from None
+
+
+def fingerprint(case: Case, cfg: Config, dt: float | None) -> str:
+    data = {"case": case.definition_fingerprint(), "config": cfg.fingerprint(), "dt": dt, "solver": SOLVER_VERSION}
+    return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def quadrant_labels(result: SimResult, amplitude: float) -> np.ndarray:
+    """Operating quadrant of each sample: (trim up/down) x (load tensile/compressive), or 'stop'."""
+    v, f = result["speed_cmd_mm_s"], result["load_force_N"]
+    moving = np.abs(v) >= M.MIN_SPEED_FRACTION * max(amplitude, 1e-9)
+    up = np.where(v > 0, "up", "down")
+    load = np.where(f >= 0, "tension", "compression")
+    lab = np.char.add(np.char.add(up, "-"), load)
+    return np.where(moving, lab, "stop")
+
+
+def _r(v, nd=6):
+    if v is None:
+        return None
+    if isinstance(v, (bool, np.bool_)):
+        return bool(v)
+    v = float(v)
+    return round(v, nd) if math.isfinite(v) else None
+
+
+def simulation_metrics(case: Case, cfg: Config, res: SimResult) -> dict:
+    amp = case.amplitude_mm_s
+    s = res.summary
+    out = dict(M.paper_indexes(res, amp))
+    out["peak_motor_current_A"] = _r(s["peak_cur"])
+    out["current_limit_A"] = _r(cfg.si("motor.I_max"))
+    out["peak_motor_torque_Nm"] = _r(s["peak_T_em"])
+    out["peak_screw_torque_Nm"] = _r(s["peak_T_tl"])
+    out["torque_limiter_setting_Nm"] = _r(cfg.si("gearbox.T_tl"))
+    out["torque_limiter_slip_deg"] = _r(math.degrees(s["slip_total"]))
+    out["secondary_path_peak_force_N"] = _r(s["peak_F_sec"])
+    out["primary_path_peak_force_N"] = _r(s["peak_F_prim"])
+    out["max_lvdt_variation_mm"] = _r(s["max_lvdt"] * 1e3)
+    out["max_speed_discrepancy_rpm"] = _r(s["max_disc"] * 60.0 / (2 * math.pi))
+    # Hold drift: surface displacement from its position at the start of the hold window.
+    t0, t1 = case.raw.get("hold_window_s") or [min(1.0, case.duration_s / 2), case.duration_s]
+    w = (res.t >= t0) & (res.t <= t1)
+    x = res["nut_position_mm"][w]
+    out["max_hold_drift_um"] = _r(float(np.max(np.abs(x - x[0]))) * 1e3) if x.size else None
+    # Faults and monitoring.
+    detected = s["det_time"] >= 0
+    t_fault = min((f.time_s for f in case.scenario.faults), default=None)
+    out["detected"] = bool(detected)
+    out["monitor"] = MONITOR_NAMES[int(s["monitor"])] if detected else "none"
+    out["detection_time_s"] = _r(s["det_time"] - t_fault) if (detected and t_fault is not None) else None
+    out["frozen"] = bool(s["frozen"] > 0.5)
+    out["post_freeze_drift_mm"] = _r(s["post_freeze_drift"] * 1e3) if out["frozen"] else None
+    out["freeze_stopping_distance_mm"] = (_r(abs(s["x_freeze"] - s["x_detect"]) * 1e3)
+                                          if (out["frozen"] and detected and math.isfinite(s["x_freeze"])) else None)
+    # Screw travel (nut-equivalent, from the RVDT) between the fault and its detection: with the nut
+    # locked, the screw walks axially through the compliant load path until its thrust makes the
+    # torque limiter slip; the tie-bar clearance bounds that walk at 2 b_tb.
+    if detected and t_fault is not None:
+        w = (res.t >= t_fault) & (res.t <= s["det_time"])
+        rev_per_s = np.abs(res["rvdt_speed_rpm"][w]) / 60.0
+        out["detection_travel_mm"] = _r(float(np.sum(rev_per_s)) * (res.t[1] - res.t[0]) * cfg.si("screw.l_s") * 1e3)
+    else:
+        out["detection_travel_mm"] = None
+    early = detected and (t_fault is None or s["det_time"] < t_fault)
+    out["false_alarms"] = 1 if early else 0
+    b1, b2 = s["brake1_time"], s["brake2_time"]
+    out["brake_engage_skew_s"] = _r(abs(b1 - b2)) if (b1 >= 0 and b2 >= 0) else None
+    return out
+
+
+def run_case(case: Case, *, config: str | Config | None = None, sets=(), withs=(), dt: float | None = None) -> CaseRun:
+    """Run one case and compute its metrics (see module docstring)."""
+    cfg = case_config(case, config, sets, withs)
+    fp = fingerprint(case, cfg, dt)
+    start = time.perf_counter()
+    if case.kind == "analysis":
+        values = ANALYSES[case.raw["analysis"]](cfg)
+        metrics = {k: (_r(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else v) for k, v in values.items()
+                   if k in METRICS}
+        run = CaseRun(case.id, metrics, time.perf_counter() - start, fp, cfg.name)
+        run.details = {k: v for k, v in values.items() if k not in METRICS}
+        return run
+    try:
+        res = simulate(cfg, case.scenario, dt=dt)
+    except _ModelDiverged as exc:
+        raise SimulationDiverged(f"case '{case.id}': {exc}") from None
+    except ValueError as exc:
+        raise InputError(str(exc), path=case.path) from None
+    metrics = simulation_metrics(case, cfg, res)
+    labels = quadrant_labels(res, case.amplitude_mm_s)
+    n = max(len(labels), 1)
+    quadrants = {q: round(float(np.count_nonzero(labels == q)) / n, 6) for q in QUADRANTS + ("stop",)}
+    modes = set()
+    for q in QUADRANTS + ("stop",):
+        sel = labels == q
+        if not sel.any():
+            continue
+        for ratchet, ch in (("upper", "ratchet_upper_blocked"), ("lower", "ratchet_lower_blocked")):
+            states = res[ch][sel]
+            if (states > 0.5).any():
+                modes.add((q, ratchet, "blocked"))
+            if (states < 0.5).any():
+                modes.add((q, ratchet, "freewheeling"))
+    faults = []
+    for f in case.scenario.faults:
+        k = int(np.clip(np.searchsorted(res.t, f.time_s), 0, len(labels) - 1))
+        rec = f.as_dict()
+        rec["phase"] = str(labels[k])
+        faults.append(rec)
+    return CaseRun(case.id, metrics, res.wall_s, fp, cfg.name, res, quadrants, modes, faults)

@@ -1,0 +1,88 @@
+"""Performance indexes and requirement metrics computed from one simulation result.
+
+Every metric reads the :class:`model.result.SimResult`; nothing re-runs a simulation.
+Definitions follow the paper's section 5 wording where it has one.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from thsa_verify.model.result import SimResult
+
+MIN_SPEED_FRACTION = 0.05   # of the command amplitude: below it the trim is "stopped"
+MIN_LOAD_N = 1000.0         # = 2 F_p: below it the no-back is in its preload regime, the load neither aids nor opposes
+
+
+def _active(result: SimResult) -> np.ndarray:
+    """Samples before any freeze (after it the actuator is not tracking)."""
+    return result["frozen"] < 0.5
+
+
+def operating_phases(result: SimResult, amplitude: float):
+    """Boolean masks (aiding, opposing) over the samples.
+
+    The load is aiding when it pushes in the direction of the commanded motion (it would back-drive
+    the actuator that way): F_L * v_cmd < 0 with F_L tensile positive; opposing when F_L * v_cmd > 0.
+    Samples with |v_cmd| under 5 % of the amplitude or |F_L| under 2 F_p count as neither.
+    """
+    v, f = result["speed_cmd_mm_s"], result["load_force_N"]
+    moving = np.abs(v) >= MIN_SPEED_FRACTION * amplitude
+    loaded = np.abs(f) >= MIN_LOAD_N
+    base = moving & loaded & _active(result)
+    return base & (f * v < 0), base & (f * v > 0)
+
+
+def mean_current(result: SimResult, mask: np.ndarray) -> float | None:
+    """Mean motor phase current over the masked samples (A, paper sign), None if the phase never occurs."""
+    if not mask.any():
+        return None
+    return float(np.mean(result["motor_current_A"][mask]))
+
+
+def I_mo(result: SimResult, amplitude: float) -> float | None:
+    """"Mean motor current under opposing conditions" (I_mo, Tables 3-4)."""
+    return mean_current(result, operating_phases(result, amplitude)[1])
+
+
+def I_ma(result: SimResult, amplitude: float) -> float | None:
+    """"Mean motor current under aiding conditions" (I_ma, Tables 3-4)."""
+    return mean_current(result, operating_phases(result, amplitude)[0])
+
+
+def tracking_error(result: SimResult) -> np.ndarray:
+    return result["speed_cmd_mm_s"] - result["trim_speed_mm_s"]
+
+
+def E_vmax(result: SimResult, amplitude: float) -> float | None:
+    """"Maximum tracking error of trim speed" (E_vmax): max |v_cmd - v_trim| in % of the command amplitude."""
+    if amplitude <= 0:
+        return None
+    e = tracking_error(result)[_active(result)]
+    return float(np.max(np.abs(e)) / amplitude * 100.0) if e.size else None
+
+
+def E_vmean(result: SimResult, amplitude: float) -> float | None:
+    """"Mean tracking error of trim speed" (E_vmean): |mean(v_cmd - v_trim)| in % of the command amplitude."""
+    if amplitude <= 0:
+        return None
+    e = tracking_error(result)[_active(result)]
+    return float(abs(np.mean(e)) / amplitude * 100.0) if e.size else None
+
+
+def switching_clocks(result: SimResult) -> dict[str, float | None]:
+    """t_bf,l / t_bf,u: first switch of the lower / upper ratchet-pawl from 'blocked' to 'freewheeling';
+    t_fb,l / t_fb,u: the opposite switch (section 5). None when the switch never happens."""
+    return {
+        "t_bf_l_s": result.first_event("lower_free"),
+        "t_bf_u_s": result.first_event("upper_free"),
+        "t_fb_l_s": result.first_event("lower_blocked"),
+        "t_fb_u_s": result.first_event("upper_blocked"),
+    }
+
+
+def paper_indexes(result: SimResult, amplitude: float) -> dict[str, float | None]:
+    out = {"I_mo_A": I_mo(result, amplitude), "I_ma_A": I_ma(result, amplitude),
+           "E_vmax_pct": E_vmax(result, amplitude), "E_vmean_pct": E_vmean(result, amplitude)}
+    out.update(switching_clocks(result))
+    return {k: (None if v is None else round(float(v), 6)) for k, v in out.items()}
+

@@ -1,0 +1,357 @@
+"""`verify run`: run every linked case in parallel processes, evaluate, write the artifacts.
+
+The evidence function is injectable (``evidence=run_case`` by default) so tests can run the whole
+pipeline on fakes. Results do not depend on the number of jobs: cases are keyed by id, and every
+list written is sorted.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import time
+import xml.etree.ElementTree as ET
+from concurrent.futures import ProcessPoolExecutor
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Any, Callable, Mapping
+
+from thsa_verify.verification.evidence.coverage import compute_coverage, load_band
+from thsa_verify.verification.errors import InputError, SimulationDiverged
+from thsa_verify.verification.evidence.evaluate import CAMPAIGN, EXPLORATION, FAIL, JUSTIFIED, NOT_RUN, CaseOutcome, Evaluation, closure, evaluate, needed_cases
+from thsa_verify.verification.requirements.fingerprint import case_definition_fingerprint
+from thsa_verify.verification.requirements.integrity import Checked, children_of
+
+SERIES_BUCKETS = 500
+STOP_SPEED_MM_S = 0.1  # |commanded speed| below this counts as 'stop' for the load-band table
+PLOT_CHANNELS = (
+    "speed_cmd_mm_s", "trim_speed_mm_s", "load_force_N", "motor_current_A", "nut_position_mm",
+    "motor_speed_rpm", "rvdt_speed_rpm", "speed_discrepancy_rpm", "motor_torque_Nm", "screw_torque_Nm",
+    "torque_limiter_slip_deg",
+    "primary_path_force_N", "secondary_path_force_N", "lvdt_secondary_mm",
+    "ratchet_upper_blocked", "ratchet_lower_blocked", "brake_engaged",
+)
+
+Evidence = Callable[..., Any]
+Progress = Callable[[str], None]
+
+
+# ---------------------------------------------------------------- one case
+def _plain(value: Any) -> Any:
+    """numpy scalars and containers -> plain JSON-able Python values."""
+    if hasattr(value, "item") and not isinstance(value, (list, tuple, dict)):
+        try:
+            value = value.item()
+        except (TypeError, ValueError):
+            pass
+    if isinstance(value, bool) or value is None or isinstance(value, (int, str)):
+        return value
+    if isinstance(value, float):
+        return value
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple, set, frozenset)):
+        items = [_plain(v) for v in value]
+        return sorted(items, key=repr) if isinstance(value, (set, frozenset)) else items
+    return str(value)
+
+
+def decimate(t, y, buckets: int = SERIES_BUCKETS) -> tuple[list[float], list[float]]:
+    """Min/max envelope per bucket so peaks survive the downsampling for the plots."""
+    import numpy as np
+
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    n = len(t)
+    if n <= 2 * buckets:
+        return t.tolist(), y.tolist()
+    edges = np.linspace(0, n, buckets + 1).astype(int)
+    idx = []
+    for a, b in zip(edges[:-1], edges[1:]):
+        seg = y[a:b]
+        i, j = a + int(np.argmin(seg)), a + int(np.argmax(seg))
+        idx.extend(sorted({i, j}))
+    idx = np.asarray(idx)
+    return t[idx].tolist(), y[idx].tolist()
+
+
+def band_fractions(t, speed_mm_s, load_N) -> dict[str, float]:
+    """Fraction of run time per 'quadrant|load band' (paper sign conventions).
+
+    The quadrant is the commanded trim direction x the load sign: what the case sets out to exercise,
+    so rebounds after a jam or settling under a hold do not count as trimming."""
+    import numpy as np
+
+    t = np.asarray(t, dtype=float)
+    if len(t) < 2:
+        return {}
+    dt = np.diff(t, append=t[-1])
+    v = np.asarray(speed_mm_s, dtype=float)
+    f = np.asarray(load_N, dtype=float)
+    moving = np.abs(v) >= STOP_SPEED_MM_S
+    total = float(dt.sum())
+    out: dict[str, float] = {}
+    if total <= 0:
+        return out
+    for up in (True, False):
+        for tension in (True, False):
+            mask = moving & ((v > 0) if up else (v < 0)) & ((f >= 0) if tension else (f < 0))
+            q = f"{'up' if up else 'down'}-{'tension' if tension else 'compression'}"
+            bands = np.array([load_band(abs(x)) for x in f[mask]]) if mask.any() else np.array([])
+            for band in sorted(set(bands.tolist())):
+                frac = float(dt[mask][bands == band].sum()) / total
+                if frac > 0:
+                    out[f"{q}|{band}"] = frac
+    return out
+
+
+def outcome_from_run(case, run) -> CaseOutcome:
+    """Light, picklable summary of a CaseRun: metrics, coverage facts and decimated plot series."""
+    series, bands = None, {}
+    result = getattr(run, "result", None)
+    if result is not None:
+        chans = getattr(result, "channels", {}) or {}
+        series = {name: decimate(result.t, chans[name]) for name in PLOT_CHANNELS if name in chans}
+        speed = chans.get("speed_cmd_mm_s", chans.get("trim_speed_mm_s"))
+        if speed is not None and "load_force_N" in chans:
+            bands = band_fractions(result.t, speed, chans["load_force_N"])
+    return CaseOutcome(
+        case_id=case.id, status="ran", metrics=_plain(dict(getattr(run, "metrics", {}) or {})),
+        wall_s=float(getattr(run, "wall_s", 0.0) or 0.0), fingerprint=str(getattr(run, "fingerprint", "") or ""),
+        config_name=str(getattr(run, "config_name", "") or ""),
+        quadrants=_plain(dict(getattr(run, "quadrants", {}) or {})),
+        noback_modes=sorted([list(m) for m in (getattr(run, "noback_modes", None) or set())]),
+        faults=_plain(list(getattr(run, "faults", []) or [])), bands=bands, series=series,
+        details=_plain(dict(getattr(run, "details", {}) or {})))
+
+
+def run_one(evidence: Evidence, case) -> CaseOutcome:
+    """Run one case; an evidence that cannot be produced yet is 'not-run', a diverged run an 'error'."""
+    start = time.perf_counter()
+    try:
+        run = evidence(case)
+    except NotImplementedError as exc:
+        return CaseOutcome(case.id, "not-run", f"evidence not available: {exc}", wall_s=time.perf_counter() - start)
+    except SimulationDiverged as exc:
+        return CaseOutcome(case.id, "error", f"simulation diverged: {exc}", wall_s=time.perf_counter() - start)
+    oc = outcome_from_run(case, run)
+    oc.wall_s = time.perf_counter() - start  # the whole evidence call: simulation, metrics, summary
+    return oc
+
+
+def default_evidence() -> Evidence:
+    from thsa_verify.verification.evidence.case_run import run_case  # the only door to the model
+
+    return run_case
+
+
+def run_cases(cases: list, evidence: Evidence | None = None, jobs: int | None = None,
+              progress: Progress | None = None) -> dict[str, CaseOutcome]:
+    evidence = evidence or default_evidence()
+    jobs = max(1, jobs or os.cpu_count() or 1)
+    total = len(cases)
+    out: dict[str, CaseOutcome] = {}
+
+    def note(oc: CaseOutcome) -> None:
+        out[oc.case_id] = oc
+        if progress:
+            extra = f" ({oc.reason})" if oc.status != "ran" else ""
+            progress(f"[{len(out)}/{total}] {oc.case_id}: {oc.status} in {oc.wall_s:.2f} s{extra}")
+
+    if jobs == 1 or total <= 1:
+        for case in cases:
+            note(run_one(evidence, case))
+    else:
+        with ProcessPoolExecutor(max_workers=min(jobs, total)) as pool:
+            futures = {pool.submit(run_one, evidence, case): case.id for case in cases}
+            from concurrent.futures import as_completed
+
+            for fut in as_completed(futures):
+                note(fut.result())
+    return dict(sorted(out.items()))
+
+
+# ---------------------------------------------------------------- results.json
+def _num(x: Any) -> Any:
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
+
+
+def _finite(obj: Any) -> Any:
+    if isinstance(obj, dict):
+        return {k: _finite(v) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [_finite(v) for v in obj]
+    return _num(obj)
+
+
+def results_dict(ev: Evaluation, checked: Checked, generated_at: str | None = None,
+                 coverage: Mapping | None = None) -> dict:
+    kids = children_of(checked.requirements)
+    case_status: dict[str, list[str]] = {}
+    for v in ev.requirements:
+        for c in v.criteria:
+            case_status.setdefault(c.case, []).append(c.status)
+    reqs = []
+    for v in ev.requirements:
+        r = v.requirement
+        cells = []
+        extra = ({EXPLORATION} if v.exploration is not None else set()) | {f"{CAMPAIGN}{c['campaign']}" for c in v.campaigns}
+        for cid in sorted(set(r.verified_by) | extra):
+            cell = v.cell(cid)
+            cells.append({"id": cid, "status": cell[0] if cell else NOT_RUN, "margin": _num(cell[1]) if cell else None})
+        reqs.append({
+            "id": r.id, "title": r.title, "text": r.text, "rationale": r.rationale, "type": r.type, "level": r.level,
+            "method": r.method, "source": r.source, "parents": sorted(r.parents), "children": sorted(kids.get(r.id, [])),
+            "status": v.status, "evidence_status": v.evidence_status, "suspect": v.suspect,
+            "suspect_reasons": v.suspect_reasons, "margin": _num(v.margin), "reason": v.reason,
+            "justification": None if r.justification is None else {
+                "reason": r.justification.reason, "approved_by": r.justification.approved_by, "reference": r.justification.reference},
+            "fingerprint": v.stamp, "file": Path(r.path).name,
+            "criteria": [{
+                "metric": c.criterion.metric, "op": c.criterion.op, "threshold": c.criterion.threshold, "unit": c.criterion.unit,
+                "value": _finite(c.value), "margin": _num(c.margin), "normalised_margin": _num(c.normalised),
+                "case": c.case, "status": c.status, "reason": c.reason, "fingerprint": c.fingerprint,
+            } for c in v.criteria],
+            "cases": cells,
+            "exploration": _finite(v.exploration) if v.exploration is not None else None,
+            "campaigns": [_finite(c) for c in v.campaigns],
+        })
+    cases = []
+    for cid, oc in ev.outcomes.items():
+        case = checked.cases.get(cid)
+        sts = case_status.get(cid, [])
+        status = oc.status if oc.status != "ran" else (FAIL if FAIL in sts else NOT_RUN if NOT_RUN in sts or not sts else "pass")
+        cases.append({
+            "id": cid, "title": getattr(case, "title", cid), "kind": getattr(case, "kind", ""),
+            "status": status, "reason": oc.reason, "wall_s": round(oc.wall_s, 4),
+            "indexes": _finite(dict(sorted(oc.metrics.items()))), "config": oc.config_name,
+            "fingerprint": oc.fingerprint,
+            "definition_fingerprint": case_definition_fingerprint(getattr(case, "raw", {}) or {}) if case is not None else "",
+            "verifies": sorted(getattr(case, "verifies", ()) or ()),
+            "quadrants": _finite(dict(sorted(oc.quadrants.items()))), "noback_modes": oc.noback_modes,
+            "faults": _finite(oc.faults), "load_bands": _finite(dict(sorted(oc.bands.items()))),
+            "details": _finite(oc.details),
+        })
+    summary = ev.summary()
+    summary["exit_status"] = ev.exit_status()
+    summary["wall_s"] = round(sum(oc.wall_s for oc in ev.outcomes.values()), 4)
+    out = {"schema": "thsa-verify-results/1", "generated_at": generated_at, "summary": summary,
+           "requirements": reqs, "cases": cases}
+    if coverage is not None:
+        out["coverage"] = _finite(coverage)
+    return out
+
+
+def dumps(results: Mapping) -> str:
+    return json.dumps(results, indent=2, sort_keys=True, allow_nan=False) + "\n"
+
+
+# ---------------------------------------------------------------- junit.xml
+def _show(x: Any) -> str:
+    if isinstance(x, bool):
+        return str(x).lower()
+    if isinstance(x, str):
+        return repr(x)
+    if isinstance(x, float):
+        return f"{x:.6g}"
+    return str(x)
+
+
+def junit_xml(results: Mapping) -> str:
+    """One testcase per requirement x case; fail -> <failure>, not-run or justified -> <skipped>."""
+    walls = {c["id"]: c.get("wall_s") or 0.0 for c in results.get("cases", [])}
+    root = ET.Element("testsuites", name="thsa-verify")
+    totals = {"tests": 0, "failures": 0, "skipped": 0}
+    for r in results["requirements"]:
+        if not r["cases"]:
+            continue  # a pure parent: its verdict is the roll-up of its children's testcases
+        suite = ET.SubElement(root, "testsuite", name=r["id"])
+        props = ET.SubElement(suite, "properties")
+        ET.SubElement(props, "property", name="status", value=r["status"])
+        ET.SubElement(props, "property", name="margin", value=_show(r["margin"]))
+        ET.SubElement(props, "property", name="suspect", value=_show(r["suspect"]))
+        if r["suspect"]:
+            ET.SubElement(props, "property", name="suspect_reasons", value="; ".join(r["suspect_reasons"]))
+        counts = {"tests": 0, "failures": 0, "skipped": 0}
+        for cell in r["cases"]:
+            cid = cell["id"]
+            tc = ET.SubElement(suite, "testcase", classname=r["id"], name=cid, time=f"{walls.get(cid, 0.0):.3f}")
+            crit = [c for c in r["criteria"] if c["case"] == cid]
+            lines = [f"{c['metric']} {c['op']} {_show(c['threshold'])} {c['unit']}".rstrip()
+                     + f": value {_show(c['value'])}, margin {_show(c['margin'])} -> {c['status']}" for c in crit]
+            counts["tests"] += 1
+            if cell["status"] == FAIL and r["status"] != JUSTIFIED:
+                counts["failures"] += 1
+                msg = "; ".join(c["reason"] for c in crit if c["status"] == FAIL) or "failed"
+                ET.SubElement(tc, "failure", message=msg, type="requirement").text = "\n".join(lines)
+                continue
+            if cell["status"] == NOT_RUN or (r["status"] == JUSTIFIED and cell["status"] != "pass"):
+                counts["skipped"] += 1
+                why = r["reason"] if r["status"] == JUSTIFIED else \
+                    "; ".join(c["reason"] for c in crit if c["status"] == NOT_RUN) or "not run"
+                ET.SubElement(tc, "skipped", message=why)
+            if lines:
+                ET.SubElement(tc, "system-out").text = "\n".join(lines)
+        for k, n in counts.items():
+            suite.set(k, str(n))
+            totals[k] += n
+        suite.set("errors", "0")
+    for k, n in totals.items():
+        root.set(k, str(n))
+    root.set("errors", "0")
+    ET.indent(root)
+    return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
+
+
+# ---------------------------------------------------------------- the whole run
+def run_requirements(checked: Checked, *, evidence: Evidence | None = None, jobs: int | None = None,
+                     only: list[str] | None = None, progress: Progress | None = None,
+                     explore: Callable[[list, Mapping], Mapping[str, Mapping]] | None = None,
+                     campaigns: Callable[[list, Mapping], Mapping[str, list]] | None = None) -> Evaluation:
+    """Run the cases linked to the selected requirements and evaluate them.
+
+    ``explore``, when given, is called with the selected requirements and the cases and returns
+    ``{requirement id: {"falsified", "worst_margin", "counterexample", ...}}`` (issue 5's hook).
+    ``campaigns``, likewise, returns ``{requirement id: [statistical verdict, ...]}`` (issue 7's
+    ``cli_campaign.run_hook``).
+    """
+    kids = children_of(checked.requirements)
+    selected = closure(set(only), kids) if only else {r.id for r in checked.requirements}
+    ids = needed_cases(checked, selected)
+    outcomes = run_cases([checked.cases[c] for c in ids], evidence=evidence, jobs=jobs, progress=progress)
+    exploration = None
+    if explore is not None:
+        exploration = explore([r for r in checked.requirements if r.id in selected], checked.cases)
+    statistical = None
+    if campaigns is not None:
+        statistical = campaigns([r for r in checked.requirements if r.id in selected], checked.cases)
+    return evaluate(checked, outcomes, set(only) if only else None, exploration, statistical)
+
+
+def ensure_writable(out: Path) -> Path:
+    """Create the output directory, or fail with one clear line before any case runs."""
+    out = Path(out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        probe = out / ".write-test"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as exc:
+        raise InputError(f"cannot write the reports there: {exc.strerror or exc}", path=str(out), field="--out") from None
+    return out
+
+
+def write_artifacts(out: Path, ev: Evaluation, checked: Checked, *, generated_at: str | None = None) -> dict:
+    """Write results.json, junit.xml, traceability.html and coverage.html to ``out``."""
+    from thsa_verify.reports.render import write_reports  # rendering lives in reports/, called from this layer only
+
+    out = ensure_writable(out)
+    generated_at = generated_at or datetime.now(timezone.utc).replace(microsecond=0).isoformat()
+    coverage = compute_coverage(ev, checked)
+    results = results_dict(ev, checked, generated_at, coverage)
+    (out / "results.json").write_text(dumps(results), encoding="utf-8")
+    (out / "junit.xml").write_text(junit_xml(results), encoding="utf-8")
+    write_reports(out, results, {cid: oc.series for cid, oc in ev.outcomes.items() if oc.series})
+    return results

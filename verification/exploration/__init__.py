@@ -1,0 +1,1 @@
+"""Property-based robustness exploration (Hypothesis) of the requirements."""

@@ -1,0 +1,349 @@
+"""Exploration domains: the ``exploration:`` block of a requirement item, parsed and checked.
+
+A requirement declares where ``verify explore`` may search for a scenario that breaks it::
+
+    exploration:
+      strategy: hold            # hold | tracking | nominal | fault (what kind of scenario)
+      config: full              # model configuration the scenarios run on (default full)
+      duration_s: [4, 6]        # total simulated time: a number or [min, max]
+      load_N: [-40000, 40000]   # load envelope, tensile positive
+      load_rate_N_s: 80000      # largest |dF/dt| of a generated load profile
+      min_abs_load_N: 1000      # constant loads only: keep |F| above this (2 F_p: below it no quadrant applies)
+      load_shapes: [constant, ramp, triangle, sine, steps]
+      speed_mm_s: [5, 15]       # |command amplitude| band (the actuator's limit is 15 mm/s)
+      accel_mm_s2: 30           # largest command acceleration (the actuator's limit is 30 mm/s^2)
+      command_shapes: [trapezoid, triangle, sine, steps]
+      tolerances:               # parameter bands: relative to the nominal value, or absolute in its unit
+        noback.mu_s: [-20%, +20%]
+        load_path.b_pb: [0.6, 0.9]
+      faults: [external_jam, internal_jam]       # fault strategy: kinds to inject
+      fault_time_s: [2.0, 3.5]
+      fault_magnitudes: {internal_jam: {friction_factor: [0.2, 0.5], friction_force_N: [15000, 30000]}}
+      max_faults: 1
+      settle_s: 0.5             # hold strategy: the drift window starts this long after the last load change
+      examples: {ci: 60, deep: 2000}
+      criteria: [detected, monitor]   # judge these metrics' criteria (default: every criterion not restricted to named cases)
+
+Every problem is an :class:`~verification.errors.InputError` naming the requirement file, the line
+and the field (``exploration.tolerances.noback.mu_s``).
+"""
+from __future__ import annotations
+
+import difflib
+import hashlib
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from thsa_verify.verification.errors import InputError
+
+STRATEGIES = ("hold", "tracking", "nominal", "fault")
+COMMAND_SHAPES = ("hold", "trapezoid", "triangle", "sine", "steps")
+LOAD_SHAPES = ("constant", "ramp", "triangle", "sine", "steps")
+FAULT_KINDS = ("external_jam", "internal_jam", "load_path_failure")
+FAULT_MAGNITUDES = {
+    "external_jam": ("stiffness_N_m", "position_mm"),
+    "internal_jam": ("friction_factor", "friction_force_N"),
+    "load_path_failure": ("backlash_mm",),
+}
+PROFILE_NAMES = ("ci", "deep")
+ACTUATOR_SPEED_MM_S = 15.0     # paper section 5: the actuator's trim speed limit
+ACTUATOR_ACCEL_MM_S2 = 30.0    # paper section 5.1: the trim acceleration of the test profiles
+FIELDS = ("strategy", "config", "duration_s", "load_N", "load_rate_N_s", "min_abs_load_N", "load_shapes", "speed_mm_s",
+          "accel_mm_s2", "command_shapes", "tolerances", "faults", "fault_time_s", "fault_magnitudes",
+          "max_faults", "settle_s", "examples", "criteria")
+DEFAULTS = {
+    "hold": {"duration_s": (4.0, 6.0), "load_shapes": ("steps",), "command_shapes": ("hold",), "load_rate_N_s": 80000.0},
+    "tracking": {"duration_s": (5.0, 10.0), "load_shapes": LOAD_SHAPES, "command_shapes": COMMAND_SHAPES[1:],
+                 "load_rate_N_s": 10000.0},
+    "nominal": {"duration_s": (5.0, 10.0), "load_shapes": LOAD_SHAPES, "command_shapes": COMMAND_SHAPES,
+                "load_rate_N_s": 10000.0},
+    "fault": {"duration_s": (5.0, 5.0), "load_shapes": ("constant",), "command_shapes": ("trapezoid",),
+              "load_rate_N_s": 10000.0},
+}
+
+
+@dataclass(frozen=True)
+class Domain:
+    """Where one requirement is explored (bands in the units their names carry)."""
+
+    requirement: str
+    path: str
+    line: int | None
+    strategy: str
+    config: str = "full"
+    duration_s: tuple[float, float] = (5.0, 10.0)
+    load_N: tuple[float, float] = (0.0, 0.0)
+    load_rate_N_s: float = 10000.0
+    min_abs_load_N: float = 0.0
+    load_shapes: tuple[str, ...] = LOAD_SHAPES
+    speed_mm_s: tuple[float, float] = (5.0, ACTUATOR_SPEED_MM_S)
+    accel_mm_s2: float = ACTUATOR_ACCEL_MM_S2
+    command_shapes: tuple[str, ...] = COMMAND_SHAPES
+    tolerances: tuple[tuple[str, str, float, float], ...] = ()  # (key, 'rel'|'abs', lo, hi); rel in %
+    faults: tuple[str, ...] = ()
+    fault_time_s: tuple[float, float] | None = None
+    fault_magnitudes: tuple[tuple[str, str, float, float], ...] = ()  # (kind, field, lo, hi)
+    max_faults: int = 1
+    settle_s: float = 0.5
+    examples: tuple[tuple[str, int], ...] = ()
+    criteria: tuple[str, ...] = ()
+    lines: dict = field(default_factory=dict, compare=False, hash=False)
+
+    def budget(self, profile: str) -> int | None:
+        return dict(self.examples).get(profile)
+
+    def magnitude(self, kind: str, name: str) -> tuple[float, float] | None:
+        for k, n, lo, hi in self.fault_magnitudes:
+            if k == kind and n == name:
+                return lo, hi
+        return None
+
+    def fingerprint(self) -> str:
+        data = {k: getattr(self, k) for k in FIELDS}
+        return hashlib.sha256(json.dumps(data, sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+
+def _key_lines(node: yaml.Node | None, prefix: str = "") -> dict[str, int]:
+    """Dotted key path -> 1-based line, for every mapping key below ``node``."""
+    out: dict[str, int] = {}
+    if isinstance(node, yaml.MappingNode):
+        for k, v in node.value:
+            if isinstance(k, yaml.ScalarNode):
+                name = f"{prefix}{k.value}"
+                out[name] = k.start_mark.line + 1
+                out.update(_key_lines(v, name + "."))
+    return out
+
+
+def _block_node(path: Path) -> tuple[Any, yaml.Node | None, int | None]:
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
+        data = yaml.safe_load(text)
+    except (OSError, yaml.YAMLError) as exc:
+        raise InputError(f"cannot read the requirement file: {exc}", path=str(path)) from None
+    if isinstance(node, yaml.MappingNode):
+        for k, v in node.value:
+            if isinstance(k, yaml.ScalarNode) and k.value == "exploration":
+                return (data or {}).get("exploration"), v, k.start_mark.line + 1
+    return None, None, None
+
+
+class _Where:
+    def __init__(self, path: str, lines: dict[str, int], top: int | None):
+        self.path, self.lines, self.top = path, lines, top
+
+    def error(self, fld: str, msg: str) -> InputError:
+        line = None
+        probe = fld
+        while probe and line is None:
+            line = self.lines.get(probe)
+            probe = probe.rpartition(".")[0]
+        return InputError(msg, path=self.path, line=line or self.top, field=f"exploration.{fld}" if fld else "exploration")
+
+
+def _num(w: _Where, fld: str, v: Any, positive: bool = False) -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(float(v)):
+        raise w.error(fld, f"expected a number, got {v!r}")
+    if positive and float(v) <= 0:
+        raise w.error(fld, "must be positive")
+    return float(v)
+
+
+def _band(w: _Where, fld: str, v: Any, positive: bool = False) -> tuple[float, float]:
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        x = _num(w, fld, v, positive)
+        return x, x
+    if not (isinstance(v, list) and len(v) == 2):
+        raise w.error(fld, f"expected a number or [min, max], got {v!r}")
+    lo, hi = _num(w, fld, v[0], positive), _num(w, fld, v[1], positive)
+    if lo > hi:
+        raise w.error(fld, f"min {lo:g} is above max {hi:g}")
+    return lo, hi
+
+
+def _names(w: _Where, fld: str, v: Any, allowed: tuple[str, ...]) -> tuple[str, ...]:
+    if not isinstance(v, list) or not v or not all(isinstance(x, str) for x in v):
+        raise w.error(fld, f"expected a non-empty list of names from: {', '.join(allowed)}")
+    for x in v:
+        if x not in allowed:
+            hint = difflib.get_close_matches(x, allowed, n=1)
+            more = f" (did you mean '{hint[0]}'?)" if hint else f" (known: {', '.join(allowed)})"
+            raise w.error(fld, f"unknown name '{x}'{more}")
+    return tuple(dict.fromkeys(v))
+
+
+def _tolerance(w: _Where, key: str, v: Any) -> tuple[str, str, float, float]:
+    fld = f"tolerances.{key}"
+    if not (isinstance(v, list) and len(v) == 2):
+        raise w.error(fld, f"expected [low, high]: percentages of the nominal value ('-20%', '+20%') or absolute values, got {v!r}")
+    rel = [isinstance(x, str) for x in v]
+    if all(rel):
+        vals = []
+        for x in v:
+            s = x.strip()
+            if not s.endswith("%"):
+                raise w.error(fld, f"'{x}': a relative band is written as a percentage, e.g. '-20%'")
+            try:
+                vals.append(float(s[:-1]))
+            except ValueError:
+                raise w.error(fld, f"'{x}' is not a percentage") from None
+        lo, hi = vals
+        if lo < -100:
+            raise w.error(fld, f"{lo:g}% would change the sign of the parameter")
+        kind = "rel"
+    elif not any(rel):
+        lo, hi = _num(w, fld, v[0]), _num(w, fld, v[1])
+        kind = "abs"
+    else:
+        raise w.error(fld, "give both bounds as percentages or both as values in the parameter's unit")
+    if lo > hi:
+        raise w.error(fld, f"low bound {lo:g} is above the high bound {hi:g}")
+    return key, kind, lo, hi
+
+
+def parse_domain(raw: Any, requirement: str, path: str, node: yaml.Node | None = None, top: int | None = None) -> Domain:
+    """Validate one ``exploration`` mapping (see the module docstring) into a :class:`Domain`.
+
+    ``node`` (the composed YAML value) gives the line of every nested key; ``top`` is the line of
+    the ``exploration:`` key itself.
+    """
+    lines = _key_lines(node)
+    w = _Where(str(path), lines, top)
+    if not isinstance(raw, dict):
+        raise w.error("", "must be a mapping (strategy, load_N, ...)")
+    for key in raw:
+        if key not in FIELDS:
+            hint = difflib.get_close_matches(str(key), FIELDS, n=1)
+            more = f" (did you mean '{hint[0]}'?)" if hint else ""
+            raise w.error(str(key), f"unknown field{more}; fields: {', '.join(FIELDS)}")
+    strategy = raw.get("strategy")
+    if strategy not in STRATEGIES:
+        raise w.error("strategy", f"expected one of {', '.join(STRATEGIES)}, got {strategy!r}")
+    dflt = DEFAULTS[strategy]
+    if "load_N" not in raw:
+        raise w.error("load_N", "required: the load envelope [min, max] in N (tensile positive)")
+    load = _band(w, "load_N", raw["load_N"])
+    duration = _band(w, "duration_s", raw.get("duration_s", list(dflt["duration_s"])), positive=True)
+    if duration[1] > 120:
+        raise w.error("duration_s", "longer than 120 s per scenario: explore shorter scenarios")
+    rate = _num(w, "load_rate_N_s", raw.get("load_rate_N_s", dflt["load_rate_N_s"]), positive=True)
+    speed = _band(w, "speed_mm_s", raw.get("speed_mm_s", [5.0, ACTUATOR_SPEED_MM_S]), positive=True)
+    if speed[1] > ACTUATOR_SPEED_MM_S:
+        raise w.error("speed_mm_s", f"above the actuator's speed limit of {ACTUATOR_SPEED_MM_S:g} mm/s")
+    accel = _num(w, "accel_mm_s2", raw.get("accel_mm_s2", ACTUATOR_ACCEL_MM_S2), positive=True)
+    if accel > ACTUATOR_ACCEL_MM_S2:
+        raise w.error("accel_mm_s2", f"above the actuator's acceleration limit of {ACTUATOR_ACCEL_MM_S2:g} mm/s^2")
+    load_shapes = _names(w, "load_shapes", raw["load_shapes"], LOAD_SHAPES) if "load_shapes" in raw else dflt["load_shapes"]
+    command_shapes = (_names(w, "command_shapes", raw["command_shapes"], COMMAND_SHAPES)
+                      if "command_shapes" in raw else dflt["command_shapes"])
+    min_abs = _num(w, "min_abs_load_N", raw.get("min_abs_load_N", 0.0))
+    if min_abs < 0:
+        raise w.error("min_abs_load_N", "must not be negative")
+    if min_abs > 0 and load_shapes != ("constant",):
+        raise w.error("min_abs_load_N", "applies to constant loads only: set load_shapes: [constant]")
+    if min_abs > max(abs(load[0]), abs(load[1])):
+        raise w.error("min_abs_load_N", f"no load of the envelope [{load[0]:g}, {load[1]:g}] N is that large")
+    if strategy == "hold" and command_shapes != ("hold",):
+        raise w.error("command_shapes", "the hold strategy runs with the motor unpowered: the command is always 'hold'")
+    if strategy == "fault" and set(command_shapes) - {"trapezoid"}:
+        raise w.error("command_shapes", "the fault strategy injects faults during a steady trapezoidal trim: use [trapezoid]")
+    tol = raw.get("tolerances") or {}
+    if not isinstance(tol, dict):
+        raise w.error("tolerances", "expected a mapping of parameter key: [low, high]")
+    tolerances = tuple(_tolerance(w, str(k), v) for k, v in tol.items())
+    faults: tuple[str, ...] = ()
+    fault_time = None
+    mags: list[tuple[str, str, float, float]] = []
+    if strategy == "fault":
+        if "faults" not in raw:
+            raise w.error("faults", f"required for the fault strategy: a list of kinds from {', '.join(FAULT_KINDS)}")
+        faults = _names(w, "faults", raw["faults"], FAULT_KINDS)
+        if "fault_time_s" not in raw:
+            raise w.error("fault_time_s", "required for the fault strategy: [earliest, latest] injection time in s")
+        fault_time = _band(w, "fault_time_s", raw["fault_time_s"], positive=True)
+        if fault_time[1] > duration[0] - 1.0:
+            raise w.error("fault_time_s", f"latest fault at {fault_time[1]:g} s leaves less than 1 s of the shortest "
+                                          f"run ({duration[0]:g} s) to detect and freeze")
+        fm = raw.get("fault_magnitudes") or {}
+        if not isinstance(fm, dict):
+            raise w.error("fault_magnitudes", "expected {kind: {field: [min, max]}}")
+        for kind, spec in fm.items():
+            if kind not in faults:
+                raise w.error(f"fault_magnitudes.{kind}", f"'{kind}' is not one of the faults explored ({', '.join(faults)})")
+            if not isinstance(spec, dict):
+                raise w.error(f"fault_magnitudes.{kind}", "expected {field: [min, max]}")
+            for name, band in spec.items():
+                if name not in FAULT_MAGNITUDES[kind]:
+                    raise w.error(f"fault_magnitudes.{kind}.{name}",
+                                  f"a {kind} has no magnitude '{name}' (magnitudes: {', '.join(FAULT_MAGNITUDES[kind])})")
+                lo, hi = _band(w, f"fault_magnitudes.{kind}.{name}", band)
+                if name != "position_mm" and lo < 0:
+                    raise w.error(f"fault_magnitudes.{kind}.{name}", "must not be negative")
+                if name in ("stiffness_N_m", "backlash_mm") and lo <= 0:
+                    raise w.error(f"fault_magnitudes.{kind}.{name}", "must be positive")
+                mags.append((kind, str(name), lo, hi))
+        if "internal_jam" in faults and not any(k == "internal_jam" for k, *_ in mags):
+            raise w.error("fault_magnitudes.internal_jam", "required: friction_factor and/or friction_force_N bands "
+                                                           "(an internal jam is a friction increase of some size)")
+    else:
+        for key in ("faults", "fault_time_s", "fault_magnitudes", "max_faults"):
+            if key in raw:
+                raise w.error(key, f"only the fault strategy injects faults (strategy is '{strategy}')")
+    max_faults = raw.get("max_faults", 1)
+    if isinstance(max_faults, bool) or not isinstance(max_faults, int) or not 1 <= max_faults <= 3:
+        raise w.error("max_faults", "expected an integer from 1 to 3")
+    settle = _num(w, "settle_s", raw.get("settle_s", 0.5), positive=True)
+    if "settle_s" in raw and strategy != "hold":
+        raise w.error("settle_s", "only the hold strategy has a settling time before its drift window")
+    ex = raw.get("examples") or {}
+    if not isinstance(ex, dict):
+        raise w.error("examples", "expected {ci: N, deep: N}")
+    examples = []
+    for k, v in ex.items():
+        if k not in PROFILE_NAMES:
+            raise w.error(f"examples.{k}", f"unknown profile (profiles: {', '.join(PROFILE_NAMES)})")
+        if isinstance(v, bool) or not isinstance(v, int) or v < 1:
+            raise w.error(f"examples.{k}", "expected a positive integer")
+        examples.append((str(k), int(v)))
+    crit = raw.get("criteria") or []
+    if not isinstance(crit, list) or not all(isinstance(c, str) and c for c in crit):
+        raise w.error("criteria", "expected a list of metric names of this requirement's criteria")
+    config = raw.get("config", "full")
+    if not isinstance(config, str) or not config.strip():
+        raise w.error("config", "expected a configuration name (full, baseline) or a file")
+    return Domain(requirement=requirement, path=str(path), line=top, strategy=strategy, config=config,
+                  duration_s=duration, load_N=load, load_rate_N_s=rate, min_abs_load_N=min_abs, load_shapes=load_shapes, speed_mm_s=speed,
+                  accel_mm_s2=accel, command_shapes=command_shapes, tolerances=tolerances, faults=faults,
+                  fault_time_s=fault_time, fault_magnitudes=tuple(mags), max_faults=max_faults, settle_s=settle,
+                  examples=tuple(examples), criteria=tuple(crit), lines=lines)
+
+
+def domain_of(req) -> Domain | None:
+    """The exploration domain of a requirement item (None when it declares none)."""
+    raw, node, top = _block_node(Path(req.path))
+    if node is None:
+        return None
+    return parse_domain(raw, req.id, str(req.path), node, top)
+
+
+def check_tolerances(domain: Domain, cfg) -> list[tuple[str, float, float, float]]:
+    """(key, low, nominal, high) in the parameter's file unit; unknown keys are an input error."""
+    out = []
+    w = _Where(domain.path, domain.lines, domain.line)
+    for key, kind, lo, hi in domain.tolerances:
+        p = cfg.params.get(key)
+        if p is None:
+            hint = difflib.get_close_matches(key, list(cfg.params), n=1)
+            more = f" (did you mean '{hint[0]}'?)" if hint else ""
+            raise w.error(f"tolerances.{key}", f"unknown parameter '{key}'{more}")
+        nom = float(p.value)
+        a, b = (nom * (1 + lo / 100.0), nom * (1 + hi / 100.0)) if kind == "rel" else (lo, hi)
+        a, b = min(a, b), max(a, b)
+        out.append((key, a, min(max(nom, a), b), b))  # an absolute band need not contain the nominal value
+    return out

@@ -1,0 +1,1 @@
+"""Requirement items: loading, integrity, review stamps, export."""
