@@ -67,3 +67,18 @@ def design_speed_pi(J_eq, b_eq, k_t, omega_i, T_s, omega_c, pm_deg) -> SpeedLoop
     gm_db = 20.0 * math.log10(gm) if np.isfinite(gm) and gm > 0 else math.inf
     return SpeedLoopDesign(Kp=float(Kp), Ki=float(Ki), omega_c=float(wcp), phase_margin_deg=float(pm),
                            gain_margin_db=float(gm_db), J_eq=float(J_eq), b_eq=float(b_eq))
+
+
+@lru_cache(maxsize=256)
+def scaled_speed_pi(design: SpeedLoopDesign, scale: float, k_t, omega_i, T_s) -> SpeedLoopDesign:
+    """The loop as implemented when the gains loaded into the EMCU are ``scale`` x the designed ones
+    (a gain scaling error): the same plant, Kp and Ki scaled, margins and crossover recomputed."""
+    import control
+
+    P = plant(design.J_eq, design.b_eq, k_t, omega_i, T_s)
+    Kp, Ki = design.Kp * scale, design.Ki * scale
+    L = control.tf([Kp, Ki], [1.0, 0.0]) * P
+    gm, pm, _wcg, wcp = control.margin(L)
+    gm_db = 20.0 * math.log10(gm) if np.isfinite(gm) and gm > 0 else math.inf
+    return SpeedLoopDesign(Kp=float(Kp), Ki=float(Ki), omega_c=float(wcp), phase_margin_deg=float(pm),
+                           gain_margin_db=float(gm_db), J_eq=design.J_eq, b_eq=design.b_eq)

@@ -14,7 +14,7 @@ import numpy as np
 
 from thsa_verify.model import layout as L
 from thsa_verify.model.components.load_path import load_path_forces
-from thsa_verify.model.control_design import design_speed_pi, reflected_inertia
+from thsa_verify.model.control_design import design_speed_pi, reflected_inertia, scaled_speed_pi
 from thsa_verify.model.drivetrain import run_kernel
 from thsa_verify.model.params import Config
 from thsa_verify.model.profiles import sample
@@ -37,8 +37,12 @@ def speed_loop(cfg: Config):
     J_M = e("motor.n_rotors") * e("motor.J_m")
     J_eq = reflected_inertia(J_M, e("screw.J_s"), e("noback.J_rw"), e("ths.m_hs"), e("screw.l_s"), e("gearbox.i"))
     b_eq = e("motor.n_rotors") * e("motor.f_v")
-    return design_speed_pi(J_eq, b_eq, e("motor.k_t"), e("control.omega_i"), e("control.dt_ctrl"),
-                           e("control.omega_c"), cfg.params["control.pm_target"].value)
+    design = design_speed_pi(J_eq, b_eq, e("motor.k_t"), e("control.omega_i"), e("control.dt_ctrl"),
+                             e("control.omega_c"), cfg.params["control.pm_target"].value)
+    scale = cfg.params["control.speed_gain_scale"].value if "control.speed_gain_scale" in cfg.params else 1.0
+    if scale == 1.0:
+        return design
+    return scaled_speed_pi(design, scale, e("motor.k_t"), e("control.omega_i"), e("control.dt_ctrl"))
 
 
 def build_parameters(cfg: Config, dt: float | None = None, drive: bool = True, brakes: bool = False,

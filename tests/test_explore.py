@@ -92,7 +92,8 @@ def test_cli_json_shape_and_exit_statuses(tmp_path, capsys):
     assert status == 0
     (r,) = data["requirements"]
     assert set(data) == {"requirements"}
-    assert set(r) == {"id", "examples", "falsified", "worst_margin", "counterexample", "quadrants"}
+    assert set(r) == {"id", "examples", "falsified", "worst_margin", "counterexample", "quadrants", "status", "status_reason"}
+    assert r["status"] == "pass" and r["status_reason"] == ""
     assert r["id"] == "THSA-SAF-003" and r["falsified"] is False and r["counterexample"] is None
     assert cli.main(["explore", "THSA-SAF-033"]) == 2
     assert "did you mean 'THSA-SAF-003'" in capsys.readouterr().err

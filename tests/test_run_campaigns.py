@@ -105,16 +105,20 @@ def test_a_violated_target_fails_the_requirement_and_the_matrix_shows_the_campai
     assert 'classname="THSA-PER-001" name="campaign:tiny"' in junit and "not demonstrated" in junit
 
 
-def test_a_target_the_sample_count_cannot_demonstrate_fails_and_an_unchanged_campaign_is_not_rerun(six, specs, tmp_path):
+def test_a_target_the_sample_count_cannot_demonstrate_is_inconclusive_and_an_unchanged_campaign_is_not_rerun(six, specs, tmp_path):
     out, _, _ = six
     folder = next((out / "campaigns").iterdir())
     before = (folder / "samples.jsonl").read_text()
     _, r = run(tmp_path, specs, out, samples=3)  # 3 failure-free samples bound P at 0.63 > 0.6
     (cv,) = r["THSA-SAF-004"]["campaigns"]
     assert cv["status"] == "inconclusive" and cv["failures"] == 0 and cv["samples"] == 3
-    assert r["THSA-SAF-004"]["status"] == "fail" and r["THSA-SAF-000"]["status"] == "fail"
-    assert r["THSA-SAF-004"]["margin"] == pytest.approx((0.6 - clopper_pearson_upper(0, 3)) / 0.6) and r["THSA-SAF-004"]["margin"] < 0
-    assert "P(violation) <= target not demonstrated: upper bound 0.632 at 95 % with 3 samples" in r["THSA-SAF-004"]["reason"]
+    # not yet demonstrated is inconclusive, with the samples that would demonstrate it; no negative margin
+    assert r["THSA-SAF-004"]["status"] == "inconclusive" and r["THSA-SAF-000"]["status"] == "inconclusive"
+    crit_ = next(c for c in r["THSA-SAF-004"]["criteria"] if c["case"].startswith("campaign:"))
+    assert crit_["margin"] is None and crit_["normalised_margin"] is None
+    assert r["THSA-SAF-004"]["margin"] == pytest.approx(0.8)  # the case's margin only
+    assert ("P(violation) <= 0.6 not yet demonstrated: upper bound 0.632 at 95 % with 3 samples and 0 failure(s); "
+            "4 samples with no more failures would demonstrate it") in r["THSA-SAF-004"]["reason"]
     assert (folder / "samples.jsonl").read_text() == before  # the 6-sample campaign is left as it was
     assert len(list((out / "campaigns").iterdir())) == 2
 

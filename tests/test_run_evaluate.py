@@ -91,12 +91,12 @@ def test_a_failing_child_fails_every_parent(tmp_path):
     assert ev.exit_status() == 1
 
 
-def test_missing_metric_is_not_run_with_the_reason_and_the_parent_is_not_a_pass(tmp_path):
+def test_missing_metric_is_an_error_with_the_reason_and_the_parent_is_not_a_pass(tmp_path):
     ev = tree(tmp_path, {"jam-a": {"detected": True}, "jam-b": {"detected": True, "detection_time_s": 0.1}})
     v = ev.by_id
-    assert v["THSA-SAF-011"].status == "not-run"
+    assert v["THSA-SAF-011"].status == "error" and v["THSA-SAF-011"].margin is not None  # jam-b's margin still counts
     assert "does not report metric 'detection_time_s'" in v["THSA-SAF-011"].reason
-    assert v["THSA-SAF-001"].status == "not-run" and ev.exit_status() == 1
+    assert v["THSA-SAF-001"].status == "error" and ev.exit_status() == 4
 
 
 def test_evidence_not_built_yet_gives_not_run_never_pass(tmp_path):
@@ -105,6 +105,7 @@ def test_evidence_not_built_yet_gives_not_run_never_pass(tmp_path):
     ev = run_requirements(check(tmp_path, cases=cases), evidence=fake_evidence, jobs=1)
     (v,) = ev.requirements
     assert v.status == "not-run" and "fault injection is not built yet" in v.reason and v.margin is None
+    assert ev.exit_status() == 3  # nothing failed, but the evidence is missing: not a pass
 
 
 def test_justified_item_shows_justified_never_passed_and_its_parent_too(tmp_path):

@@ -51,7 +51,7 @@ def test_run_writes_the_four_artifacts_with_the_results_schema(tmp_path):
     r = {x["id"]: x for x in data["requirements"]}
     for x in data["requirements"]:
         assert {"id", "title", "status", "suspect", "margin", "criteria", "cases"} <= set(x)
-        assert x["status"] in ("pass", "fail", "not-run", "justified")
+        assert x["status"] in ("pass", "fail", "not-run", "justified", "inconclusive", "error")
         for c in x["criteria"]:
             assert {"metric", "op", "threshold", "value", "margin", "case"} <= set(c)
     assert r["THSA-SAF-003"]["status"] == "pass" and r["THSA-SAF-003"]["margin"] == pytest.approx(0.8)
@@ -59,7 +59,7 @@ def test_run_writes_the_four_artifacts_with_the_results_schema(tmp_path):
     assert [c["id"] for c in data["cases"]] == ["hold", "jam-a", "jam-b", "lpf"]
     for c in data["cases"]:
         assert {"id", "status", "wall_s", "indexes"} <= set(c)
-    assert ev.exit_status() == 1  # a not-run requirement is not a pass
+    assert ev.exit_status() == 3  # a not-run requirement is not a pass: inconclusive (exit 3), not a fail
 
 
 def test_junit_has_one_testcase_per_requirement_and_case_with_right_counts(tmp_path):

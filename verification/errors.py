@@ -20,3 +20,8 @@ class InputError(Exception):
 
 class SimulationDiverged(Exception):
     """A simulation left the physical range (NaN or runaway state): an error, never a verdict."""
+
+
+class EvidenceError(Exception):
+    """The evidence of a case could not be computed (a metric it needs is missing, the kernel lost
+    events): an error status, never a verdict."""

@@ -81,6 +81,7 @@ parameters:
     omega_i:   {value: 3000.0, unit: rad/s, source: "assumed: current-loop bandwidth of the MCE (PI by pole cancellation: Kp = L_s*omega_i, Ki = R_s*omega_i)"}
     omega_c:   {value: 115.0, unit: rad/s, source: "assumed, calibrated: speed-loop crossover; PI gains designed from it with python-control (model/control_design.py)"}
     pm_target: {value: 60.0, unit: deg, source: "assumed: speed-loop design phase margin"}
+    speed_gain_scale: {value: 1.0, unit: "-", source: "assumed: the speed PI gains the EMCU runs, as a multiple of the designed ones (1 = as designed; a gain scaling error of the software is a change of it)"}
     a_cmd:     {value: 26.0, unit: mm/s^2, source: "assumed, calibrated: EMCU trim-acceleration limit on the speed command (nut side); reproduces the Table 3 row without load-path compliance (14.8 %), whose error the text leaves unexplained, and leaves 5.2's 2.5 mm/s^2 ramps untouched"}
     tau_cmd:   {value: 0.0, unit: s, source: "assumed: optional first-order filter on the speed command (off)"}
     dt_ctrl:   {value: 1.0e-4, unit: s, source: "assumed: EMCU / MCE sampling period (10 kHz)"}

@@ -21,6 +21,7 @@ SUBCOMMANDS = [
     "thsa_verify.verification.cli.explore",
     "thsa_verify.verification.cli.diagnose",
     "thsa_verify.verification.cli.campaign",
+    "thsa_verify.verification.cli.mutate",
 ]
 
 

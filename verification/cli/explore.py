@@ -4,7 +4,8 @@
                    [--jobs N] [--out DIR] [--json]
     verify explore --promote FILE
 
-Exit 0 when nothing was falsified, 1 when a requirement was, 2 on bad input.
+Exit 0 when nothing was falsified, 1 when a requirement was, 2 on bad input, 3 when an exploration had
+too few valid examples to conclude (inconclusive), 4 when it had none (every scenario diverged: an error).
 """
 from __future__ import annotations
 
@@ -37,7 +38,9 @@ def register(sub) -> None:
 def run(args) -> int:
     if args.promote is not None:
         return _promote(args)
-    from thsa_verify.verification.exploration.explore import found_dir, run_tasks, tasks_for
+    from thsa_verify.verification.exploration.explore import found_dir, merge_scoped, run_tasks, tasks_for
+    from thsa_verify.verification.evidence.evaluate import EXIT, exploration_status, worst
+    from thsa_verify.verification.requirements.integrity import load_cases_checked
     from thsa_verify.verification.requirements.items import load_requirements
 
     if args.examples is not None and args.examples < 1:
@@ -55,7 +58,8 @@ def run(args) -> int:
         if rid not in by_id:
             raise InputError(f"unknown requirement '{rid}'{suggest(rid, by_id)}")
     reqs = [by_id[r] for r in args.ids] if args.ids else loaded.requirements
-    tasks = tasks_for(reqs, args.profile, args.examples, args.seed, args.sets, args.out or found_dir())
+    cases, _case_problems = load_cases_checked(None)  # criteria restricted to named cases explore those cases' scope
+    tasks = tasks_for(reqs, args.profile, args.examples, args.seed, args.sets, args.out or found_dir(), cases=cases)
     missing = [rid for rid in args.ids if rid not in {t.requirement for t in tasks}]
     if missing:
         raise InputError(f"{', '.join(missing)} declare(s) no 'exploration:' block: nothing to explore",
@@ -63,14 +67,19 @@ def run(args) -> int:
     if not tasks:
         raise InputError("no requirement declares an 'exploration:' block")
     progress = None if args.json else (lambda msg: print(msg, flush=True))
-    results = run_tasks(tasks, args.jobs, progress)
+    results = list(merge_scoped(run_tasks(tasks, args.jobs, progress)).values())
+    for r in results:
+        r["status"], r["status_reason"] = exploration_status(r)
     if args.json:
-        keys = ("id", "examples", "falsified", "worst_margin", "counterexample", "quadrants")
+        keys = ("id", "examples", "falsified", "worst_margin", "counterexample", "quadrants", "status", "status_reason")
         print(json.dumps({"requirements": [{k: r[k] for k in keys} for r in results]}, indent=2))
     else:
         for r in results:
             print(_describe(r))
-    return 1 if any(r["falsified"] for r in results) else 0
+            if r["status"] not in ("pass", "fail"):
+                print(f"  {r['status']}: {r['status_reason']}")
+    # 0 holds, 1 falsified, 3 too few valid examples (inconclusive), 4 no valid example at all (error)
+    return EXIT[worst(r["status"] for r in results)]
 
 
 def _describe(r: dict) -> str:

@@ -43,6 +43,9 @@ def register(sub) -> None:
                    help="campaign spec directory (default: verification/campaigns/); with --campaigns")
     p.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="run the campaigns on an existing Dask cluster, e.g. tcp://host:8786; with --campaigns")
+    p.add_argument("--mutants", action="store_true",
+                   help="also run every requirement's evidence against the design-fault mutants (verify mutate): "
+                        "evidence no mutant fails is 'evidence cannot fail' (a fail unless the item justifies it)")
     p.set_defaults(func=cmd_run)
 
     p = sub.add_parser("review", help="re-stamp reviewed items: rewrites only their 'reviewed:' line")
@@ -162,7 +165,17 @@ def cmd_run(args) -> int:
 
         campaigns = campaign_hook(args.out, jobs=args.jobs, scheduler=args.scheduler, samples=args.campaign_samples,
                                   specs_dir=args.campaign_specs, progress=True)
-    ev = run_requirements(checked, jobs=args.jobs, only=args.only, progress=show, explore=explore, campaigns=campaigns)
+    mutation = None
+    if getattr(args, "mutants", False):
+        from thsa_verify.verification.mutation.catalogue import load_catalogue
+        from thsa_verify.verification.mutation.run import mutation as run_mutation
+
+        catalogue = load_catalogue()
+
+        def mutation(ids, outcomes):  # issue 11: the kill matrix of the selected requirements, reusing the shipped runs
+            return run_mutation(checked, catalogue, only=ids, jobs=args.jobs, nominal=outcomes, progress=show)["requirements"]
+    ev = run_requirements(checked, jobs=args.jobs, only=args.only, progress=show, explore=explore, campaigns=campaigns,
+                          mutation=mutation)
     if tty:
         print()
     results = write_artifacts(args.out, ev, checked)
@@ -172,8 +185,11 @@ def cmd_run(args) -> int:
         why = f"  ({r['reason']})" if r["status"] != "pass" and r["reason"] else ""
         print(f"{r['status']:>9}  {m:>8}  {r['id']}  {r['title']}{flag}{why}")
     s = results["summary"]
-    print(f"{s['passed']} passed, {s['failed']} failed, {s['justified']} justified, {s['not_run']} not run, "
+    print(f"{s['passed']} passed, {s['failed']} failed, {s['justified']} justified, {s['inconclusive']} inconclusive, "
+          f"{s['errors']} error(s), {s['not_run']} not run, "
           f"{s['suspect']} suspect; {s['cases']} cases in {time.perf_counter() - start:.1f} s; reports in {args.out}/")
+    if not getattr(args, "mutants", False):
+        print("mutation adequacy not assessed in this run (verify run --mutants, or verify mutate)")
     return ev.exit_status()
 
 

@@ -17,6 +17,7 @@ from thsa_verify.model.params import Config
 from thsa_verify.model.scenario import Fault, Scenario
 from thsa_verify.model.simulator import simulate, speed_loop
 
+from thsa_verify.verification.errors import EvidenceError
 from thsa_verify.verification.evidence.metrics import E_vmax
 
 JAM_SCENARIO = dict(duration_s=6.0, command={"shape": "trapezoid", "amplitude": -15.0, "accel": 30.0, "start_s": 0.5},
@@ -45,7 +46,9 @@ def classify_internal_jam(cfg: Config, force_N: float, dt: float = 5e-5) -> str:
     if s["det_time"] >= 0:
         return "detected" if s["frozen"] > 0.5 else "undetected-harmful"
     over_current = s["peak_cur"] > cfg.si("motor.I_max") * 1.05
-    err = E_vmax(r, abs(JAM_SCENARIO["command"]["amplitude"])) or 0.0
+    err = E_vmax(r, abs(JAM_SCENARIO["command"]["amplitude"]))
+    if err is None:  # no sample before a freeze: nothing says the trim kept tracking
+        raise EvidenceError(f"internal jam of {force_N:.0f} N: no tracking error could be computed (no active sample)")
     if over_current or err > TRACKING_LIMIT_PCT:
         return "undetected-harmful"
     # A transient slip at the friction step is the limiter doing its job (the RVDT sits after it, so

@@ -24,7 +24,7 @@ from thsa_verify.verification.evidence import metrics as M
 from thsa_verify.verification.evidence.analyses import ANALYSES
 from thsa_verify.verification.evidence.metric_registry import METRICS
 from thsa_verify.verification.evidence.cases import Case
-from thsa_verify.verification.errors import InputError, SimulationDiverged
+from thsa_verify.verification.errors import EvidenceError, InputError, SimulationDiverged
 
 QUADRANTS = ("up-tension", "up-compression", "down-tension", "down-compression")
 MONITOR_NAMES = {0: "none", 1: "jam", 2: "load_path"}
@@ -140,6 +140,9 @@ def run_case(case: Case, *, config: str | Config | None = None, sets=(), withs=(
         raise SimulationDiverged(f"case '{case.id}': {exc}") from None
     except ValueError as exc:
         raise InputError(str(exc), path=case.path) from None
+    if res.summary.get("overflow", 0.0) > 0.5:
+        raise EvidenceError(f"case '{case.id}': the kernel's event buffer overflowed: switching clocks, detections "
+                            "and brake events after the buffer filled were lost, so the event metrics cannot be trusted")
     metrics = simulation_metrics(case, cfg, res)
     labels = quadrant_labels(res, case.amplitude_mm_s)
     n = max(len(labels), 1)

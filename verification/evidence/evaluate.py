@@ -17,9 +17,19 @@ from thsa_verify.verification.evidence.metric_registry import METRICS
 from thsa_verify.verification.requirements.items import Criterion, Requirement
 
 PASS, FAIL, NOT_RUN, JUSTIFIED = "pass", "fail", "not-run", "justified"
-SEVERITY = {FAIL: 3, NOT_RUN: 2, JUSTIFIED: 1, PASS: 0}
+INCONCLUSIVE, ERROR = "inconclusive", "error"
+# Statuses, worst first: fail (the evidence says no), error (the evidence could not be computed: a
+# diverged run, a missing metric, a lost kernel event), inconclusive (not enough evidence yet: too few
+# valid exploration examples, a campaign short of the samples its target needs), not-run (a case the
+# selection or the evidence does not cover yet), justified (a reviewed waiver), pass.
+SEVERITY = {FAIL: 5, ERROR: 4, INCONCLUSIVE: 3, NOT_RUN: 2, JUSTIFIED: 1, PASS: 0}
 EXPLORATION = "exploration"
 CAMPAIGN = "campaign:"  # pseudo-case column of a campaign's statistical verdict: campaign:<spec id>
+MUTATION = "mutation"   # pseudo-case column of the mutation adequacy verdict (verify mutate / verify run --mutants)
+# Exit status of `verify run` (README): 0 every requirement passes or is justified, 1 one fails, 2 bad
+# input (raised before any verdict), 3 some are only inconclusive or not run, 4 an evidence error.
+EXIT = {PASS: 0, JUSTIFIED: 0, FAIL: 1, INCONCLUSIVE: 3, NOT_RUN: 3, ERROR: 4}
+MIN_VALID_FRACTION = 0.5  # an exploration with fewer valid examples than this share of its budget is inconclusive
 
 
 @dataclass
@@ -96,11 +106,13 @@ class Evaluation:
         st = [v.status for v in self.requirements]
         return {"requirements": len(st), "passed": st.count(PASS), "failed": st.count(FAIL),
                 "not_run": st.count(NOT_RUN), "justified": st.count(JUSTIFIED),
+                "inconclusive": st.count(INCONCLUSIVE), "errors": st.count(ERROR),
                 "suspect": sum(v.suspect for v in self.requirements), "cases": len(self.outcomes)}
 
     def exit_status(self) -> int:
-        """0 when every requirement passes (or is justified by a reviewed waiver), 1 otherwise."""
-        return 0 if all(v.status in (PASS, JUSTIFIED) for v in self.requirements) else 1
+        """0 every requirement passes (or is justified by a reviewed waiver); 1 one fails; 4 none fails
+        but the evidence of one could not be computed; 3 the rest is inconclusive or not run."""
+        return EXIT[worst(v.status for v in self.requirements)] if self.requirements else 0
 
 
 def metric_kind(c: Criterion) -> str:
@@ -143,10 +155,11 @@ def _own_verdicts(req: Requirement, outcomes: Mapping[str, CaseOutcome], cases: 
             if oc is None:
                 out.append(CriterionVerdict(req.id, c, cid, NOT_RUN, reason=f"case '{cid}' was not run", fingerprint=fp))
             elif oc.status != "ran":
-                out.append(CriterionVerdict(req.id, c, cid, NOT_RUN, reason=f"case '{cid}': {oc.reason}", fingerprint=fp))
+                st = ERROR if oc.status == ERROR else NOT_RUN
+                out.append(CriterionVerdict(req.id, c, cid, st, reason=f"case '{cid}': {oc.reason}", fingerprint=fp))
             elif c.metric not in oc.metrics:
-                out.append(CriterionVerdict(req.id, c, cid, NOT_RUN, fingerprint=fp,
-                                            reason=f"case '{cid}' does not report metric '{c.metric}' (the evidence for it is not built yet)"))
+                out.append(CriterionVerdict(req.id, c, cid, ERROR, fingerprint=fp,
+                                            reason=f"case '{cid}' does not report metric '{c.metric}' (no evidence computes it)"))
             else:
                 value = oc.metrics[c.metric]
                 status, m, n, why = judge(c, value)
@@ -154,14 +167,49 @@ def _own_verdicts(req: Requirement, outcomes: Mapping[str, CaseOutcome], cases: 
     return out
 
 
+def exploration_status(result: Mapping) -> tuple[str, str]:
+    """(status, reason) of one exploration result: a counterexample fails; no valid example at all is an
+    error (every generated scenario diverged or was rejected); fewer valid examples than
+    MIN_VALID_FRACTION of the budget is inconclusive, saying how many are missing."""
+    if result.get("falsified"):
+        return FAIL, f"exploration found a counterexample: {result.get('counterexample')}"
+    valid = int(result.get("search_examples", result.get("examples", 0)) or 0)
+    invalid = int(result.get("invalid", 0) or 0)
+    budget = int(result.get("budget") or (valid + invalid) or 0)
+    why_invalid = "; ".join(result.get("invalid_reasons") or [])[:300]
+    if valid == 0:
+        return ERROR, (f"exploration had no valid example: all {invalid} generated scenarios diverged or were rejected"
+                       + (f" ({why_invalid})" if why_invalid else ""))
+    need = math.ceil(MIN_VALID_FRACTION * budget)
+    if valid < need:
+        return INCONCLUSIVE, (f"exploration inconclusive: {valid} valid examples of a budget of {budget} ({invalid} invalid), "
+                              f"needs at least {need}" + (f" ({why_invalid})" if why_invalid else ""))
+    return PASS, ""
+
+
 def _exploration_verdict(req: Requirement, result: Mapping) -> CriterionVerdict:
     """An exploration result (issue 5's hook) counts as one more verdict of the requirement."""
     falsified = bool(result.get("falsified"))
     worst = result.get("worst_margin")
     crit = Criterion("exploration", "==", False, "", ())
-    why = f"exploration found a counterexample: {result.get('counterexample')}" if falsified else ""
-    n = float(worst) if isinstance(worst, (int, float)) and not isinstance(worst, bool) else (-1.0 if falsified else 1.0)
-    return CriterionVerdict(req.id, crit, EXPLORATION, FAIL if falsified else PASS, falsified, n, n, why)
+    status, why = exploration_status(result)
+    n = float(worst) if isinstance(worst, (int, float)) and not isinstance(worst, bool) else (-1.0 if falsified else None)
+    if status in (ERROR, INCONCLUSIVE):
+        n = None  # no margin without valid evidence
+    return CriterionVerdict(req.id, crit, EXPLORATION, status, falsified, n, n, why)
+
+
+def samples_needed(target: float, confidence: float, failures: int = 0) -> int:
+    """Samples with ``failures`` failures that demonstrate P <= target at ``confidence`` (one-sided
+    Clopper-Pearson; with zero failures n = ln(1 - confidence) / ln(1 - target))."""
+    if failures == 0:
+        return math.ceil(math.log(1.0 - confidence) / math.log(1.0 - target))
+    from scipy.stats import beta
+
+    n = failures + 1
+    while beta.ppf(confidence, failures + 1, n - failures) > target and n < 10**8:
+        n = int(n * 1.2) + 1
+    return n
 
 
 def _campaign_verdict(req: Requirement, stamp: str, v: Mapping) -> CriterionVerdict:
@@ -170,13 +218,41 @@ def _campaign_verdict(req: Requirement, stamp: str, v: Mapping) -> CriterionVerd
     target, upper = float(v["target"]), float(v["p_upper"])
     ok = v["status"] == PASS
     n = (target - upper) / target
-    why = "" if ok else (f"P(violation) <= target not demonstrated: upper bound {upper:.3g} at "
-                         f"{100 * float(v['confidence']):g} % with {v['samples']} samples"
-                         + (f" ({v['reason']})" if v["status"] == FAIL else ""))
     crit = Criterion("P(violation)", "<=", target, "", ())
     case = f"{CAMPAIGN}{v['campaign']}"
-    return CriterionVerdict(req.id, crit, case, PASS if ok else FAIL, upper, target - upper, n, why,
-                            verdict_fingerprint(stamp, case, str(v.get("report", ""))))
+    fp = verdict_fingerprint(stamp, case, str(v.get("report", "")))
+    if v["status"] == INCONCLUSIVE:
+        # Not yet demonstrated is not a failure: say what is missing, and give no margin.
+        conf = float(v["confidence"])
+        fails = int(v.get("failures", 0) or 0)
+        need = samples_needed(target, conf, fails)
+        why = (f"P(violation) <= {target:g} not yet demonstrated: upper bound {upper:.3g} at {100 * conf:g} % with "
+               f"{v['samples']} samples and {fails} failure(s); {need} samples with no more failures would demonstrate it")
+        return CriterionVerdict(req.id, crit, case, INCONCLUSIVE, upper, None, None, why, fp)
+    why = "" if ok else (f"P(violation) <= target not demonstrated: upper bound {upper:.3g} at "
+                         f"{100 * float(v['confidence']):g} % with {v['samples']} samples"
+                         + (f" ({v['reason']})" if v.get("reason") else ""))
+    return CriterionVerdict(req.id, crit, case, PASS if ok else FAIL, upper, target - upper, n, why, fp)
+
+
+def _mutation_verdict(req: Requirement, row: Mapping) -> CriterionVerdict:
+    """The mutation adequacy verdict (verify mutate's row for this requirement): killed by a mutant
+    passes; evidence that no mutant fails (or a metric constant across every case and mutant) fails
+    unless the item justifies it."""
+    kills = list(row.get("killed_by") or [])
+    const = list(row.get("constant_metrics") or [])
+    crit = Criterion("killed_by", ">=", 1, "", ())
+    if row.get("nominal") not in (PASS, None):
+        return CriterionVerdict(req.id, crit, MUTATION, NOT_RUN, len(kills),
+                                reason="mutation adequacy not assessed: the evidence does not pass on the shipped model")
+    if kills and not const:
+        return CriterionVerdict(req.id, crit, MUTATION, PASS, len(kills), None, None, "")
+    why = ("evidence cannot fail: no mutant of the catalogue fails it" if not kills else
+           f"evidence cannot fail: metric(s) {', '.join(const)} take one value on every case and mutant")
+    if req.mutation_justification:
+        return CriterionVerdict(req.id, crit, MUTATION, JUSTIFIED, len(kills), None, None,
+                                f"{why}; justified: {req.mutation_justification}")
+    return CriterionVerdict(req.id, crit, MUTATION, FAIL, len(kills), None, None, why)
 
 
 def worst(statuses) -> str:
@@ -186,7 +262,8 @@ def worst(statuses) -> str:
 
 def evaluate(checked: Checked, outcomes: Mapping[str, CaseOutcome], only: set[str] | None = None,
              exploration: Mapping[str, Mapping] | None = None,
-             campaigns: Mapping[str, list] | None = None) -> Evaluation:
+             campaigns: Mapping[str, list] | None = None,
+             mutation: Mapping[str, Mapping] | None = None) -> Evaluation:
     """Verdicts for every requirement (or those in ``only`` and what they derive from them).
 
     ``campaigns`` maps a requirement id to its campaigns' statistical verdicts (cli_campaign.run_hook)."""
@@ -206,6 +283,9 @@ def evaluate(checked: Checked, outcomes: Mapping[str, CaseOutcome], only: set[st
             own.append(_exploration_verdict(req, ex))
         stats = sorted((campaigns or {}).get(rid, []), key=lambda c: c["campaign"])
         own += [_campaign_verdict(req, stamp, c) for c in stats]
+        mrow = (mutation or {}).get(rid)
+        if mrow is not None:
+            own.append(_mutation_verdict(req, mrow))
         child_vs = [visit(k) for k in kids.get(rid, []) if k in selected]
         statuses = [v.status for v in own] + [c.status for c in child_vs]
         evidence = worst(statuses)
@@ -213,8 +293,8 @@ def evaluate(checked: Checked, outcomes: Mapping[str, CaseOutcome], only: set[st
         margins += [c.margin for c in child_vs if c.margin is not None]
         margin = min(margins) if margins else None
         reasons = [f"{v.case}: {v.reason}" if v.case not in v.reason else v.reason
-                   for v in own if v.status in (FAIL, NOT_RUN) and v.reason]
-        reasons += [f"child {c.id} {c.status}" for c in child_vs if c.status in (FAIL, NOT_RUN)]
+                   for v in own if v.status not in (PASS,) and v.reason]
+        reasons += [f"child {c.id} {c.status}" for c in child_vs if c.status not in (PASS, JUSTIFIED)]
         if not statuses:
             reasons.append("nothing to evaluate: no criteria, cases or children")
         waiver = req.justification

@@ -17,8 +17,9 @@ from pathlib import Path
 from typing import Any, Callable, Mapping
 
 from thsa_verify.verification.evidence.coverage import compute_coverage, load_band
-from thsa_verify.verification.errors import InputError, SimulationDiverged
-from thsa_verify.verification.evidence.evaluate import CAMPAIGN, EXPLORATION, FAIL, JUSTIFIED, NOT_RUN, CaseOutcome, Evaluation, closure, evaluate, needed_cases
+from thsa_verify.verification.errors import EvidenceError, InputError, SimulationDiverged
+from thsa_verify.verification.evidence.evaluate import (CAMPAIGN, ERROR, EXPLORATION, FAIL, INCONCLUSIVE, JUSTIFIED, MUTATION,
+                                                        NOT_RUN, CaseOutcome, Evaluation, closure, evaluate, needed_cases)
 from thsa_verify.verification.requirements.fingerprint import case_definition_fingerprint
 from thsa_verify.verification.requirements.integrity import Checked, children_of
 
@@ -134,6 +135,8 @@ def run_one(evidence: Evidence, case) -> CaseOutcome:
         return CaseOutcome(case.id, "not-run", f"evidence not available: {exc}", wall_s=time.perf_counter() - start)
     except SimulationDiverged as exc:
         return CaseOutcome(case.id, "error", f"simulation diverged: {exc}", wall_s=time.perf_counter() - start)
+    except EvidenceError as exc:
+        return CaseOutcome(case.id, "error", str(exc), wall_s=time.perf_counter() - start)
     oc = outcome_from_run(case, run)
     oc.wall_s = time.perf_counter() - start  # the whole evidence call: simulation, metrics, summary
     return oc
@@ -198,6 +201,7 @@ def results_dict(ev: Evaluation, checked: Checked, generated_at: str | None = No
         r = v.requirement
         cells = []
         extra = ({EXPLORATION} if v.exploration is not None else set()) | {f"{CAMPAIGN}{c['campaign']}" for c in v.campaigns}
+        extra |= {c.case for c in v.criteria if c.case == MUTATION}
         for cid in sorted(set(r.verified_by) | extra):
             cell = v.cell(cid)
             cells.append({"id": cid, "status": cell[0] if cell else NOT_RUN, "margin": _num(cell[1]) if cell else None})
@@ -222,7 +226,8 @@ def results_dict(ev: Evaluation, checked: Checked, generated_at: str | None = No
     for cid, oc in ev.outcomes.items():
         case = checked.cases.get(cid)
         sts = case_status.get(cid, [])
-        status = oc.status if oc.status != "ran" else (FAIL if FAIL in sts else NOT_RUN if NOT_RUN in sts or not sts else "pass")
+        status = oc.status if oc.status != "ran" else (FAIL if FAIL in sts else ERROR if ERROR in sts
+                                                       else NOT_RUN if NOT_RUN in sts or not sts else "pass")
         cases.append({
             "id": cid, "title": getattr(case, "title", cid), "kind": getattr(case, "kind", ""),
             "status": status, "reason": oc.reason, "wall_s": round(oc.wall_s, 4),
@@ -260,10 +265,11 @@ def _show(x: Any) -> str:
 
 
 def junit_xml(results: Mapping) -> str:
-    """One testcase per requirement x case; fail -> <failure>, not-run or justified -> <skipped>."""
+    """One testcase per requirement x case; fail -> <failure>, error -> <error>, not-run, inconclusive
+    or justified -> <skipped>."""
     walls = {c["id"]: c.get("wall_s") or 0.0 for c in results.get("cases", [])}
     root = ET.Element("testsuites", name="thsa-verify")
-    totals = {"tests": 0, "failures": 0, "skipped": 0}
+    totals = {"tests": 0, "failures": 0, "skipped": 0, "errors": 0}
     for r in results["requirements"]:
         if not r["cases"]:
             continue  # a pure parent: its verdict is the roll-up of its children's testcases
@@ -274,7 +280,7 @@ def junit_xml(results: Mapping) -> str:
         ET.SubElement(props, "property", name="suspect", value=_show(r["suspect"]))
         if r["suspect"]:
             ET.SubElement(props, "property", name="suspect_reasons", value="; ".join(r["suspect_reasons"]))
-        counts = {"tests": 0, "failures": 0, "skipped": 0}
+        counts = {"tests": 0, "failures": 0, "skipped": 0, "errors": 0}
         for cell in r["cases"]:
             cid = cell["id"]
             tc = ET.SubElement(suite, "testcase", classname=r["id"], name=cid, time=f"{walls.get(cid, 0.0):.3f}")
@@ -287,20 +293,23 @@ def junit_xml(results: Mapping) -> str:
                 msg = "; ".join(c["reason"] for c in crit if c["status"] == FAIL) or "failed"
                 ET.SubElement(tc, "failure", message=msg, type="requirement").text = "\n".join(lines)
                 continue
-            if cell["status"] == NOT_RUN or (r["status"] == JUSTIFIED and cell["status"] != "pass"):
+            if cell["status"] == ERROR and r["status"] != JUSTIFIED:
+                counts["errors"] += 1
+                msg = "; ".join(c["reason"] for c in crit if c["status"] == ERROR) or "evidence error"
+                ET.SubElement(tc, "error", message=msg, type="evidence").text = "\n".join(lines)
+                continue
+            if cell["status"] in (NOT_RUN, INCONCLUSIVE, JUSTIFIED) or (r["status"] == JUSTIFIED and cell["status"] != "pass"):
                 counts["skipped"] += 1
                 why = r["reason"] if r["status"] == JUSTIFIED else \
-                    "; ".join(c["reason"] for c in crit if c["status"] == NOT_RUN) or "not run"
+                    "; ".join(c["reason"] for c in crit if c["status"] in (NOT_RUN, INCONCLUSIVE, JUSTIFIED)) or "not run"
                 ET.SubElement(tc, "skipped", message=why)
             if lines:
                 ET.SubElement(tc, "system-out").text = "\n".join(lines)
         for k, n in counts.items():
             suite.set(k, str(n))
             totals[k] += n
-        suite.set("errors", "0")
     for k, n in totals.items():
         root.set(k, str(n))
-    root.set("errors", "0")
     ET.indent(root)
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
 
@@ -309,13 +318,15 @@ def junit_xml(results: Mapping) -> str:
 def run_requirements(checked: Checked, *, evidence: Evidence | None = None, jobs: int | None = None,
                      only: list[str] | None = None, progress: Progress | None = None,
                      explore: Callable[[list, Mapping], Mapping[str, Mapping]] | None = None,
-                     campaigns: Callable[[list, Mapping], Mapping[str, list]] | None = None) -> Evaluation:
+                     campaigns: Callable[[list, Mapping], Mapping[str, list]] | None = None,
+                     mutation: Callable[[list, Mapping], Mapping[str, Mapping]] | None = None) -> Evaluation:
     """Run the cases linked to the selected requirements and evaluate them.
 
     ``explore``, when given, is called with the selected requirements and the cases and returns
     ``{requirement id: {"falsified", "worst_margin", "counterexample", ...}}`` (issue 5's hook).
     ``campaigns``, likewise, returns ``{requirement id: [statistical verdict, ...]}`` (issue 7's
-    ``cli_campaign.run_hook``).
+    ``cli_campaign.run_hook``). ``mutation`` is called with the selected requirement ids and the case
+    outcomes of the shipped model and returns verify mutate's per-requirement rows (issue 11).
     """
     kids = children_of(checked.requirements)
     selected = closure(set(only), kids) if only else {r.id for r in checked.requirements}
@@ -327,7 +338,10 @@ def run_requirements(checked: Checked, *, evidence: Evidence | None = None, jobs
     statistical = None
     if campaigns is not None:
         statistical = campaigns([r for r in checked.requirements if r.id in selected], checked.cases)
-    return evaluate(checked, outcomes, set(only) if only else None, exploration, statistical)
+    mutated = None
+    if mutation is not None:
+        mutated = mutation(sorted(selected), outcomes)
+    return evaluate(checked, outcomes, set(only) if only else None, exploration, statistical, mutated)
 
 
 def ensure_writable(out: Path) -> Path:

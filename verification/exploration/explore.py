@@ -87,6 +87,7 @@ class Task:
     out_dir: str | None = None
     sampler: str = "hypothesis"  # or 'uniform' (the ARCH-COMP random baseline: no targeting, no shrinking)
     continue_after_failure: bool = True  # search the whole budget for the worst margin (False: stop at the first failure)
+    scope: str = ""  # criteria restricted to named cases, explored on those cases' envelope (case_scope)
 
 
 class Falsified(Exception):
@@ -269,8 +270,13 @@ def _search_hypothesis(task: Task, ex: Explorer, bands) -> tuple[Falsified | Non
             test._hypothesis_internal_use_settings = settings(test._hypothesis_internal_use_settings, database=db)
         return test
 
+    from hypothesis.errors import Unsatisfiable
+
     if task.continue_after_failure:
-        build(raising=False)()
+        try:
+            build(raising=False)()
+        except Unsatisfiable:
+            return None, seed
         if ex.first_failure is None:
             return None, seed
         ex.phase = "shrink"
@@ -279,6 +285,8 @@ def _search_hypothesis(task: Task, ex: Explorer, bands) -> tuple[Falsified | Non
             build(raising=True)()
     except Falsified as exc:
         return exc, seed
+    except Unsatisfiable:
+        return None, seed  # every generated scenario was invalid: explore_task reports it (an error, not a pass)
     if ex.first_failure is not None:  # not reproduced (cannot happen for a deterministic model): report it unshrunk
         return Falsified(*ex.first_failure), seed
     return None, seed
@@ -319,13 +327,14 @@ def explore_task(task: Task) -> dict:
     worst = ex.worst_margin if math.isfinite(ex.worst_margin) else None
     return {
         "id": task.requirement, "strategy": task.domain.strategy, "profile": task.profile.name, "sampler": task.sampler,
-        "seed": used_seed, "examples": ex.examples + ex.shrink_examples, "search_examples": ex.examples,
+        "seed": used_seed, "examples": ex.examples + ex.shrink_examples, "search_examples": ex.examples, "budget": task.examples,
         "shrink_examples": ex.shrink_examples, "invalid": ex.invalid, "invalid_reasons": ex.invalid_reasons,
         "falsified": found is not None, "worst_margin": _r(worst), "best_margin": _r(ex.best_margin if ex.examples else None),
         "counterexample": path, "counterexample_margin": _r(margin), "reasons": reasons,
         "examples_to_falsify": ex.first_failure_at, "quadrants": dict(ex.quadrants),
         "fault_phases": dict(sorted(ex.fault_phases.items())), "worst_scenario": ex.worst_body,
-        "wall_s": round(time.perf_counter() - start, 3),
+        "wall_s": round(time.perf_counter() - start, 3), "scope": task.scope,
+        "criteria": [c.metric for c in task.criteria],
     }
 
 
@@ -386,9 +395,39 @@ def replay_margin(path: str | Path, criteria, sets=()) -> tuple[bool, float, lis
 
 
 # ---------------------------------------------------------------- many requirements
+def case_scope(dom: Domain, cases) -> Domain | None:
+    """The requirement's domain narrowed to the envelope of the named cases a criterion is restricted
+    to: |command amplitude| and constant load within the cases' own range (the scope the item states
+    for that criterion). None when the named cases leave no part of the domain."""
+    import dataclasses
+
+    amps, loads = [], []
+    for case in cases:
+        raw = getattr(case, "raw", {}) or {}
+        cmd, load = raw.get("command") or {}, raw.get("load") or {}
+        if isinstance(cmd.get("amplitude"), (int, float)):
+            amps.append(abs(float(cmd["amplitude"])))
+        if load.get("shape") == "constant" and isinstance(load.get("value"), (int, float)):
+            loads.append(float(load["value"]))
+    if not amps:
+        return None
+    lo, hi = max(dom.speed_mm_s[0], min(amps)), min(dom.speed_mm_s[1], max(amps))
+    if lo > hi:
+        return None
+    narrowed = {"speed_mm_s": (lo, hi)}
+    if loads and len(loads) == len(cases):
+        flo, fhi = max(dom.load_N[0], min(loads)), min(dom.load_N[1], max(loads))
+        if flo > fhi:
+            return None
+        narrowed["load_N"] = (flo, fhi)
+    return dataclasses.replace(dom, **narrowed)
+
+
 def tasks_for(reqs, profile: str = "ci", examples: int | None = None, seed: int | None = None, sets=(),
-              out_dir: str | Path | None = None, sampler: str = "hypothesis") -> list[Task]:
-    """One task per requirement that declares an exploration domain (others are skipped)."""
+              out_dir: str | Path | None = None, sampler: str = "hypothesis", cases=None) -> list[Task]:
+    """One task per requirement that declares an exploration domain (others are skipped), plus one
+    per group of criteria restricted to named cases, explored on the scope of those cases
+    (:func:`case_scope`; needs ``cases``, the loaded test cases)."""
     if profile not in PROFILES:
         raise InputError(f"unknown profile '{profile}' (profiles: {', '.join(PROFILES)})", field="--profile")
     prof = PROFILES[profile]
@@ -398,12 +437,34 @@ def tasks_for(reqs, profile: str = "ci", examples: int | None = None, seed: int 
         if dom is None:
             continue
         crit = applicable_criteria(r, dom)
-        if not crit:
+        scoped = scoped_criteria(r, dom, cases)
+        if not crit and not scoped:
             raise InputError(f"{r.id} declares an exploration domain but no criterion that applies to any scenario "
                              "(criteria restricted to named cases do not)", path=str(r.path), line=dom.line, field="exploration")
         n = examples or dom.budget(profile) or prof.examples
-        out.append(Task(r.id, r.title, dom, crit, prof, int(n), prof.seed if seed is None else seed, tuple(sets),
-                        None if out_dir is None else str(out_dir), sampler))
+        common = dict(profile=prof, seed=prof.seed if seed is None else seed, sets=tuple(sets),
+                      out_dir=None if out_dir is None else str(out_dir), sampler=sampler)
+        if crit:
+            out.append(Task(r.id, r.title, dom, crit, examples=int(n), **common))
+        for label, sdom, scrit in scoped:
+            out.append(Task(r.id, r.title, sdom, scrit, examples=max(1, int(n) // 2), scope=label, **common))
+    return out
+
+
+def scoped_criteria(req, dom: Domain, cases) -> list[tuple[str, Domain, tuple]]:
+    """(scope label, narrowed domain, criteria) for the criteria restricted to named cases that the
+    generated scenarios of this strategy can measure: all but analysis cases' metrics."""
+    if not cases or dom.criteria:
+        return []  # a domain that names its criteria judges exactly those
+    groups: dict[tuple, list] = {}
+    for c in req.criteria:
+        if c.cases and all(k in cases and getattr(cases[k], "kind", "") == "simulation" for k in c.cases):
+            groups.setdefault(tuple(sorted(c.cases)), []).append(c)
+    out = []
+    for names, crit in sorted(groups.items()):
+        sdom = case_scope(dom, [cases[k] for k in names])
+        if sdom is not None:
+            out.append((f"scope of {', '.join(names)}", sdom, tuple(crit)))
     return out
 
 
@@ -444,7 +505,29 @@ def run_tasks(tasks: list[Task], jobs: int | None = None, progress: Callable[[st
             futures = [pool.submit(explore_task, t) for t in sorted(tasks, key=lambda t: -t.examples)]
             for fut in as_completed(futures):
                 note(fut.result())
-    return sorted(results, key=lambda r: r["id"])
+    return sorted(results, key=lambda r: (r["id"], r.get("scope", "")))
+
+
+def merge_scoped(results: list[dict]) -> dict[str, dict]:
+    """One result per requirement: the whole-domain result with the scoped ones folded in (falsified by
+    any, the worst margin of all, each scoped result kept under 'scoped')."""
+    out: dict[str, dict] = {}
+    for r in results:
+        head = out.get(r["id"])
+        if head is None:
+            out[r["id"]] = head = dict(r, scoped=[])
+            if r.get("scope"):
+                head["scoped"].append(r)
+            continue
+        head["scoped"].append(r)
+        if r["falsified"] and not head["falsified"]:
+            for k in ("falsified", "counterexample", "counterexample_margin", "reasons", "examples_to_falsify"):
+                head[k] = r[k]
+        wm = [m for m in (head.get("worst_margin"), r.get("worst_margin")) if m is not None]
+        head["worst_margin"] = min(wm) if wm else None
+        for k in ("examples", "search_examples", "invalid", "budget"):
+            head[k] = (head.get(k) or 0) + (r.get(k) or 0)
+    return out
 
 
 def run_hook(report_dir: str | Path | None, jobs: int | None = None, progress=None, profile: str = "ci"):
@@ -456,12 +539,11 @@ def run_hook(report_dir: str | Path | None, jobs: int | None = None, progress=No
 
     def explore(reqs, _cases) -> dict[str, dict]:
         found = None if report_dir is None else Path(report_dir) / "found"
-        out = {}
-        for r in run_tasks(tasks_for(reqs, profile, out_dir=found), jobs, progress):
+        results = run_tasks(tasks_for(reqs, profile, out_dir=found, cases=_cases), jobs, progress)
+        for r in results:
             if r["counterexample"] and report_dir is not None:
                 r["counterexample"] = Path(r["counterexample"]).relative_to(Path(report_dir)).as_posix()
-            out[r["id"]] = r
-        return out
+        return merge_scoped(results)
 
     return explore
 

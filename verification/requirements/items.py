@@ -24,11 +24,14 @@ OPS = ("<=", "<", ">=", ">", "==", "!=")
 ID_PATTERN = re.compile(r"^[A-Z][A-Z0-9]*(-[A-Z0-9]+)+$")
 
 REQUIRED = ("id", "title", "text", "rationale", "type", "level", "method", "source")
-OPTIONAL = ("parents", "criteria", "verified_by", "reviewed", "justification", "exploration")
+OPTIONAL = ("parents", "criteria", "verified_by", "reviewed", "justification", "exploration",
+            "mutation_justification", "scope_decision", "depends_on")
 FIELDS = REQUIRED + OPTIONAL
 CRITERION_REQUIRED = ("metric", "op", "threshold")
 CRITERION_OPTIONAL = ("unit", "cases", "scale")
 JUSTIFICATION_FIELDS = ("reason", "approved_by", "reference")
+# A narrowing of the item after a counterexample (issue 11): what broke it, the text before and after, why.
+SCOPE_DECISION_FIELDS = ("counterexample", "old", "new", "reason")
 
 
 def default_requirements_dir() -> Path:
@@ -107,6 +110,9 @@ class Requirement:
     reviewed: str | None = None
     justification: Justification | None = None
     explore: dict | None = None
+    mutation_justification: str | None = None   # why no design-fault mutant should fail the evidence
+    scope_decisions: tuple = ()                 # ({counterexample, old, new, reason}, ...)
+    depends_on: tuple[str, ...] = ()            # model parameters the criteria's thresholds rest on
     lines: dict = field(default_factory=dict, compare=False, hash=False)
 
     def line(self, key: str) -> int | None:
@@ -326,6 +332,32 @@ def parse_requirement(data: Any, node: yaml.Node | None, path: Path) -> tuple[Re
         probs.append(at("exploration", "schema", "must be a mapping (the exploration domain)"))
         explore = None
 
+    mutation_justification = data.get("mutation_justification")
+    if mutation_justification is not None and not (isinstance(mutation_justification, str) and mutation_justification.strip()):
+        probs.append(at("mutation_justification", "schema", "must be the reason (text) why no design-fault mutant should fail the evidence"))
+        mutation_justification = None
+    scope_decisions = []
+    raw_sd = data.get("scope_decision")
+    raw_sd = [raw_sd] if isinstance(raw_sd, dict) else raw_sd
+    if raw_sd is not None:
+        if not isinstance(raw_sd, list):
+            probs.append(at("scope_decision", "schema", "must be a mapping (or a list of them) with " + ", ".join(SCOPE_DECISION_FIELDS)))
+        else:
+            for i, d in enumerate(raw_sd):
+                if not isinstance(d, dict):
+                    probs.append(at("scope_decision", "schema", f"scope_decision[{i}] must be a mapping"))
+                    continue
+                for k in d:
+                    if k not in SCOPE_DECISION_FIELDS:
+                        probs.append(at("scope_decision", "unknown-field", f"unknown field 'scope_decision[{i}].{k}'{suggest(str(k), SCOPE_DECISION_FIELDS)}"))
+                missing = [k for k in SCOPE_DECISION_FIELDS if not isinstance(d.get(k), str) or not d[k].strip()]
+                if missing:
+                    probs.append(at("scope_decision", "missing-field", f"scope_decision[{i}] needs a non-empty {', '.join(missing)}"))
+                else:
+                    scope_decisions.append({k: " ".join(d[k].split()) for k in SCOPE_DECISION_FIELDS})
+    depends_on, p = _string_list(data.get("depends_on"), "depends_on", {"path": spath, "line": lines.get("depends_on"), "item": item})
+    probs += p
+
     if not item or not ID_PATTERN.match(item):
         return None, probs
 
@@ -337,7 +369,8 @@ def parse_requirement(data: Any, node: yaml.Node | None, path: Path) -> tuple[Re
         id=item, title=s("title"), text=s("text"), rationale=s("rationale"), type=s("type"), level=s("level"),
         method=s("method"), source=s("source"), path=path, parents=parents,
         criteria=tuple(criteria), verified_by=verified_by, reviewed=reviewed, justification=justification,
-        explore=explore, lines=lines)
+        explore=explore, mutation_justification=" ".join(mutation_justification.split()) if mutation_justification else None,
+        scope_decisions=tuple(scope_decisions), depends_on=depends_on, lines=lines)
     return req, probs
 
 

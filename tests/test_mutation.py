@@ -1,0 +1,85 @@
+"""Mutation adequacy (issue 11): the shipped catalogue, kills, gaps, constant metrics, the CLI."""
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from thsa_verify.verification import cli
+from thsa_verify.verification.errors import InputError
+from thsa_verify.verification.evidence.evaluate import CaseOutcome
+from thsa_verify.verification.mutation.catalogue import Mutant, load_catalogue
+from thsa_verify.verification.mutation.run import NOMINAL, kill_matrix
+from thsa_verify.verification.requirements.integrity import check
+
+ISSUE_FAULTS = ("gearbox.T_tl", "brake.t_engage_backup", "noback.F_p", "noback.mu_s", "noback.clearance",
+                "monitor.jam_speed_threshold", "monitor.lvdt_time_threshold", "control.speed_gain_scale",
+                "motor.I_max", "load_path.k_ds")
+
+
+def test_the_shipped_catalogue_holds_the_issue_faults_each_with_a_physical_reason():
+    mutants = load_catalogue()
+    changed = {k for m in mutants for k in (*m.scale, *m.add, *m.set)}
+    assert set(ISSUE_FAULTS) <= changed
+    assert any(w.startswith("gear_backlash:backlash_deg=3") for m in mutants for w in m.withs)
+    assert len({m.id for m in mutants}) == len(mutants) >= 11
+    assert all(len(m.fault) > 60 for m in mutants)  # a physical reason, not a label
+
+
+def test_overrides_are_computed_from_the_case_configuration():
+    from thsa_verify.model.params import resolve
+
+    cfg = resolve("full", sets=["gearbox.T_tl=100"])
+    m = Mutant("x", "x", "x", scale={"gearbox.T_tl": 1.3}, add={"brake.t_engage_backup": 0.05})
+    sets, withs = m.overrides(cfg)
+    assert sets == ["gearbox.T_tl=130.0", "brake.t_engage_backup=0.07"] and withs == []
+
+
+def test_a_bad_catalogue_is_one_clear_error_naming_file_line_and_field(tmp_path):
+    f = tmp_path / "m.yaml"
+    f.write_text("mutants:\n  - id: a\n    title: t\n    fault: f\n    change: {scael: {gearbox.T_tl: 2}}\n")
+    with pytest.raises(InputError) as exc:
+        load_catalogue(f)
+    assert f"{f}:2" in str(exc.value) and "change.scael" in str(exc.value)
+
+
+def _outcome(cid, **metrics):
+    return CaseOutcome(cid, "ran", metrics=metrics)
+
+
+def test_kills_gaps_and_constant_metrics_on_fake_outcomes():
+    checked = check()
+    cases = ["paper-5.3-load-path-failure"] + [c for c in checked.by_id["THSA-SAF-006"].verified_by if c != "paper-5.3-load-path-failure"]
+    good = {"detected": True, "monitor": "load_path", "detection_time_s": 0.05, "frozen": True, "post_freeze_drift_mm": 0.01,
+            "secondary_path_peak_force_N": 30000.0}
+    nominal = {c: _outcome(c, brake_engage_skew_s=0.0, **good) for c in cases}
+    late = {c: _outcome(c, brake_engage_skew_s=0.05, **good) for c in cases}
+    m_late, m_none = Mutant("late", "t", "f"), Mutant("none", "t", "f")
+    res = kill_matrix(checked, [m_late, m_none], {NOMINAL: nominal, "late": late, "none": dict(nominal)},
+                      only={"THSA-SAF-006", "THSA-SAF-002"})
+    assert res["requirements"]["THSA-SAF-006"]["killed_by"] == ["late"]
+    assert res["requirements"]["THSA-SAF-002"]["killed_by"] == ["late"]  # through its child SAF-006
+    assert res["mutants"]["late"]["kills"] == ["THSA-SAF-002", "THSA-SAF-006"] and not res["mutants"]["late"]["gap"]
+    assert res["mutants"]["none"]["kills"] == [] and res["mutants"]["none"]["gap"]
+    # a metric that never moves, shipped model and mutants alike, is flagged and the requirement cannot fail
+    res = kill_matrix(checked, [m_none], {NOMINAL: nominal, "none": dict(nominal)}, only={"THSA-SAF-006"})
+    r = res["requirements"]["THSA-SAF-006"]
+    assert r["constant_metrics"] == ["brake_engage_skew_s"] and r["verdict"] == "evidence cannot fail"
+    assert res["summary"]["exit_status"] == 1
+
+
+def test_verify_mutate_kills_the_brake_skew_requirement_with_the_late_brake(capsys):
+    status = cli.main(["mutate", "--only", "THSA-SAF-006", "--mutants", "backup-brake-late", "noback-preload-low",
+                       "--json", "--jobs", "2"])
+    data = json.loads(capsys.readouterr().out)
+    assert data["requirements"]["THSA-SAF-006"]["killed_by"] == ["backup-brake-late"]
+    assert data["mutants"]["backup-brake-late"]["kills"] == ["THSA-SAF-006"]
+    assert data["mutants"]["noback-preload-low"]["kills"] == []
+    # a preload mutant does not touch the brakes: on this selection it is a gap, and the exit status says so
+    assert data["mutants"]["noback-preload-low"]["gap"] is (data["mutants"]["noback-preload-low"]["equivalent"] is None)
+    assert status == data["summary"]["exit_status"]
+
+
+def test_verify_mutate_bad_input_is_exit_2(capsys):
+    assert cli.main(["mutate", "--mutants", "no-such-mutant"]) == 2
+    assert "unknown mutant 'no-such-mutant'" in capsys.readouterr().err

@@ -1,0 +1,80 @@
+# Design-fault mutants of the THSA (issue 11): each one is a physically meaningful change of the model's
+# parameters or settings that a real design, build or software error would make. `verify mutate` runs
+# every requirement's evidence (its verified_by cases) against each one: a requirement whose verdict no
+# mutant turns from pass to fail has evidence that cannot fail.
+#
+# Each mutant changes parameters of the case's own configuration:
+#   scale: {key: factor}     value x factor (the file's unit)
+#   add:   {key: offset}     value + offset (the file's unit)
+#   set:   {key: value}      value (the file's unit)
+#   with:  [effect:name=value, ...]   switch an effect on (model/params.py EFFECTS)
+# A mutant that is known to violate no requirement's intent is declared `equivalent:` with the reason and
+# the figures that show it; a mutant that kills nothing without that is reported as a gap in the
+# requirements.
+mutants:
+  - id: limiter-high
+    title: Torque limiter set 30 % high
+    change: {scale: {gearbox.T_tl: 1.3}}
+    fault: >-
+      The friction limiter's spring pack is shimmed to 1.3 x the setting at assembly (or the disks glaze):
+      the limiter lets through 240 N*m, more than the screw, the no-back and the load path are sized for in a jam.
+  - id: backup-brake-late
+    title: Backup power-off brake engages 50 ms late
+    change: {add: {brake.t_engage_backup: 0.05}}
+    fault: >-
+      The backup POB's armature air gap is out of adjustment (or its coil discharge diode is missing), so the
+      spring-applied brake closes 50 ms after the primary one: for that time one brake alone holds the drive.
+  - id: noback-preload-low
+    title: No-back preload 50 % low
+    change: {scale: {noback.F_p: 0.5}}
+    fault: >-
+      The no-back's disk-spring preload stack has relaxed (or a spring was left out): F_p = 250 N instead of 500 N,
+      so the no-back's friction disks carry less normal force at small loads and the load path's free play grows.
+  - id: disk-friction-low
+    title: No-back friction disks 40 % less friction
+    change: {scale: {noback.mu_s: 0.6, noback.mu_c: 0.6}}
+    fault: >-
+      Contaminated (oiled) or worn no-back friction disks: static and kinetic friction 0.6 x nominal, so the no-back
+      holds a smaller share of the back-driving torque of an aiding load.
+  - id: pawl-clearance-x3
+    title: Ratchet pawl clearance 3 x nominal
+    change: {scale: {noback.clearance: 3.0}}
+    fault: >-
+      Worn ratchet teeth or pawls: 18.3 deg of circumferential clearance, so each reversal of the no-back's blocking
+      side lets the screw turn that much before the pawl takes the torque.
+  - id: jam-speed-threshold-x3
+    title: Jam monitor speed threshold 3 x nominal
+    change: {scale: {monitor.jam_speed_threshold: 3.0}}
+    fault: >-
+      The jam monitor's RVDT / motor speed discrepancy threshold is configured at 30 r/min instead of 10 r/min
+      (a units or scaling error in the EMCU software): a jam is seen later or only through the position criterion.
+  - id: lvdt-persistence-x10
+    title: Load path monitor persistence 10 x nominal
+    change: {scale: {monitor.lvdt_time_threshold: 10.0}}
+    fault: >-
+      The LVDT monitor's confirmation time is 0.5 s instead of 0.05 s (a wrong software constant): a primary load path
+      failure is confirmed late while the surface moves on the secondary path's clearances.
+  - id: speed-gain-third
+    title: Speed-loop gain a third of the design
+    change: {scale: {control.speed_gain_scale: 0.3333333333}}
+    fault: >-
+      The speed PI gains loaded into the EMCU are a third of the designed ones (a gain scaling error): the loop crosses
+      over lower with the PI zero where it was, so it lags the command and loses phase margin.
+  - id: current-limit-low
+    title: Drive current limit 40 % low
+    change: {scale: {motor.I_max: 0.6}}
+    fault: >-
+      The MCE's current limit is configured at 9 A instead of 15 A (or a derated power stage): the motor cannot make
+      the torque that slips the torque limiter, nor the torque that trims against the full load.
+  - id: load-path-soft
+    title: Primary load path 2 x softer
+    change: {scale: {load_path.k_ds: 0.5, load_path.k_p_u: 0.5, load_path.k_p_l: 0.5}}
+    fault: >-
+      Softer disk springs and no-back contact (wrong spring grade, or a cracked housing): the primary load path
+      deflects twice as much under the same thrust, closer to the tie-bar clearance the load path monitor watches.
+  - id: gear-backlash-3deg
+    title: Gear backlash 3 deg at the gearbox output
+    change: {with: ["gear_backlash:backlash_deg=3"]}
+    fault: >-
+      Worn gear teeth or a wrongly shimmed gear train: 3 deg of backlash at the gearbox output, so the motor angle
+      runs ahead of the screw angle by up to 3 deg at every reversal of the torque.
