@@ -34,29 +34,14 @@ from thsa_verify.model.components.motor import current_step, pi_step
 from thsa_verify.model.components.noback import pawl_lower, pawl_upper
 from thsa_verify.model.components.screw_nut import ball_step
 from thsa_verify.model.layout import (
-    C_F_L, C_F_prim, C_F_sec, C_N_l, C_N_u, C_T_dl, C_T_du, C_T_em, C_T_tl, C_blk_l, C_blk_u, C_brakes,
-    C_cur_paper, C_disc_rpm, C_frozen, C_lvdt_rn_mm, C_lvdt_tb_mm, C_phi_deg, C_t, C_v_cmd, C_v_trim,
-    C_w_m_rpm, C_w_s_rpm, C_x_n_mm, C_x_rel_mm, C_x_s_mm, E_BRAKE1, E_BRAKE2, E_DETECTED, E_FAULT,
-    E_LOWER_BLOCKED, E_LOWER_FREE, E_UPPER_BLOCKED, E_UPPER_FREE, F_EXTERNAL_JAM, F_INTERNAL_JAM,
-    F_LOAD_PATH, K_F_p, K_I_max, K_J_M, K_J_rw, K_J_s, K_Ki_i, K_Ki_w, K_Kp_i, K_Kp_w, K_L_s, K_R_e,
-    K_R_s, K_T_block, K_T_pob, K_T_rw, K_T_tl, K_U_dc, K_alpha, K_b_pb, K_b_rn, K_b_sn, K_b_tb, K_beta,
-    K_brakes_initial, K_clearance, K_d_att, K_d_g, K_d_p, K_d_ds, K_d_pb, K_d_sec, K_d_sn, K_d_stop, K_drive_on,
-    K_dt, K_dt_ctrl, K_eta, K_f_c, K_fv_tot, K_half_backlash_g, K_i_g, K_jam_a_thr, K_jam_t_thr, K_jam_w_thr,
-    K_k_att, K_k_br, K_k_disk, K_k_ds, K_k_e, K_k_g, K_k_p, K_k_pl, K_k_pu, K_k_sec, K_k_sn, K_v_sn_band, K_k_stop,
-    K_k_t, K_lead, K_log_every, K_lvdt_t_thr, K_lvdt_thr, K_m_b, K_m_hs, K_m_st, K_m_ug, K_monitors_on,
-    K_mu_c, K_mu_s, K_a_cmd, K_tau_cmd, K_tau_f, K_t_eng1, K_t_eng2, K_w_st, MAX_EVENTS, N_CHANNELS, S_brake1_time,
-    S_brake2_time, S_det_time, S_fail_code, S_fail_time, S_frozen, S_max_disc, S_max_lvdt, S_monitor,
-    S_n_events, S_overflow, S_peak_F_prim, S_peak_F_sec, S_peak_T_em, S_peak_T_tl, S_peak_cur,
-    S_post_freeze_drift, S_slip_total, S_status, S_steps, S_x_detect, S_x_freeze, X_F_br, X_F_dl, X_F_du, X_F_rl,
-    X_F_ru, X_cur, X_d_b, X_phi, X_ref_l, X_ref_u, X_th_l, X_th_m, X_th_s, X_th_u, X_v_b, X_v_g,
-    X_v_n, X_v_s, X_w_l, X_w_m, X_w_s, X_w_u, X_x_g, X_x_n, X_x_s,
+    CONTROLLER_DTYPE, E_BRAKE1, E_BRAKE2, E_DETECTED, E_FAULT, E_LOWER_BLOCKED, E_LOWER_FREE,
+    E_UPPER_BLOCKED, E_UPPER_FREE, F_EXTERNAL_JAM, F_INTERNAL_JAM, F_LOAD_PATH, FAULT_EFFECTS_DTYPE, MAX_EVENTS,
 )
 
 # Divergence guards: far outside anything the actuator can do.
 MAX_MOTOR_SPEED = 3000.0  # rad/s (~29000 rpm; nominal peak ~520 rad/s)
 MAX_TRAVEL = 0.5          # m of nut travel
 MAX_CURRENT = 200.0       # A
-
 
 TINY = 1e-200  # below this a decaying state is flushed to zero: subnormal floats cost ~100x per operation
 
@@ -68,255 +53,415 @@ def _ftz(x):
 
 @njit(cache=True)
 def _event(events, summary, t, code, value):
-    n = int(summary[S_n_events])
+    n = int(summary.n_events)
     if n < MAX_EVENTS:
         events[n, 0] = t
         events[n, 1] = code
         events[n, 2] = value
-        summary[S_n_events] = n + 1
+        summary.n_events = n + 1
     else:
-        summary[S_overflow] = 1.0
+        summary.overflow = 1.0
 
 
-@njit(cache=True)
+# ==================================================================== EMCU (sampled every dt_ctrl)
+@njit(cache=True, inline="always")
+def fault_schedule(faults, active, fx, t, x_n, events, summary):
+    """Activate the faults whose time has come (section 3.4); their effects go into ``fx``."""
+    for j in range(faults.shape[0]):
+        if (not active[j]) and t >= faults[j, 1]:
+            active[j] = True
+            kind = int(faults[j, 0])
+            if kind == F_EXTERNAL_JAM:
+                fx.jam_ext = True
+                if math.isnan(faults[j, 2]):
+                    fx.x_lock = x_n
+                    fx.wall = 0.0
+                else:
+                    fx.x_lock = faults[j, 2]
+                    fx.wall = 1.0 if fx.x_lock >= x_n else -1.0
+                if not math.isnan(faults[j, 3]):
+                    fx.k_stop = faults[j, 3]
+            elif kind == F_INTERNAL_JAM:
+                fx.f_extra += faults[j, 2]
+                fx.F_extra += faults[j, 3]
+            elif kind == F_LOAD_PATH:
+                fx.att_gap = faults[j, 2]
+            _event(events, summary, t, E_FAULT, j)
+
+
+@njit(cache=True, inline="always")
+def monitors(p, ctl, t, th_m, w_m, th_s, w_s, x_s, x_n, events, summary):
+    """Jam monitor (RVDT vs motor speed and angle) and load-path monitor (LVDTs), section 3.4.
+
+    A detection freezes the drive and commands both POBs.
+    """
+    dt_c = p.control.dt_ctrl
+    i_g = p.gearbox.i
+    a_f = dt_c / (p.monitor.speed_filter_tau + dt_c)
+    ctl.wf_rvdt += a_f * (w_s - ctl.wf_rvdt)
+    ctl.wf_mot += a_f * (w_m / i_g - ctl.wf_mot)
+    disc = abs(ctl.wf_rvdt - ctl.wf_mot)
+    e_rn_now = x_n - x_s - th_s * p.derived.l2pi
+    lvdt = max(abs(x_s), abs(e_rn_now))
+    if not ctl.frozen:
+        if disc > summary.max_disc:
+            summary.max_disc = disc
+        if lvdt > summary.max_lvdt:
+            summary.max_lvdt = lvdt
+    if p.run.monitors_on > 0.5 and not ctl.detected:
+        ctl.jam_timer = ctl.jam_timer + dt_c if disc > p.monitor.jam_speed_threshold else 0.0
+        ctl.lp_timer = ctl.lp_timer + dt_c if lvdt > p.monitor.lvdt_threshold else 0.0
+        mon = 0
+        # Jam: the speed discrepancy held for jam_time_threshold (section 3.4), or the position
+        # discrepancy of the same two sensors beyond jam_angle_threshold (a slow, sustained slip).
+        if ctl.jam_timer >= p.monitor.jam_time_threshold or abs(th_m / i_g - th_s) > p.monitor.jam_angle_threshold:
+            mon = 1
+        elif ctl.lp_timer >= p.monitor.lvdt_time_threshold:
+            mon = 2
+        if mon > 0:
+            ctl.detected = True
+            ctl.frozen = True
+            summary.det_time = t
+            summary.x_detect = x_n
+            summary.monitor = mon
+            ctl.t_cmd_brake = t
+            _event(events, summary, t, E_DETECTED, mon)
+
+
+@njit(cache=True, inline="always")
+def brake_engagement(p, ctl, t, events, summary):
+    """Both POBs engage together when either is commanded (section 2), each after its response time."""
+    if ctl.t_cmd_brake >= 0.0:
+        if (not ctl.b1) and t >= ctl.t_cmd_brake + p.brake.t_engage:
+            ctl.b1 = True
+            summary.brake1_time = t
+            _event(events, summary, t, E_BRAKE1, 1.0)
+        if (not ctl.b2) and t >= ctl.t_cmd_brake + p.brake.t_engage_backup:
+            ctl.b2 = True
+            summary.brake2_time = t
+            _event(events, summary, t, E_BRAKE2, 1.0)
+
+
+@njit(cache=True, inline="always")
+def speed_and_current_loops(p, ctl, w_m, cur):
+    """Command shaping, speed PI on the motor speed, current PI (section 2; model/components/motor.py)."""
+    if p.run.drive_on > 0.5 and not ctl.frozen:
+        dt_c = p.control.dt_ctrl
+        # Command shaping: acceleration limit a_cmd (nut side), then first-order filter tau_cmd.
+        a_cmd = p.control.a_cmd
+        tau_cmd = p.control.tau_cmd
+        dv = ctl.v_cmd - ctl.v_r
+        if a_cmd > 0.0:
+            lim = a_cmd * dt_c
+            if dv > lim:
+                dv = lim
+            elif dv < -lim:
+                dv = -lim
+        ctl.v_r += dv
+        if tau_cmd > 0.0:
+            ctl.v_f += (1.0 - math.exp(-dt_c / tau_cmd)) * (ctl.v_r - ctl.v_f)
+        else:
+            ctl.v_f = ctl.v_r
+        w_ref = ctl.v_f * p.derived.w_per_v
+        I_max = p.motor.I_max
+        U_dc = p.motor.U_dc
+        ctl.i_ref, ctl.w_int = pi_step(w_ref - w_m, ctl.w_int, p.derived.Kp_w, p.derived.Ki_w, dt_c, -I_max, I_max)
+        ctl.u, ctl.i_int = pi_step(ctl.i_ref - cur, ctl.i_int, p.derived.Kp_i, p.derived.Ki_i, dt_c, -U_dc, U_dc)
+    else:
+        ctl.u = 0.0
+        ctl.i_int = 0.0
+        ctl.w_int = 0.0
+        ctl.i_ref = 0.0
+
+
+# ==================================================================== forces from the current state
+@njit(cache=True, inline="always")
+def motor_electrical(p, ctl, cur, w_m):
+    """Phase current (inverter on) and electromagnetic torque; returns (cur, T_em)."""
+    if p.run.drive_on > 0.5 and not ctl.frozen:
+        cur = current_step(cur, ctl.u, w_m, p.motor.R_s, p.motor.L_s, p.motor.k_e, p.run.dt)
+    else:
+        cur = 0.0                       # inverter off: no phase current
+    return cur, p.motor.k_t * cur
+
+
+@njit(cache=True, inline="always")
+def gear_train(p, th_m, w_m, th_s, w_s, phi):
+    """Gearbox mesh and torque limiter; returns (torque to the screw, slip rate, torque on the motor)."""
+    i_g = p.gearbox.i
+    delta = th_m / i_g - (th_s + phi)
+    rate = w_m / i_g - w_s
+    T_tl, phidot = mesh_and_limiter(delta, rate, p.derived.half_backlash_g, p.gearbox.k_g, p.gearbox.d_g,
+                                    p.gearbox.T_tl)
+    return T_tl, phidot, motor_side_torque(T_tl, w_m, i_g, p.gearbox.eta)
+
+
+@njit(cache=True, inline="always")
+def axial_paths(p, fx, x_s, v_s, x_g, v_g):
+    """Primary load path (eq. 7), tie bar behind b_tb, gimbal attachment (a backlash after a failure)."""
+    lp = p.load_path
+    F_lp, N_u, N_l, C_u, C_l = load_path_forces(x_s - x_g, v_s - v_g, p.noback.F_p, lp.k_ds, lp.d_ds, lp.k_p_u,
+                                                lp.k_p_l, lp.b_pb, lp.d_pb)
+    F_tb, tb_closed = backlash_contact(x_s, v_s, lp.b_tb, lp.k_sec, lp.d_sec)
+    if fx.att_gap > 0.0:
+        F_att, att_closed = backlash_contact(x_g, v_g, fx.att_gap, lp.k_att, lp.d_att)
+    else:
+        F_att = lp.k_att * x_g + lp.d_att * v_g
+        att_closed = True
+    return F_lp, N_u, N_l, C_u > 0.0 or C_l > 0.0, F_tb, tb_closed, F_att, att_closed
+
+
+@njit(cache=True, inline="always")
+def screw_nut(p, fx, th_s, w_s, x_s, v_s, x_n, v_n, d_b, v_b):
+    """Ball screw-nut (eq. 1-6) and the secondary (ACME) nut behind b_rn.
+
+    Returns (d_b, v_b, F_bs, F_nb, F_snt, c_snf, e_rn, F_rn, rn_closed).
+    """
+    d = p.derived
+    sn = p.screw
+    ds = d.a_th * th_s + d.a_x * x_s
+    vds = d.a_th * w_s + d.a_x * v_s
+    dn = d.a_x * x_n
+    vdn = d.a_x * v_n
+    d_b, v_b, F_bs, F_nb = ball_step(d_b, v_b, ds, vds, dn, vdn, sn.m_b, sn.k_sn, sn.d_sn, sn.b_sn, p.run.dt)
+    # Friction along the helix (eq. 5) with the sliding speed of eq. (4).
+    v_t = sn.R_e * d.cos_alpha * w_s + d.sin_alpha * (v_n - v_s)
+    # Rolling balls do not stick: Coulomb friction regularised over a sliding-speed band v_slide
+    # (its slope c_snf is taken implicitly by the bodies, so the band can be narrow).
+    n_ball = 0.5 * (abs(F_bs) + abs(F_nb))
+    lim_sn = (sn.f_c + fx.f_extra) * n_ball + fx.F_extra
+    th_sn = math.tanh(v_t / sn.v_slide)
+    F_snt = lim_sn * th_sn
+    c_snf = lim_sn * (1.0 - th_sn * th_sn) / sn.v_slide
+    # Secondary (ACME) nut behind clearance b_rn.
+    e_rn = x_n - x_s - th_s * d.l2pi
+    de_rn = v_n - v_s - w_s * d.l2pi
+    F_rn, rn_closed = backlash_contact(e_rn, de_rn, p.load_path.b_rn, p.load_path.k_sec, p.load_path.d_sec)
+    return d_b, v_b, F_bs, F_nb, F_snt, c_snf, e_rn, F_rn, rn_closed
+
+
+@njit(cache=True, inline="always")
+def disk_friction(p, F, stuck, v, normal):
+    """No-back friction disk (eq. 10) between the screw flange and a ratchet wheel.
+
+    Returns (bristle torque, stuck, torque transmitted: bristle plus its damping while stuck).
+    """
+    nb = p.noback
+    F, stuck = elastoplastic(F, stuck, v, nb.k_stick, p.run.dt, nb.mu_s * normal,
+                             stribeck(v, normal, nb.mu_s, nb.mu_c, nb.omega_st))
+    return F, stuck, (F + p.derived.c_disk * v if stuck else F)
+
+
+@njit(cache=True, inline="always")
+def freewheel_friction(p, F, stuck, w):
+    """Freewheel friction T_rw of a ratchet wheel against the housing (Table 2)."""
+    F, stuck = elastoplastic(F, stuck, w, p.noback.k_stick, p.run.dt, p.noback.T_rw, p.noback.T_rw)
+    return F, stuck, (F + p.derived.c_disk * w if stuck else F)
+
+
+@njit(cache=True, inline="always")
+def power_off_brakes(p, ctl, F_br, st_br, w_m):
+    """Both POBs on the motor shaft (section 2); returns (bristle torque, stuck, torque, holding)."""
+    lim_br = p.brake.T_POB * ((1.0 if ctl.b1 else 0.0) + (1.0 if ctl.b2 else 0.0))
+    F_br, st_br = elastoplastic(F_br, st_br, w_m, p.brake.k_stick, p.run.dt, lim_br, lim_br)
+    holding = st_br and lim_br > 0.0
+    return F_br, st_br, (F_br + p.derived.c_br * w_m if holding else F_br), holding
+
+
+@njit(cache=True, inline="always")
+def jam_stop(p, fx, x_n, v_n):
+    """External jam (section 3.4): a stiff stop on the nut; returns (force on the nut, its damping)."""
+    if fx.jam_ext:
+        e_stop = x_n - fx.x_lock
+        if fx.wall == 0 or e_stop * fx.wall > 0.0:
+            return -(fx.k_stop * e_stop + p.ths.d_stop * v_n), p.ths.d_stop
+    return 0.0, 0.0
+
+
+# ==================================================================== bodies (implicit own damping)
+@njit(cache=True, inline="always")
+def motor_shaft(p, w_m, T_em, T_mot, T_br, tl_stuck, br_holding):
+    """Both rotors on one shaft: electromagnetic torque, viscous loss, mesh, brakes."""
+    d = p.derived
+    c_m = d.fv_total + (p.gearbox.d_g / (p.gearbox.i * p.gearbox.i) if tl_stuck else 0.0) \
+        + (d.c_br if br_holding else 0.0)
+    f_m = T_em - d.fv_total * w_m - T_mot - T_br
+    return w_m + p.run.dt * f_m / (d.J_M + p.run.dt * c_m)
+
+
+@njit(cache=True, inline="always")
+def screw_rotation(p, w_s, T_tl, F_bs, T_du, T_dl, F_snt, F_rn, tl_stuck, st_du, st_dl, c_snf, rn_closed):
+    """Screw rotation: torque limiter output, ball contact, no-back disks, screw-nut friction, secondary nut."""
+    d = p.derived
+    R_e = p.screw.R_e
+    c_s = (p.gearbox.d_g if tl_stuck else 0.0) + p.screw.d_sn * d.a_th * d.a_th + (d.c_disk if st_du else 0.0) \
+        + (d.c_disk if st_dl else 0.0) + c_snf * (R_e * d.cos_alpha) ** 2 \
+        + (p.load_path.d_sec * d.l2pi * d.l2pi if rn_closed else 0.0)
+    f_s = T_tl + F_bs * d.a_th - T_du - T_dl - F_snt * R_e * d.cos_alpha + F_rn * d.l2pi
+    return w_s + p.run.dt * f_s / (p.screw.J_s + p.run.dt * c_s)
+
+
+@njit(cache=True, inline="always")
+def ratchet_wheel(p, w, T_d, T_r, T_c, st_d, st_r):
+    """A ratchet wheel (eq. 8-9): disk drive, freewheel friction T_rw, pawl contact."""
+    c_disk = p.derived.c_disk
+    c = (c_disk if st_d else 0.0) + (c_disk if st_r else 0.0) + (p.noback.d_p if T_c != 0.0 else 0.0)
+    return w + p.run.dt * (T_d - T_r + T_c) / (p.noback.J_rw + p.run.dt * c)
+
+
+@njit(cache=True, inline="always")
+def load_path_damping(p, contact, N_u, N_l):
+    """Damping of the primary path on the screw-gimbal motion: contact d_pb, disk-spring stacks d_ds."""
+    return (p.load_path.d_pb if contact else 0.0) \
+        + p.load_path.d_ds * ((1.0 if N_u > 0.0 else 0.0) + (1.0 if N_l > 0.0 else 0.0))
+
+
+@njit(cache=True, inline="always")
+def screw_axial(p, v_s, F_lp, F_bs, F_snt, F_tb, F_rn, c_lp, tb_closed, rn_closed, c_snf):
+    """Screw + tie bar axially (m_st): primary path, ball contact, friction, secondary paths."""
+    d = p.derived
+    d_sec = p.load_path.d_sec
+    c_x = c_lp + p.screw.d_sn * d.a_x * d.a_x \
+        + (d_sec if tb_closed else 0.0) + (d_sec if rn_closed else 0.0) + c_snf * d.sin_alpha * d.sin_alpha
+    f_x = F_lp + F_bs * d.a_x + F_snt * d.sin_alpha - F_tb + F_rn
+    return v_s + p.run.dt * f_x / (p.load_path.m_st + p.run.dt * c_x)
+
+
+@njit(cache=True, inline="always")
+def upper_gimbal(p, v_g, F_lp, F_att, c_lp, att_closed):
+    """Upper gimbal: primary path reaction, attachment to the airframe."""
+    c_g = c_lp + (p.load_path.d_att if att_closed else 0.0)
+    return v_g + p.run.dt * (-F_lp - F_att) / (p.load_path.m_ug + p.run.dt * c_g)
+
+
+@njit(cache=True, inline="always")
+def nut_and_ths(p, v_n, F_nb, F_snt, F_rn, F_L, F_stop, c_stop, rn_closed, c_snf):
+    """Nut + THS (m_hs at the nut): ball contact, friction, secondary nut, aerodynamic load, jam stop."""
+    d = p.derived
+    c_n = p.screw.d_sn * d.a_x * d.a_x + (p.load_path.d_sec if rn_closed else 0.0) + c_stop \
+        + c_snf * d.sin_alpha * d.sin_alpha
+    f_n = -F_nb * d.a_x - F_snt * d.sin_alpha - F_rn - F_L + F_stop
+    return v_n + p.run.dt * f_n / (p.ths.m_hs + p.run.dt * c_n)
+
+
+# ==================================================================== observation
+@njit(cache=True, inline="always")
+def diverged(w_m, x_n, x_n0, cur, w_s, x_s, w_l, w_u):
+    """Divergence guards: the code of the state that left its physical range, 0 if none."""
+    if not (math.isfinite(w_m) and abs(w_m) < MAX_MOTOR_SPEED):
+        return 1
+    if not (math.isfinite(x_n) and abs(x_n - x_n0) < MAX_TRAVEL):
+        return 2
+    if not (math.isfinite(cur) and abs(cur) < MAX_CURRENT):
+        return 3
+    if not (math.isfinite(w_s) and math.isfinite(x_s) and math.isfinite(w_l) and math.isfinite(w_u)):
+        return 4
+    return 0
+
+
+@njit(cache=True, inline="always")
+def run_wide_figures(summary, ctl, cur, T_em, T_tl, phidot, dt, F_tb, F_rn, F_lp, st_br, w_m, x_n):
+    """Peaks, limiter slip and the post-freeze drift at the full step rate."""
+    if abs(cur) > summary.peak_cur:
+        summary.peak_cur = abs(cur)
+    if abs(T_em) > summary.peak_T_em:
+        summary.peak_T_em = abs(T_em)
+    if abs(T_tl) > summary.peak_T_tl:
+        summary.peak_T_tl = abs(T_tl)
+    summary.slip_total += abs(phidot) * dt
+    f_sec = abs(F_tb) + abs(F_rn)
+    if f_sec > summary.peak_F_sec:
+        summary.peak_F_sec = f_sec
+    if abs(F_lp) > summary.peak_F_prim:
+        summary.peak_F_prim = abs(F_lp)
+    # Frozen = both POBs engaged and holding the stopped drive; drift is measured from there.
+    if ctl.b1 and ctl.b2 and ctl.t_cmd_brake >= 0.0 and ((st_br and abs(w_m) < 0.5) or not math.isnan(summary.x_freeze)):
+        if math.isnan(summary.x_freeze):
+            summary.x_freeze = x_n
+        drift = abs(x_n - summary.x_freeze)
+        if drift > summary.post_freeze_drift:
+            summary.post_freeze_drift = drift
+
+
+# ==================================================================== the kernel
+# error_model="numpy": a float division by zero gives inf/NaN (which the divergence guards report,
+# naming the state) instead of a ZeroDivisionError check on every division; this buys back the cost
+# of reading the parameter record in the loop (tools/bench_sim.py section 1b).
+@njit(cache=True, error_model="numpy")
 def run_kernel(p, x0, cmd, load, faults, n_steps, log, events, summary):
     """Integrate ``n_steps`` fixed steps from state ``x0``.
 
+    ``p`` is a parameter record (model.layout.PARAMETER_DTYPE), ``x0`` a state record (STATE_DTYPE).
     ``cmd`` (trim speed command, m/s) and ``load`` (F_L, N, tensile positive) are sampled every
     ``dt_ctrl``; ``faults`` rows are (kind, time_s, a, b, c). Writes the time series into ``log``
-    (one row every ``log_every`` steps, columns of model.layout.CHANNELS), switching events into
-    ``events`` and run-wide figures into ``summary``. Returns 0, or 1 if the run diverged
+    (CHANNEL_DTYPE rows, one every ``run.log_every`` steps), switching events into ``events`` and
+    run-wide figures into ``summary`` (SUMMARY_DTYPE). Returns 0, or 1 if the run diverged
     (``summary`` then holds the time and the code of the offending state).
     """
-    # ---------------------------------------------------------------- parameters (SI)
-    J_M = p[K_J_M]; fv = p[K_fv_tot]; k_t = p[K_k_t]; k_e = p[K_k_e]; R_s = p[K_R_s]; L_s = p[K_L_s]
-    U_dc = p[K_U_dc]; I_max = p[K_I_max]
-    T_pob = p[K_T_pob]; k_br = p[K_k_br]; t_eng1 = p[K_t_eng1]; t_eng2 = p[K_t_eng2]
-    i_g = p[K_i_g]; k_g = p[K_k_g]; d_g = p[K_d_g]; eta = p[K_eta]; T_tl = p[K_T_tl]; hb_g = p[K_half_backlash_g]
-    F_p = p[K_F_p]; J_rw = p[K_J_rw]; T_rw = p[K_T_rw]; k_p = p[K_k_p]; d_p = p[K_d_p]; w_st = p[K_w_st]
-    mu_s = p[K_mu_s]; mu_c = p[K_mu_c]; clearance = p[K_clearance]; T_block = p[K_T_block]; k_disk = p[K_k_disk]
-    lead = p[K_lead]; R_e = p[K_R_e]; f_c = p[K_f_c]; alpha = p[K_alpha]; beta = p[K_beta]; m_b = p[K_m_b]
-    J_s = p[K_J_s]; k_sn = p[K_k_sn]; d_sn = p[K_d_sn]; b_sn = p[K_b_sn]; v_sn_band = p[K_v_sn_band]
-    k_ds = p[K_k_ds]; d_ds = p[K_d_ds]; d_pb = p[K_d_pb]; k_pu = p[K_k_pu]; k_pl = p[K_k_pl]; b_pb = p[K_b_pb]
-    b_rn = p[K_b_rn]; b_tb = p[K_b_tb]; m_st = p[K_m_st]; m_ug = p[K_m_ug]; k_att = p[K_k_att]
-    d_att = p[K_d_att]; k_sec = p[K_k_sec]; d_sec = p[K_d_sec]
-    m_hs = p[K_m_hs]; k_stop = p[K_k_stop]; d_stop = p[K_d_stop]
-    Kp_i = p[K_Kp_i]; Ki_i = p[K_Ki_i]; Kp_w = p[K_Kp_w]; Ki_w = p[K_Ki_w]; tau_cmd = p[K_tau_cmd]; a_cmd = p[K_a_cmd]
-    dt_c = p[K_dt_ctrl]
-    jam_w_thr = p[K_jam_w_thr]; jam_t_thr = p[K_jam_t_thr]; jam_a_thr = p[K_jam_a_thr]; lvdt_thr = p[K_lvdt_thr]
-    lvdt_t_thr = p[K_lvdt_t_thr]; tau_f = p[K_tau_f]
-    dt = p[K_dt]; log_every = int(p[K_log_every]); drive_on = p[K_drive_on] > 0.5
-    monitors_on = p[K_monitors_on] > 0.5
-
-    # Geometry of the screw-nut (eq. 3): normal projections of screw rotation / axial motion.
-    sa = math.sin(alpha); ca = math.cos(alpha); sb = math.sin(beta)
-    a_th = R_e * sa * sb
-    a_x = ca * sb
-    l2pi = lead / (2.0 * math.pi)
-    ctrl_every = int(round(dt_c / dt))
-    if ctrl_every < 1:
-        ctrl_every = 1
-    w_per_v = i_g / l2pi                 # motor rad/s per nut m/s
-    # Bristle damping (critical on the light side of each contact).
-    c_disk = 2.0 * math.sqrt(k_disk * J_rw)
-    c_br = 2.0 * math.sqrt(k_br * J_M)
-    v_sn = v_sn_band                     # m/s, sliding-speed band of the screw-nut friction
+    dt = p.run.dt
+    log_every = int(p.run.log_every)
+    ctrl_every = int(p.derived.ctrl_every)
+    i_g = p.gearbox.i
+    T_block = p.noback.T_block
+    clearance = p.noback.clearance
 
     # ---------------------------------------------------------------- state
-    th_m = x0[X_th_m]; w_m = x0[X_w_m]; phi = x0[X_phi]; th_s = x0[X_th_s]; w_s = x0[X_w_s]
-    th_u = x0[X_th_u]; w_u = x0[X_w_u]; th_l = x0[X_th_l]; w_l = x0[X_w_l]
-    ref_u = x0[X_ref_u]; ref_l = x0[X_ref_l]
-    x_s = x0[X_x_s]; v_s = x0[X_v_s]; x_g = x0[X_x_g]; v_g = x0[X_v_g]; x_n = x0[X_x_n]; v_n = x0[X_v_n]
-    d_b = x0[X_d_b]; v_b = x0[X_v_b]; cur = x0[X_cur]
-    F_du = x0[X_F_du]; F_dl = x0[X_F_dl]; F_ru = x0[X_F_ru]; F_rl = x0[X_F_rl]; F_br = x0[X_F_br]
+    th_m = x0.th_m; w_m = x0.w_m; phi = x0.phi; th_s = x0.th_s; w_s = x0.w_s
+    th_u = x0.th_u; w_u = x0.w_u; th_l = x0.th_l; w_l = x0.w_l
+    ref_u = x0.ref_u; ref_l = x0.ref_l
+    x_s = x0.x_s; v_s = x0.v_s; x_g = x0.x_g; v_g = x0.v_g; x_n = x0.x_n; v_n = x0.v_n
+    d_b = x0.d_b; v_b = x0.v_b; cur = x0.cur
+    F_du = x0.F_du; F_dl = x0.F_dl; F_ru = x0.F_ru; F_rl = x0.F_rl; F_br = x0.F_br
     st_du = True; st_dl = True; st_ru = True; st_rl = True; st_br = True
     x_n0 = x_n
 
-    # EMCU
-    u = 0.0; i_int = 0.0; w_int = 0.0; v_f = cmd[0]; v_r = cmd[0]; i_ref = 0.0
-    wf_rvdt = w_s; wf_mot = w_m / i_g; jam_timer = 0.0; lp_timer = 0.0
-    detected = False; t_cmd_brake = -1.0
-    b1 = p[K_brakes_initial] > 0.5; b2 = b1
-    frozen = False
-    v_cmd = cmd[0]; F_L = load[0]
-
-    # Faults
-    n_faults = faults.shape[0]
-    active = np.zeros(n_faults, dtype=np.bool_)
-    jam_ext = False; x_lock = 0.0; wall = 0; k_stop_eff = k_stop
-    f_extra = 0.0; F_extra = 0.0; att_gap = 0.0
+    ctl = np.zeros(1, CONTROLLER_DTYPE)[0]
+    ctl.v_cmd = cmd[0]; ctl.F_L = load[0]; ctl.v_f = cmd[0]; ctl.v_r = cmd[0]
+    ctl.wf_rvdt = w_s; ctl.wf_mot = w_m / i_g
+    ctl.t_cmd_brake = -1.0
+    ctl.b1 = p.run.brakes_initial > 0.5; ctl.b2 = ctl.b1
+    fx = np.zeros(1, FAULT_EFFECTS_DTYPE)[0]
+    fx.k_stop = p.ths.k_stop
+    active = np.zeros(faults.shape[0], dtype=np.bool_)
 
     blk_u = False; blk_l = False
     first_step = True
     n_log = log.shape[0]
     i_log = 0
-    summary[S_brake1_time] = 0.0 if b1 else -1.0
-    summary[S_brake2_time] = 0.0 if b2 else -1.0
-    summary[S_det_time] = -1.0
-    summary[S_x_freeze] = math.nan
+    summary.brake1_time = 0.0 if ctl.b1 else -1.0
+    summary.brake2_time = 0.0 if ctl.b2 else -1.0
+    summary.det_time = -1.0
+    summary.x_freeze = math.nan
     status = 0
 
     for step in range(n_steps + 1):
         t = step * dt
         # ------------------------------------------------------------ EMCU tick
         if step % ctrl_every == 0:
-            k = step // ctrl_every
-            if k >= cmd.shape[0]:
-                k = cmd.shape[0] - 1
-            v_cmd = cmd[k]
-            F_L = load[k]
-            for j in range(n_faults):
-                if (not active[j]) and t >= faults[j, 1]:
-                    active[j] = True
-                    kind = int(faults[j, 0])
-                    if kind == F_EXTERNAL_JAM:
-                        jam_ext = True
-                        if math.isnan(faults[j, 2]):
-                            x_lock = x_n; wall = 0
-                        else:
-                            x_lock = faults[j, 2]
-                            wall = 1 if x_lock >= x_n else -1
-                        if not math.isnan(faults[j, 3]):
-                            k_stop_eff = faults[j, 3]
-                    elif kind == F_INTERNAL_JAM:
-                        f_extra += faults[j, 2]
-                        F_extra += faults[j, 3]
-                    elif kind == F_LOAD_PATH:
-                        att_gap = faults[j, 2]
-                    _event(events, summary, t, E_FAULT, j)
-            # Monitors (section 3.4): jam = RVDT vs motor speed; load path = LVDT clearance variation.
-            a_f = dt_c / (tau_f + dt_c)
-            wf_rvdt += a_f * (w_s - wf_rvdt)
-            wf_mot += a_f * (w_m / i_g - wf_mot)
-            disc = abs(wf_rvdt - wf_mot)
-            e_rn_now = x_n - x_s - th_s * l2pi
-            lvdt = max(abs(x_s), abs(e_rn_now))
-            if not frozen:
-                if disc > summary[S_max_disc]:
-                    summary[S_max_disc] = disc
-                if lvdt > summary[S_max_lvdt]:
-                    summary[S_max_lvdt] = lvdt
-            if monitors_on and not detected:
-                jam_timer = jam_timer + dt_c if disc > jam_w_thr else 0.0
-                lp_timer = lp_timer + dt_c if lvdt > lvdt_thr else 0.0
-                mon = 0
-                # Jam: the speed discrepancy held for jam_t_thr (section 3.4), or the position
-                # discrepancy of the same two sensors beyond jam_a_thr (a slow, sustained slip).
-                if jam_timer >= jam_t_thr or abs(th_m / i_g - th_s) > jam_a_thr:
-                    mon = 1
-                elif lp_timer >= lvdt_t_thr:
-                    mon = 2
-                if mon > 0:
-                    detected = True
-                    frozen = True
-                    summary[S_det_time] = t
-                    summary[S_x_detect] = x_n
-                    summary[S_monitor] = mon
-                    t_cmd_brake = t
-                    _event(events, summary, t, E_DETECTED, mon)
-            # Both POBs engage together when either is commanded (section 2).
-            if t_cmd_brake >= 0.0:
-                if (not b1) and t >= t_cmd_brake + t_eng1:
-                    b1 = True
-                    summary[S_brake1_time] = t
-                    _event(events, summary, t, E_BRAKE1, 1.0)
-                if (not b2) and t >= t_cmd_brake + t_eng2:
-                    b2 = True
-                    summary[S_brake2_time] = t
-                    _event(events, summary, t, E_BRAKE2, 1.0)
-            # Speed loop (motor speed) and current loop.
-            if drive_on and not frozen:
-                # Command shaping: acceleration limit a_cmd (nut side), then first-order filter tau_cmd.
-                dv = v_cmd - v_r
-                if a_cmd > 0.0:
-                    lim = a_cmd * dt_c
-                    if dv > lim:
-                        dv = lim
-                    elif dv < -lim:
-                        dv = -lim
-                v_r += dv
-                if tau_cmd > 0.0:
-                    v_f += (1.0 - math.exp(-dt_c / tau_cmd)) * (v_r - v_f)
-                else:
-                    v_f = v_r
-                w_ref = v_f * w_per_v
-                i_ref, w_int = pi_step(w_ref - w_m, w_int, Kp_w, Ki_w, dt_c, -I_max, I_max)
-                u, i_int = pi_step(i_ref - cur, i_int, Kp_i, Ki_i, dt_c, -U_dc, U_dc)
-            else:
-                u = 0.0; i_int = 0.0; w_int = 0.0; i_ref = 0.0
+            k = min(step // ctrl_every, cmd.shape[0] - 1)
+            ctl.v_cmd = cmd[k]
+            ctl.F_L = load[k]
+            fault_schedule(faults, active, fx, t, x_n, events, summary)
+            monitors(p, ctl, t, th_m, w_m, th_s, w_s, x_s, x_n, events, summary)
+            brake_engagement(p, ctl, t, events, summary)
+            speed_and_current_loops(p, ctl, w_m, cur)
 
-        # ------------------------------------------------------------ motor electrical
-        if drive_on and not frozen:
-            cur = current_step(cur, u, w_m, R_s, L_s, k_e, dt)
-        else:
-            cur = 0.0                       # inverter off: no phase current
-        T_em = k_t * cur
-
-        # ------------------------------------------------------------ gearbox + torque limiter
-        delta = th_m / i_g - (th_s + phi)
-        rate = w_m / i_g - w_s
-        T_tl_out, phidot = mesh_and_limiter(delta, rate, hb_g, k_g, d_g, T_tl)
-        T_mot = motor_side_torque(T_tl_out, w_m, i_g, eta)
+        # ------------------------------------------------------------ forces (Fig. 2, motor to THS)
+        cur, T_em = motor_electrical(p, ctl, cur, w_m)
+        T_tl, phidot, T_mot = gear_train(p, th_m, w_m, th_s, w_s, phi)
         tl_stuck = phidot == 0.0
-
-        # ------------------------------------------------------------ load paths (eq. 7)
-        x_rel = x_s - x_g
-        v_rel = v_s - v_g
-        F_lp, N_u, N_l, C_u, C_l = load_path_forces(x_rel, v_rel, F_p, k_ds, d_ds, k_pu, k_pl, b_pb, d_pb)
-        F_tb, tb_closed = backlash_contact(x_s, v_s, b_tb, k_sec, d_sec)
-        if att_gap > 0.0:
-            F_att, att_closed = backlash_contact(x_g, v_g, att_gap, k_att, d_att)
-        else:
-            F_att = k_att * x_g + d_att * v_g
-            att_closed = True
-
-        # ------------------------------------------------------------ ball screw-nut (eq. 1-6)
-        ds = a_th * th_s + a_x * x_s
-        vds = a_th * w_s + a_x * v_s
-        dn = a_x * x_n
-        vdn = a_x * v_n
-        d_b, v_b, F_bs, F_nb = ball_step(d_b, v_b, ds, vds, dn, vdn, m_b, k_sn, d_sn, b_sn, dt)
-        # Friction along the helix (eq. 5) with the sliding speed of eq. (4).
-        v_t = R_e * ca * w_s + sa * (v_n - v_s)
-        # Rolling balls do not stick: Coulomb friction regularised over a sliding-speed band v_sn
-        # (its slope is taken implicitly below, so the band can be narrow).
-        n_ball = 0.5 * (abs(F_bs) + abs(F_nb))
-        lim_sn = (f_c + f_extra) * n_ball + F_extra
-        th_sn = math.tanh(v_t / v_sn)
-        F_snt = lim_sn * th_sn
-        c_snf = lim_sn * (1.0 - th_sn * th_sn) / v_sn
-        # Secondary (ACME) nut behind clearance b_rn.
-        e_rn = x_n - x_s - th_s * l2pi
-        de_rn = v_n - v_s - w_s * l2pi
-        F_rn, rn_closed = backlash_contact(e_rn, de_rn, b_rn, k_sec, d_sec)
-
-        # ------------------------------------------------------------ no-back (eq. 8-10)
-        v_du = w_s - w_u
-        F_du, st_du = elastoplastic(F_du, st_du, v_du, k_disk, dt, mu_s * N_u, stribeck(v_du, N_u, mu_s, mu_c, w_st))
-        T_du = F_du + c_disk * v_du if st_du else F_du
-        v_dl = w_s - w_l
-        F_dl, st_dl = elastoplastic(F_dl, st_dl, v_dl, k_disk, dt, mu_s * N_l, stribeck(v_dl, N_l, mu_s, mu_c, w_st))
-        T_dl = F_dl + c_disk * v_dl if st_dl else F_dl
-        F_ru, st_ru = elastoplastic(F_ru, st_ru, w_u, k_disk, dt, T_rw, T_rw)
-        T_ru = F_ru + c_disk * w_u if st_ru else F_ru
-        F_rl, st_rl = elastoplastic(F_rl, st_rl, w_l, k_disk, dt, T_rw, T_rw)
-        T_rl = F_rl + c_disk * w_l if st_rl else F_rl
-        T_cu, ref_u = pawl_upper(th_u, w_u, ref_u, clearance, k_p, d_p)
-        T_cl, ref_l = pawl_lower(th_l, w_l, ref_l, clearance, k_p, d_p)
-
-        # ------------------------------------------------------------ power-off brakes
-        lim_br = T_pob * ((1.0 if b1 else 0.0) + (1.0 if b2 else 0.0))
-        F_br, st_br = elastoplastic(F_br, st_br, w_m, k_br, dt, lim_br, lim_br)
-        T_br = F_br + c_br * w_m if (st_br and lim_br > 0.0) else F_br
-
-        # ------------------------------------------------------------ external jam stop
-        F_stop = 0.0
-        c_stop = 0.0
-        if jam_ext:
-            e_stop = x_n - x_lock
-            if wall == 0 or e_stop * wall > 0.0:
-                F_stop = -(k_stop_eff * e_stop + d_stop * v_n)
-                c_stop = d_stop
+        F_lp, N_u, N_l, lp_contact, F_tb, tb_closed, F_att, att_closed = axial_paths(p, fx, x_s, v_s, x_g, v_g)
+        d_b, v_b, F_bs, F_nb, F_snt, c_snf, e_rn, F_rn, rn_closed = screw_nut(p, fx, th_s, w_s, x_s, v_s, x_n, v_n,
+                                                                             d_b, v_b)
+        # No-back (eq. 8-10): friction disks, freewheel friction, pawls.
+        F_du, st_du, T_du = disk_friction(p, F_du, st_du, w_s - w_u, N_u)
+        F_dl, st_dl, T_dl = disk_friction(p, F_dl, st_dl, w_s - w_l, N_l)
+        F_ru, st_ru, T_ru = freewheel_friction(p, F_ru, st_ru, w_u)
+        F_rl, st_rl, T_rl = freewheel_friction(p, F_rl, st_rl, w_l)
+        T_cu, ref_u = pawl_upper(th_u, w_u, ref_u, clearance, p.noback.k_p, p.noback.d_p)
+        T_cl, ref_l = pawl_lower(th_l, w_l, ref_l, clearance, p.noback.k_p, p.noback.d_p)
+        F_br, st_br, T_br, br_holding = power_off_brakes(p, ctl, F_br, st_br, w_m)
+        F_stop, c_stop = jam_stop(p, fx, x_n, v_n)
 
         # ------------------------------------------------------------ observations (before the update)
         if step % log_every == 0 or first_step:
@@ -334,101 +479,54 @@ def run_kernel(p, x0, cmd, load, faults, n_steps, log, events, summary):
         if step % log_every == 0:
             if i_log < n_log:
                 row = log[i_log]
-                row[C_t] = t
-                row[C_v_cmd] = v_cmd * 1e3
-                row[C_v_trim] = v_n * 1e3
-                row[C_F_L] = F_L
-                row[C_cur_paper] = -cur          # paper sign: positive current drives trim downward
-                row[C_w_m_rpm] = w_m * 60.0 / (2.0 * math.pi)
-                row[C_w_s_rpm] = w_s * 60.0 / (2.0 * math.pi)
-                row[C_x_n_mm] = (x_n - x_n0) * 1e3
-                row[C_lvdt_tb_mm] = x_s * 1e3
-                row[C_lvdt_rn_mm] = e_rn * 1e3
-                row[C_blk_u] = 1.0 if blk_u else 0.0
-                row[C_blk_l] = 1.0 if blk_l else 0.0
-                row[C_T_du] = T_du
-                row[C_T_dl] = T_dl
-                row[C_T_em] = T_em
-                row[C_phi_deg] = phi * 180.0 / math.pi
-                row[C_F_prim] = F_lp
-                row[C_F_sec] = -F_tb + F_rn
-                row[C_brakes] = (1.0 if b1 else 0.0) + (1.0 if b2 else 0.0)
-                row[C_T_tl] = T_tl_out
-                row[C_x_rel_mm] = x_rel * 1e3
-                row[C_N_u] = N_u
-                row[C_N_l] = N_l
-                row[C_frozen] = 1.0 if frozen else 0.0
-                row[C_disc_rpm] = abs(wf_rvdt - wf_mot) * 60.0 / (2.0 * math.pi)
-                row[C_x_s_mm] = x_s * 1e3
+                row.t = t
+                row.speed_cmd_mm_s = ctl.v_cmd * 1e3
+                row.trim_speed_mm_s = v_n * 1e3
+                row.load_force_N = ctl.F_L
+                row.motor_current_A = -cur          # paper sign: positive current drives trim downward
+                row.motor_speed_rpm = w_m * 60.0 / (2.0 * math.pi)
+                row.rvdt_speed_rpm = w_s * 60.0 / (2.0 * math.pi)
+                row.nut_position_mm = (x_n - x_n0) * 1e3
+                row.lvdt_secondary_mm = x_s * 1e3
+                row.lvdt_nut_mm = e_rn * 1e3
+                row.ratchet_upper_blocked = 1.0 if blk_u else 0.0
+                row.ratchet_lower_blocked = 1.0 if blk_l else 0.0
+                row.noback_upper_torque_Nm = T_du
+                row.noback_lower_torque_Nm = T_dl
+                row.motor_torque_Nm = T_em
+                row.torque_limiter_slip_deg = phi * 180.0 / math.pi
+                row.primary_path_force_N = F_lp
+                row.secondary_path_force_N = -F_tb + F_rn
+                row.brake_engaged = (1.0 if ctl.b1 else 0.0) + (1.0 if ctl.b2 else 0.0)
+                row.screw_torque_Nm = T_tl
+                row.noback_axial_mm = (x_s - x_g) * 1e3
+                row.noback_upper_normal_N = N_u
+                row.noback_lower_normal_N = N_l
+                row.frozen = 1.0 if ctl.frozen else 0.0
+                row.speed_discrepancy_rpm = abs(ctl.wf_rvdt - ctl.wf_mot) * 60.0 / (2.0 * math.pi)
+                row.screw_axial_mm = x_s * 1e3
                 i_log += 1
             # Divergence guards: an error naming the state, never a verdict.
-            code = 0
-            if not (math.isfinite(w_m) and abs(w_m) < MAX_MOTOR_SPEED):
-                code = 1
-            elif not (math.isfinite(x_n) and abs(x_n - x_n0) < MAX_TRAVEL):
-                code = 2
-            elif not (math.isfinite(cur) and abs(cur) < MAX_CURRENT):
-                code = 3
-            elif not (math.isfinite(w_s) and math.isfinite(x_s) and math.isfinite(w_l) and math.isfinite(w_u)):
-                code = 4
+            code = diverged(w_m, x_n, x_n0, cur, w_s, x_s, w_l, w_u)
             if code != 0:
-                summary[S_fail_time] = t
-                summary[S_fail_code] = code
+                summary.fail_time = t
+                summary.fail_code = code
                 status = 1
                 break
         first_step = False
         if step == n_steps:
             break
+        run_wide_figures(summary, ctl, cur, T_em, T_tl, phidot, dt, F_tb, F_rn, F_lp, st_br, w_m, x_n)
 
-        # ------------------------------------------------------------ run-wide figures
-        if abs(cur) > summary[S_peak_cur]:
-            summary[S_peak_cur] = abs(cur)
-        if abs(T_em) > summary[S_peak_T_em]:
-            summary[S_peak_T_em] = abs(T_em)
-        if abs(T_tl_out) > summary[S_peak_T_tl]:
-            summary[S_peak_T_tl] = abs(T_tl_out)
-        summary[S_slip_total] += abs(phidot) * dt
-        f_sec = abs(F_tb) + abs(F_rn)
-        if f_sec > summary[S_peak_F_sec]:
-            summary[S_peak_F_sec] = f_sec
-        if abs(F_lp) > summary[S_peak_F_prim]:
-            summary[S_peak_F_prim] = abs(F_lp)
-        # Frozen = both POBs engaged and holding the stopped drive; drift is measured from there.
-        if b1 and b2 and t_cmd_brake >= 0.0 and ((st_br and abs(w_m) < 0.5) or not math.isnan(summary[S_x_freeze])):
-            if math.isnan(summary[S_x_freeze]):
-                summary[S_x_freeze] = x_n
-            drift = abs(x_n - summary[S_x_freeze])
-            if drift > summary[S_post_freeze_drift]:
-                summary[S_post_freeze_drift] = drift
-
-        # ------------------------------------------------------------ velocity update (implicit own damping)
-        # Motor shaft: electromagnetic torque, viscous loss of both rotors, mesh, brakes.
-        c_m = fv + (d_g / (i_g * i_g) if tl_stuck else 0.0) + (c_br if (st_br and lim_br > 0.0) else 0.0)
-        f_m = T_em - fv * w_m - T_mot - T_br
-        w_m += dt * f_m / (J_M + dt * c_m)
-        # Screw rotation: torque limiter output, ball contact, disks, screw-nut friction, secondary nut.
-        c_s = (d_g if tl_stuck else 0.0) + d_sn * a_th * a_th + (c_disk if st_du else 0.0) \
-            + (c_disk if st_dl else 0.0) + c_snf * (R_e * ca) ** 2 \
-            + (d_sec * l2pi * l2pi if rn_closed else 0.0)
-        f_s = T_tl_out + F_bs * a_th - T_du - T_dl - F_snt * R_e * ca + F_rn * l2pi
-        w_s += dt * f_s / (J_s + dt * c_s)
-        # Ratchet wheels: disk drive, freewheel friction T_rw, pawl contact.
-        c_u = (c_disk if st_du else 0.0) + (c_disk if st_ru else 0.0) + (d_p if T_cu != 0.0 else 0.0)
-        w_u += dt * (T_du - T_ru + T_cu) / (J_rw + dt * c_u)
-        c_l = (c_disk if st_dl else 0.0) + (c_disk if st_rl else 0.0) + (d_p if T_cl != 0.0 else 0.0)
-        w_l += dt * (T_dl - T_rl + T_cl) / (J_rw + dt * c_l)
-        # Screw axial (screw + tie bar, m_st): no-back load path, ball contact, friction, secondary paths.
-        c_x = (d_pb if (C_u > 0.0 or C_l > 0.0) else 0.0) + d_ds * ((1.0 if N_u > 0.0 else 0.0) + (1.0 if N_l > 0.0 else 0.0)) + d_sn * a_x * a_x \
-            + (d_sec if tb_closed else 0.0) + (d_sec if rn_closed else 0.0) + c_snf * sa * sa
-        f_x = F_lp + F_bs * a_x + F_snt * sa - F_tb + F_rn
-        v_s += dt * f_x / (m_st + dt * c_x)
-        # Upper gimbal: load path reaction, attachment to the airframe.
-        c_g = (d_pb if (C_u > 0.0 or C_l > 0.0) else 0.0) + d_ds * ((1.0 if N_u > 0.0 else 0.0) + (1.0 if N_l > 0.0 else 0.0)) + (d_att if att_closed else 0.0)
-        v_g += dt * (-F_lp - F_att) / (m_ug + dt * c_g)
-        # Nut + THS (m_hs at the nut): ball contact, friction, secondary nut, load, jam stop.
-        c_n = d_sn * a_x * a_x + (d_sec if rn_closed else 0.0) + c_stop + c_snf * sa * sa
-        f_n = -F_nb * a_x - F_snt * sa - F_rn - F_L + F_stop
-        v_n += dt * f_n / (m_hs + dt * c_n)
+        # ------------------------------------------------------------ velocity update, body by body
+        c_lp = load_path_damping(p, lp_contact, N_u, N_l)
+        w_m = motor_shaft(p, w_m, T_em, T_mot, T_br, tl_stuck, br_holding)
+        w_s = screw_rotation(p, w_s, T_tl, F_bs, T_du, T_dl, F_snt, F_rn, tl_stuck, st_du, st_dl, c_snf, rn_closed)
+        w_u = ratchet_wheel(p, w_u, T_du, T_ru, T_cu, st_du, st_ru)
+        w_l = ratchet_wheel(p, w_l, T_dl, T_rl, T_cl, st_dl, st_rl)
+        v_s = screw_axial(p, v_s, F_lp, F_bs, F_snt, F_tb, F_rn, c_lp, tb_closed, rn_closed, c_snf)
+        v_g = upper_gimbal(p, v_g, F_lp, F_att, c_lp, att_closed)
+        v_n = nut_and_ths(p, v_n, F_nb, F_snt, F_rn, ctl.F_L, F_stop, c_stop, rn_closed, c_snf)
 
         # Resting wheels and unloaded bristles decay geometrically under the implicit damping:
         # flush them to zero before they reach the (slow) subnormal range.
@@ -445,7 +543,7 @@ def run_kernel(p, x0, cmd, load, faults, n_steps, log, events, summary):
         x_g += dt * v_g
         x_n += dt * v_n
 
-    summary[S_status] = status
-    summary[S_frozen] = 1.0 if (frozen and b1 and b2) else 0.0
-    summary[S_steps] = step
+    summary.status = status
+    summary.frozen = 1.0 if (ctl.frozen and ctl.b1 and ctl.b2) else 0.0
+    summary.steps = step
     return status

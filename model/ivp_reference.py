@@ -3,7 +3,7 @@
 This is an independent transcription of the equations of ``model/drivetrain.py`` (the compiled
 fixed-step kernel), written to check the kernel against a variable-step, error-controlled stiff
 integrator (LSODA) and to show what such an integrator costs on this system. It reads the same flat
-SI parameter vector and the same initial equilibrium (``model.simulator.build_parameters`` and
+SI parameter record and the same initial equilibrium (``model.simulator.build_parameters`` and
 ``initial_state``) and calls the components' pure-Python versions (``.py_func`` of the numba
 dispatchers) wherever a component is a force law: the load path of eq. (7), the ElastoBacklash
 contacts of the secondary path, the gear mesh with its torque limiter, the Stribeck law of eq. (10),
@@ -81,7 +81,7 @@ from thsa_verify.model.components.noback import pawl_lower, pawl_upper
 from thsa_verify.model.components.screw_nut import ball_step
 from thsa_verify.model.params import Config
 from thsa_verify.model.profiles import sample
-from thsa_verify.model.result import PUBLIC_CHANNELS, SimResult
+from thsa_verify.model.result import SimResult
 from thsa_verify.model.scenario import Scenario
 from thsa_verify.model.simulator import build_parameters, initial_state
 
@@ -147,36 +147,41 @@ class Reference:
         self.p = p
         self.cfg = cfg
         self.scenario = scenario
-        g = lambda name: float(p[getattr(L, "K_" + name)])  # noqa: E731
-        self.J_M, self.fv, self.k_t, self.k_e = g("J_M"), g("fv_tot"), g("k_t"), g("k_e")
-        self.R_s, self.L_s, self.U_dc, self.I_max = g("R_s"), g("L_s"), g("U_dc"), g("I_max")
-        self.i_g, self.k_g, self.d_g, self.eta, self.T_tl, self.hb_g = (g("i_g"), g("k_g"), g("d_g"), g("eta"),
-                                                                      g("T_tl"), g("half_backlash_g"))
-        self.F_p, self.J_rw, self.T_rw, self.k_p, self.d_p, self.w_st = (g("F_p"), g("J_rw"), g("T_rw"), g("k_p"),
-                                                                          g("d_p"), g("w_st"))
-        self.mu_s, self.mu_c, self.clearance, self.T_block, self.k_disk = (g("mu_s"), g("mu_c"), g("clearance"),
-                                                                           g("T_block"), g("k_disk"))
-        self.R_e, self.f_c, self.m_b, self.J_s = g("R_e"), g("f_c"), g("m_b"), g("J_s")
-        self.k_sn, self.d_sn, self.b_sn, self.v_sn = g("k_sn"), g("d_sn"), g("b_sn"), g("v_sn_band")
-        self.k_ds, self.d_ds, self.d_pb, self.k_pu, self.k_pl, self.b_pb = (g("k_ds"), g("d_ds"), g("d_pb"),
-                                                                             g("k_pu"), g("k_pl"), g("b_pb"))
-        self.b_rn, self.b_tb, self.m_st, self.m_ug = g("b_rn"), g("b_tb"), g("m_st"), g("m_ug")
-        self.k_att, self.d_att, self.k_sec, self.d_sec, self.m_hs = (g("k_att"), g("d_att"), g("k_sec"),
-                                                                     g("d_sec"), g("m_hs"))
-        self.Kp_i, self.Ki_i, self.Kp_w, self.Ki_w = g("Kp_i"), g("Ki_i"), g("Kp_w"), g("Ki_w")
-        self.tau_cmd, self.a_cmd, self.dt_c, self.tau_f = g("tau_cmd"), g("a_cmd"), g("dt_ctrl"), g("tau_f")
-        self.drive_on = g("drive_on") > 0.5
-        self.lim_br = 2.0 * g("T_pob") if g("brakes_initial") > 0.5 else 0.0
-        alpha, beta = g("alpha"), g("beta")
-        self.sa, self.ca = math.sin(alpha), math.cos(alpha)
-        sb = math.sin(beta)
-        self.a_th = self.R_e * self.sa * sb          # eq. (3): screw rotation -> normal displacement
-        self.a_x = self.ca * sb                      # eq. (3): axial -> normal displacement
-        self.l2pi = g("lead") / (2.0 * math.pi)
-        self.w_per_v = self.i_g / self.l2pi
-        self.c_disk = 2.0 * math.sqrt(self.k_disk * self.J_rw)
-        self.k_br = g("k_br")      # POB presliding stiffness (brake.k_stick)
-        self.c_br = 2.0 * math.sqrt(self.k_br * self.J_M)
+        mo, br, gb, nb, sc, lp, d = (p["motor"], p["brake"], p["gearbox"], p["noback"], p["screw"], p["load_path"],
+                                     p["derived"])
+        self.J_M, self.fv, self.k_t, self.k_e = float(d["J_M"]), float(d["fv_total"]), float(mo["k_t"]), float(mo["k_e"])
+        self.R_s, self.L_s, self.U_dc, self.I_max = float(mo["R_s"]), float(mo["L_s"]), float(mo["U_dc"]), float(mo["I_max"])
+        self.i_g, self.k_g, self.d_g, self.eta, self.T_tl = (float(gb["i"]), float(gb["k_g"]), float(gb["d_g"]),
+                                                             float(gb["eta"]), float(gb["T_tl"]))
+        self.hb_g = float(d["half_backlash_g"])
+        self.F_p, self.J_rw, self.T_rw, self.k_p, self.d_p, self.w_st = (float(nb["F_p"]), float(nb["J_rw"]),
+                                                                          float(nb["T_rw"]), float(nb["k_p"]),
+                                                                          float(nb["d_p"]), float(nb["omega_st"]))
+        self.mu_s, self.mu_c, self.clearance, self.T_block, self.k_disk = (float(nb["mu_s"]), float(nb["mu_c"]),
+                                                                           float(nb["clearance"]), float(nb["T_block"]),
+                                                                           float(nb["k_stick"]))
+        self.R_e, self.f_c, self.m_b, self.J_s = float(sc["R_e"]), float(sc["f_c"]), float(sc["m_b"]), float(sc["J_s"])
+        self.k_sn, self.d_sn, self.b_sn, self.v_sn = (float(sc["k_sn"]), float(sc["d_sn"]), float(sc["b_sn"]),
+                                                      float(sc["v_slide"]))
+        self.k_ds, self.d_ds, self.d_pb, self.k_pu, self.k_pl, self.b_pb = (float(lp[k]) for k in (
+            "k_ds", "d_ds", "d_pb", "k_p_u", "k_p_l", "b_pb"))
+        self.b_rn, self.b_tb, self.m_st, self.m_ug = (float(lp[k]) for k in ("b_rn", "b_tb", "m_st", "m_ug"))
+        self.k_att, self.d_att, self.k_sec, self.d_sec = (float(lp[k]) for k in ("k_att", "d_att", "k_sec", "d_sec"))
+        self.m_hs = float(p["ths"]["m_hs"])
+        self.Kp_i, self.Ki_i, self.Kp_w, self.Ki_w = float(d["Kp_i"]), float(d["Ki_i"]), float(d["Kp_w"]), float(d["Ki_w"])
+        ct = p["control"]
+        self.tau_cmd, self.a_cmd, self.dt_c = float(ct["tau_cmd"]), float(ct["a_cmd"]), float(ct["dt_ctrl"])
+        self.tau_f = float(p["monitor"]["speed_filter_tau"])
+        self.drive_on = p["run"]["drive_on"] > 0.5
+        self.lim_br = 2.0 * float(br["T_POB"]) if p["run"]["brakes_initial"] > 0.5 else 0.0
+        self.sa, self.ca = float(d["sin_alpha"]), float(d["cos_alpha"])
+        self.a_th = float(d["a_th"])                 # eq. (3): screw rotation -> normal displacement
+        self.a_x = float(d["a_x"])                   # eq. (3): axial -> normal displacement
+        self.l2pi = float(d["l2pi"])
+        self.w_per_v = float(d["w_per_v"])
+        self.c_disk = float(d["c_disk"])
+        self.k_br = float(br["k_stick"])             # POB presliding stiffness
+        self.c_br = float(d["c_br"])
         # Inputs on the EMCU sample grid, exactly as the kernel receives them; linear in between.
         n_ctrl = int(round(scenario.duration_s / self.dt_c)) + 1
         t_ctrl = np.arange(n_ctrl) * self.dt_c
@@ -186,25 +191,25 @@ class Reference:
         x0 = initial_state(p, float(self.load[0]), scenario.initial_gap_fraction)
         self.x0 = x0
         y0 = np.zeros(N)
-        ds0 = self.a_th * x0[L.X_th_s] + self.a_x * x0[L.X_x_s]
-        y0[IX["th_s"]] = x0[L.X_th_s]
-        y0[IX["w_s"]] = x0[L.X_w_s]
-        y0[IX["d_g"]] = x0[L.X_th_m] / self.i_g - x0[L.X_th_s] - x0[L.X_phi]
-        y0[IX["w_m"]] = x0[L.X_w_m]
-        y0[IX["phi"]] = x0[L.X_phi]
-        y0[IX["p_u"]] = x0[L.X_th_u] - x0[L.X_ref_u]
-        y0[IX["w_u"]] = x0[L.X_w_u]
-        y0[IX["p_l"]] = x0[L.X_ref_l] - x0[L.X_th_l]
-        y0[IX["w_l"]] = x0[L.X_w_l]
+        ds0 = self.a_th * x0["th_s"] + self.a_x * x0["x_s"]
+        y0[IX["th_s"]] = x0["th_s"]
+        y0[IX["w_s"]] = x0["w_s"]
+        y0[IX["d_g"]] = x0["th_m"] / self.i_g - x0["th_s"] - x0["phi"]
+        y0[IX["w_m"]] = x0["w_m"]
+        y0[IX["phi"]] = x0["phi"]
+        y0[IX["p_u"]] = x0["th_u"] - x0["ref_u"]
+        y0[IX["w_u"]] = x0["w_u"]
+        y0[IX["p_l"]] = x0["ref_l"] - x0["th_l"]
+        y0[IX["w_l"]] = x0["w_l"]
         for name in ("x_s", "v_s", "x_g", "v_g", "v_n", "v_b", "cur", "F_du", "F_dl", "F_ru", "F_rl", "F_br"):
-            y0[IX[name]] = x0[getattr(L, "X_" + name)]
-        y0[IX["e_1"]] = x0[L.X_d_b] - ds0
-        y0[IX["e_2"]] = self.a_x * x0[L.X_x_n] - x0[L.X_d_b]
+            y0[IX[name]] = x0[name]
+        y0[IX["e_1"]] = x0["d_b"] - ds0
+        y0[IX["e_2"]] = self.a_x * x0["x_n"] - x0["d_b"]
         y0[IX["v_r"]] = y0[IX["v_f"]] = self.cmd[0]
-        y0[IX["wf_rvdt"]] = x0[L.X_w_s]
-        y0[IX["wf_mot"]] = x0[L.X_w_m] / self.i_g
+        y0[IX["wf_rvdt"]] = x0["w_s"]
+        y0[IX["wf_mot"]] = x0["w_m"] / self.i_g
         self.y0 = y0
-        self.x_n0 = float(x0[L.X_x_n])
+        self.x_n0 = float(x0["x_n"])
         self.nfev = 0
 
     # ------------------------------------------------------------------ inputs
@@ -317,13 +322,18 @@ class Reference:
         if obs is not None:
             rpm = 60.0 / (2.0 * math.pi)
             x_n = self.l2pi * th_s + x_s + e_rn
-            obs.update(t=t, v_cmd=v_cmd * 1e3, v_trim=v_n * 1e3, F_L=F_L, cur_paper=-cur, w_m_rpm=w_m * rpm,
-                       w_s_rpm=w_s * rpm, x_n_mm=(x_n - self.x_n0) * 1e3, lvdt_tb_mm=x_s * 1e3,
-                       lvdt_rn_mm=e_rn * 1e3, blk_u=1.0 if abs(T_cu) > self.T_block else 0.0,
-                       blk_l=1.0 if abs(T_cl) > self.T_block else 0.0, T_du=T_du, T_dl=T_dl, T_em=T_em,
-                       phi_deg=math.degrees(phi), F_prim=F_lp, F_sec=-F_tb + F_rn,
-                       brakes=2.0 if self.lim_br > 0.0 else 0.0, T_tl=T_tl, x_rel_mm=x_rel * 1e3, N_u=N_u,
-                       N_l=N_l, frozen=0.0, disc_rpm=abs(wf_rvdt - wf_mot) * rpm, x_s_mm=x_s * 1e3)
+            obs.update({"t": t, "speed_cmd_mm_s": v_cmd * 1e3, "trim_speed_mm_s": v_n * 1e3, "load_force_N": F_L,
+                        "motor_current_A": -cur, "motor_speed_rpm": w_m * rpm, "rvdt_speed_rpm": w_s * rpm,
+                        "nut_position_mm": (x_n - self.x_n0) * 1e3, "lvdt_secondary_mm": x_s * 1e3,
+                        "lvdt_nut_mm": e_rn * 1e3,
+                        "ratchet_upper_blocked": 1.0 if abs(T_cu) > self.T_block else 0.0,
+                        "ratchet_lower_blocked": 1.0 if abs(T_cl) > self.T_block else 0.0,
+                        "noback_upper_torque_Nm": T_du, "noback_lower_torque_Nm": T_dl, "motor_torque_Nm": T_em,
+                        "torque_limiter_slip_deg": math.degrees(phi), "primary_path_force_N": F_lp,
+                        "secondary_path_force_N": -F_tb + F_rn, "brake_engaged": 2.0 if self.lim_br > 0.0 else 0.0,
+                        "screw_torque_Nm": T_tl, "noback_axial_mm": x_rel * 1e3, "noback_upper_normal_N": N_u,
+                        "noback_lower_normal_N": N_l, "frozen": 0.0, "speed_discrepancy_rpm": abs(wf_rvdt - wf_mot) * rpm,
+                        "screw_axial_mm": x_s * 1e3})
 
         return [w_s, dw_s, w_m / i_g - w_s - phidot, dw_m, phidot, dp_u, dw_u, dp_l, dw_l, v_s, dv_s, v_g, dv_g,
                 v_b - vds, vdn - v_b, dv_b, dv_n, dcur, dF_du, dF_dl, dF_ru, dF_rl, dF_br, dv_r, dv_f,
@@ -383,7 +393,7 @@ def integrate(cfg: Config, scenario: Scenario, t_end: float | None = None, metho
     if sol.status < 0:
         raise RuntimeError(f"solve_ivp ({method}) failed at t <= {t_end:g} s: {sol.message}")
     rows = [ref.observe(sol.t[k], sol.y[:, k]) for k in range(sol.t.size)]
-    channels = {PUBLIC_CHANNELS[name]: np.array([r[name] for r in rows]) for name in L.CHANNELS}
+    channels = {name: np.array([r[name] for r in rows]) for name in L.CHANNELS}
     events = _ratchet_events(channels["t"], channels["ratchet_upper_blocked"], channels["ratchet_lower_blocked"])
     summary = {"status": float(sol.status), "nfev": float(sol.nfev), "njev": float(sol.njev),
                "nlu": float(sol.nlu), "rhs_calls": float(ref.nfev)}

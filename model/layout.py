@@ -1,179 +1,206 @@
-"""Index layout of the flat SI parameter vector the compiled kernel reads (built by model/simulator.py)."""
+"""The compiled kernel's data, declared once: parameter record, state, channels, run-wide figures.
 
-NAMES = ('J_M', 'fv_tot', 'k_t', 'k_e', 'R_s', 'L_s', 'U_dc', 'I_max', 'T_pob', 'k_br', 't_eng1', 't_eng2', 'i_g', 'k_g', 'd_g', 'eta', 'T_tl', 'half_backlash_g', 'F_p', 'J_rw', 'T_rw', 'k_p', 'd_p', 'w_st', 'mu_s', 'mu_c', 'clearance', 'T_block', 'k_disk', 'lead', 'R_e', 'f_c', 'alpha', 'beta', 'm_b', 'J_s', 'k_sn', 'd_sn', 'b_sn', 'v_sn_band', 'k_ds', 'd_ds', 'd_pb', 'k_pu', 'k_pl', 'b_pb', 'b_rn', 'b_tb', 'm_st', 'm_ug', 'k_att', 'd_att', 'k_sec', 'd_sec', 'm_hs', 'k_stop', 'd_stop', 'Kp_i', 'Ki_i', 'Kp_w', 'Ki_w', 'tau_cmd', 'a_cmd', 'dt_ctrl', 'jam_w_thr', 'jam_t_thr', 'jam_a_thr', 'lvdt_thr', 'lvdt_t_thr', 'tau_f', 'dt', 'log_every', 'drive_on', 'brakes_initial', 'monitors_on')
+Every layout the kernel (model/drivetrain.py) reads or writes is a numpy structured dtype generated
+from the declarations below, so a quantity keeps one name from the parameter file to the channel:
 
-K_J_M = 0
-K_fv_tot = 1
-K_k_t = 2
-K_k_e = 3
-K_R_s = 4
-K_L_s = 5
-K_U_dc = 6
-K_I_max = 7
-K_T_pob = 8
-K_k_br = 9
-K_t_eng1 = 10
-K_t_eng2 = 11
-K_i_g = 12
-K_k_g = 13
-K_d_g = 14
-K_eta = 15
-K_T_tl = 16
-K_half_backlash_g = 17
-K_F_p = 18
-K_J_rw = 19
-K_T_rw = 20
-K_k_p = 21
-K_d_p = 22
-K_w_st = 23
-K_mu_s = 24
-K_mu_c = 25
-K_clearance = 26
-K_T_block = 27
-K_k_disk = 28
-K_lead = 29
-K_R_e = 30
-K_f_c = 31
-K_alpha = 32
-K_beta = 33
-K_m_b = 34
-K_J_s = 35
-K_k_sn = 36
-K_d_sn = 37
-K_b_sn = 38
-K_v_sn_band = 39
-K_k_ds = 40
-K_d_ds = 41
-K_d_pb = 42
-K_k_pu = 43
-K_k_pl = 44
-K_b_pb = 45
-K_b_rn = 46
-K_b_tb = 47
-K_m_st = 48
-K_m_ug = 49
-K_k_att = 50
-K_d_att = 51
-K_k_sec = 52
-K_d_sec = 53
-K_m_hs = 54
-K_k_stop = 55
-K_d_stop = 56
-K_Kp_i = 57
-K_Ki_i = 58
-K_Kp_w = 59
-K_Ki_w = 60
-K_tau_cmd = 61
-K_a_cmd = 62
-K_dt_ctrl = 63
-K_jam_w_thr = 64
-K_jam_t_thr = 65
-K_jam_a_thr = 66
-K_lvdt_thr = 67
-K_lvdt_t_thr = 68
-K_tau_f = 69
-K_dt = 70
-K_log_every = 71
-K_drive_on = 72
-K_brakes_initial = 73
-K_monitors_on = 74
-N_PARAMS = 75
+- ``PARAMETER_DTYPE``: one nested record per parameter group, one field per parameter key of the
+  YAML (``noback.k_stick`` is ``p.noback.k_stick`` in the kernel), in SI, disabled effects at their
+  "off" value (model/params.py ``Config.effective``); plus ``derived`` (computed once before the run,
+  each with its formula) and ``run`` (step, logging and operating mode of this run).
+- ``STATE_DTYPE``: the initial state (``model.simulator.initial_state``), one field per state variable.
+- ``CHANNEL_DTYPE``: one logged row; field names are the public channel names of
+  :class:`model.result.SimResult` (units in the name).
+- ``SUMMARY_DTYPE``: run-wide figures at the full step rate (peaks, detection, brake times).
 
-CHANNELS = ('t', 'v_cmd', 'v_trim', 'F_L', 'cur_paper', 'w_m_rpm', 'w_s_rpm', 'x_n_mm', 'lvdt_tb_mm', 'lvdt_rn_mm', 'blk_u', 'blk_l', 'T_du', 'T_dl', 'T_em', 'phi_deg', 'F_prim', 'F_sec', 'brakes', 'T_tl', 'x_rel_mm', 'N_u', 'N_l', 'frozen', 'disc_rpm', 'x_s_mm')
-C_t = 0
-C_v_cmd = 1
-C_v_trim = 2
-C_F_L = 3
-C_cur_paper = 4
-C_w_m_rpm = 5
-C_w_s_rpm = 6
-C_x_n_mm = 7
-C_lvdt_tb_mm = 8
-C_lvdt_rn_mm = 9
-C_blk_u = 10
-C_blk_l = 11
-C_T_du = 12
-C_T_dl = 13
-C_T_em = 14
-C_phi_deg = 15
-C_F_prim = 16
-C_F_sec = 17
-C_brakes = 18
-C_T_tl = 19
-C_x_rel_mm = 20
-C_N_u = 21
-C_N_l = 22
-C_frozen = 23
-C_disc_rpm = 24
-C_x_s_mm = 25
-N_CHANNELS = 26
+No index constants: the kernel reads ``p.screw.k_sn``, writes ``row.motor_current_A``.
+"""
+from __future__ import annotations
 
-SUMMARY = ('status', 'fail_time', 'fail_code', 'peak_cur', 'peak_T_em', 'peak_T_tl', 'slip_total', 'peak_F_sec', 'peak_F_prim', 'max_disc', 'max_lvdt', 'det_time', 'monitor', 'brake1_time', 'brake2_time', 'x_freeze', 'post_freeze_drift', 'n_events', 'overflow', 'frozen', 'steps', 'x_detect')
-S_status = 0
-S_fail_time = 1
-S_fail_code = 2
-S_peak_cur = 3
-S_peak_T_em = 4
-S_peak_T_tl = 5
-S_slip_total = 6
-S_peak_F_sec = 7
-S_peak_F_prim = 8
-S_max_disc = 9
-S_max_lvdt = 10
-S_det_time = 11
-S_monitor = 12
-S_brake1_time = 13
-S_brake2_time = 14
-S_x_freeze = 15
-S_post_freeze_drift = 16
-S_n_events = 17
-S_overflow = 18
-S_frozen = 19
-S_steps = 20
-S_x_detect = 21
-N_SUMMARY = 22
+import numpy as np
 
-# Initial state vector (SI).
-STATE = ('th_m', 'w_m', 'phi', 'th_s', 'w_s', 'th_u', 'w_u', 'th_l', 'w_l', 'ref_u', 'ref_l', 'x_s', 'v_s', 'x_g', 'v_g', 'x_n', 'v_n', 'd_b', 'v_b', 'cur', 'F_du', 'F_dl', 'F_ru', 'F_rl', 'F_br')
-X_th_m = 0
-X_w_m = 1
-X_phi = 2
-X_th_s = 3
-X_w_s = 4
-X_th_u = 5
-X_w_u = 6
-X_th_l = 7
-X_w_l = 8
-X_ref_u = 9
-X_ref_l = 10
-X_x_s = 11
-X_v_s = 12
-X_x_g = 13
-X_v_g = 14
-X_x_n = 15
-X_v_n = 16
-X_d_b = 17
-X_v_b = 18
-X_cur = 19
-X_F_du = 20
-X_F_dl = 21
-X_F_ru = 22
-X_F_rl = 23
-X_F_br = 24
-N_STATE = 25
+# ------------------------------------------------------------------ parameters
+# YAML keys the kernel reads, by group (Table 2 symbols, plus assumed ones; see the parameter files).
+PARAMETERS: dict[str, tuple[str, ...]] = {
+    "motor": ("J_m", "n_rotors", "f_v", "k_t", "k_e", "R_s", "L_s", "U_dc", "I_max"),
+    "brake": ("T_POB", "k_stick", "t_engage", "t_engage_backup"),
+    "gearbox": ("i", "k_g", "d_g", "eta", "T_tl", "backlash"),
+    "noback": ("F_p", "J_rw", "T_rw", "k_p", "d_p", "omega_st", "mu_s", "mu_c", "clearance", "T_block", "k_stick"),
+    "screw": ("l_s", "R_e", "f_c", "beta", "m_b", "J_s", "k_sn", "d_sn", "b_sn", "v_slide"),
+    "load_path": ("k_ds", "d_ds", "d_pb", "k_p_u", "k_p_l", "b_pb", "b_rn", "b_tb", "m_st", "m_ug", "k_att",
+                  "d_att", "k_sec", "d_sec"),
+    "ths": ("m_hs", "k_stop", "d_stop"),
+    "control": ("omega_i", "tau_cmd", "a_cmd", "dt_ctrl"),
+    "monitor": ("jam_speed_threshold", "jam_time_threshold", "jam_angle_threshold", "lvdt_threshold",
+                "lvdt_time_threshold", "speed_filter_tau"),
+}
 
-# Fault record columns: kind, time_s, a, b, c (kind codes below).
-F_EXTERNAL_JAM = 1
-F_INTERNAL_JAM = 2
-F_LOAD_PATH = 3
+# Quantities derived once before the run (model.simulator.derived_values computes them), with their meaning.
+DERIVED: dict[str, str] = {
+    "J_M": "motor shaft inertia, both rotors: n_rotors * J_m (section 2)",
+    "fv_total": "viscous loss of both rotors: n_rotors * f_v",
+    "sin_alpha": "sine of the helix lead angle alpha = atan(l_s / (2 pi R_e)) (eq. 3)",
+    "cos_alpha": "cosine of the helix lead angle",
+    "a_th": "screw rotation -> ball normal displacement R_e sin(alpha) sin(beta) (eq. 3)",
+    "a_x": "axial motion -> ball normal displacement cos(alpha) sin(beta) (eq. 3)",
+    "l2pi": "screw lead per radian l_s / (2 pi)",
+    "w_per_v": "motor rad/s per nut m/s: i / l2pi",
+    "half_backlash_g": "half of the gear mesh backlash",
+    "c_disk": "bristle damping of the no-back disks, critical on the ratchet wheel: 2 sqrt(k_stick J_rw)",
+    "c_br": "bristle damping of the POBs, critical on the motor shaft: 2 sqrt(k_stick J_M)",
+    "Kp_i": "current-loop PI by pole cancellation: L_s omega_i",
+    "Ki_i": "current-loop PI by pole cancellation: R_s omega_i",
+    "Kp_w": "speed-loop PI gain (model/control_design.py)",
+    "Ki_w": "speed-loop PI integral gain (model/control_design.py)",
+    "ctrl_every": "kernel steps per EMCU sample: dt_ctrl / dt",
+}
 
-# Event codes.
-E_UPPER_BLOCKED = 1
-E_UPPER_FREE = 2
-E_LOWER_BLOCKED = 3
-E_LOWER_FREE = 4
-E_DETECTED = 5
-E_BRAKE1 = 6
-E_BRAKE2 = 7
-E_FAULT = 8
+# This run: step, logging, operating mode.
+RUN: dict[str, str] = {
+    "dt": "fixed step (s)",
+    "log_every": "steps per logged row",
+    "drive_on": "1: the inverter drives the motor; 0: unpowered",
+    "brakes_initial": "1: both POBs engaged from t = 0",
+    "monitors_on": "1: the jam and load-path monitors run",
+}
+
+
+def _group_dtype(fields) -> np.dtype:
+    return np.dtype([(name, np.float64) for name in fields])
+
+
+PARAMETER_DTYPE = np.dtype([(group, _group_dtype(fields)) for group, fields in PARAMETERS.items()]
+                           + [("derived", _group_dtype(DERIVED)), ("run", _group_dtype(RUN))])
+PARAMETER_KEYS: tuple[str, ...] = tuple(f"{g}.{s}" for g, syms in PARAMETERS.items() for s in syms)
+
+# ------------------------------------------------------------------ state
+# Generalised coordinates and internal states, SI (section 3; model/drivetrain.py describes each body).
+STATE: dict[str, str] = {
+    "th_m": "motor angle (rad)", "w_m": "motor speed (rad/s)",
+    "phi": "torque-limiter slip angle (rad)",
+    "th_s": "screw angle (rad)", "w_s": "screw speed (rad/s)",
+    "th_u": "upper ratchet wheel angle (rad)", "w_u": "upper ratchet wheel speed (rad/s)",
+    "th_l": "lower ratchet wheel angle (rad)", "w_l": "lower ratchet wheel speed (rad/s)",
+    "ref_u": "upper pawl tooth reference (rad)", "ref_l": "lower pawl tooth reference (rad)",
+    "x_s": "screw axial position (m)", "v_s": "screw axial speed (m/s)",
+    "x_g": "upper gimbal position (m)", "v_g": "upper gimbal speed (m/s)",
+    "x_n": "nut / THS position (m)", "v_n": "nut / THS speed (m/s)",
+    "d_b": "ball normal displacement (m)", "v_b": "ball normal speed (m/s)",
+    "cur": "motor current (A)",
+    "F_du": "upper no-back disk bristle torque (N*m)", "F_dl": "lower no-back disk bristle torque (N*m)",
+    "F_ru": "upper freewheel bristle torque (N*m)", "F_rl": "lower freewheel bristle torque (N*m)",
+    "F_br": "POB bristle torque (N*m)",
+}
+STATE_DTYPE = _group_dtype(STATE)
+
+# Sampled controller (EMCU speed and current loops, monitors, brake commands): written at each EMCU
+# tick (every ``derived.ctrl_every`` steps), read by the mechanics in between.
+CONTROLLER: dict[str, tuple[type, str]] = {
+    "v_cmd": (np.float64, "speed command sampled at this tick (m/s)"),
+    "F_L": (np.float64, "load force sampled at this tick (N)"),
+    "v_r": (np.float64, "acceleration-limited command (m/s)"),
+    "v_f": (np.float64, "filtered command (m/s)"),
+    "i_ref": (np.float64, "current reference (A)"),
+    "w_int": (np.float64, "speed-loop integrator (A)"),
+    "u": (np.float64, "inverter voltage (V)"),
+    "i_int": (np.float64, "current-loop integrator (V)"),
+    "wf_rvdt": (np.float64, "filtered RVDT speed, screw side (rad/s)"),
+    "wf_mot": (np.float64, "filtered motor speed / i (rad/s)"),
+    "jam_timer": (np.float64, "time the speed discrepancy has exceeded its threshold (s)"),
+    "lp_timer": (np.float64, "time the LVDT variation has exceeded its threshold (s)"),
+    "detected": (np.bool_, "a monitor has declared a failure"),
+    "frozen": (np.bool_, "the drive is frozen (inverter off)"),
+    "t_cmd_brake": (np.float64, "time the brakes were commanded (s), -1 if not"),
+    "b1": (np.bool_, "primary POB engaged"),
+    "b2": (np.bool_, "backup POB engaged"),
+}
+CONTROLLER_DTYPE = np.dtype([(name, typ) for name, (typ, _doc) in CONTROLLER.items()])
+
+# Effects of the injected faults on the mechanics (section 3.4), set when a fault activates.
+FAULT_EFFECTS: dict[str, tuple[type, str]] = {
+    "jam_ext": (np.bool_, "an external jam stop is active"),
+    "x_lock": (np.float64, "nut position of the jam stop (m)"),
+    "wall": (np.float64, "0: the stop holds both ways; +1 / -1: a wall above / below the nut"),
+    "k_stop": (np.float64, "stop stiffness (N/m)"),
+    "f_extra": (np.float64, "friction factor added to screw.f_c (internal jam)"),
+    "F_extra": (np.float64, "load-independent screw-nut friction force (N) (internal jam)"),
+    "att_gap": (np.float64, "backlash inserted between the upper gimbal and the airframe (m)"),
+}
+FAULT_EFFECTS_DTYPE = np.dtype([(name, typ) for name, (typ, _doc) in FAULT_EFFECTS.items()])
+
+# ------------------------------------------------------------------ logged channels
+# Public channel names (units in the name; speeds positive = trim upward, load positive = tensile,
+# motor current with the paper's sign: positive current drives the trim downward, as in Tables 3-4).
+CHANNELS: dict[str, str] = {
+    "t": "time (s)",
+    "speed_cmd_mm_s": "trim speed command",
+    "trim_speed_mm_s": "nut / THS speed",
+    "load_force_N": "aerodynamic load F_L, tensile positive",
+    "motor_current_A": "motor current, paper sign",
+    "motor_speed_rpm": "motor speed",
+    "rvdt_speed_rpm": "screw speed (RVDT)",
+    "nut_position_mm": "nut travel from the start",
+    "lvdt_secondary_mm": "tie-bar clearance variation (screw axial position)",
+    "lvdt_nut_mm": "secondary-nut clearance variation",
+    "ratchet_upper_blocked": "1 while the upper pawl torque exceeds noback.T_block",
+    "ratchet_lower_blocked": "1 while the lower pawl torque exceeds noback.T_block",
+    "noback_upper_torque_Nm": "upper no-back disk friction torque",
+    "noback_lower_torque_Nm": "lower no-back disk friction torque",
+    "motor_torque_Nm": "electromagnetic torque",
+    "torque_limiter_slip_deg": "torque-limiter slip angle",
+    "primary_path_force_N": "force of the primary load path (eq. 7) on the screw",
+    "secondary_path_force_N": "force of the secondary path (tie bar, secondary nut)",
+    "brake_engaged": "number of POBs engaged",
+    "screw_torque_Nm": "torque the torque limiter transmits to the screw",
+    "noback_axial_mm": "screw axial position relative to the upper gimbal",
+    "noback_upper_normal_N": "normal force on the upper no-back disk",
+    "noback_lower_normal_N": "normal force on the lower no-back disk",
+    "frozen": "1 once a monitor has frozen the drive",
+    "speed_discrepancy_rpm": "filtered |RVDT speed - motor speed / i| the jam monitor reads",
+    "screw_axial_mm": "screw axial position",
+}
+CHANNEL_DTYPE = _group_dtype(CHANNELS)
+
+# ------------------------------------------------------------------ run-wide figures
+SUMMARY: dict[str, str] = {
+    "status": "0 ok, 1 diverged",
+    "fail_time": "time of the divergence (s)",
+    "fail_code": "state that diverged (model.simulator.FAIL_STATES)",
+    "peak_cur": "largest |motor current| (A)",
+    "peak_T_em": "largest |motor torque| (N*m)",
+    "peak_T_tl": "largest |torque-limiter output| (N*m)",
+    "slip_total": "accumulated torque-limiter slip (rad)",
+    "peak_F_sec": "largest secondary-path force (N)",
+    "peak_F_prim": "largest |primary-path force| (N)",
+    "max_disc": "largest filtered speed discrepancy before a freeze (rad/s)",
+    "max_lvdt": "largest LVDT clearance variation before a freeze (m)",
+    "det_time": "monitor detection time (s), -1 if none",
+    "monitor": "1 jam monitor, 2 load-path monitor",
+    "brake1_time": "primary POB engagement time (s), -1 if none",
+    "brake2_time": "backup POB engagement time (s), -1 if none",
+    "x_freeze": "nut position when the brakes first hold the stopped drive (m)",
+    "post_freeze_drift": "largest nut drift after that (m)",
+    "n_events": "events recorded",
+    "overflow": "1 if more than MAX_EVENTS events occurred",
+    "frozen": "1 if the drive ended frozen with both brakes engaged",
+    "steps": "steps integrated",
+    "x_detect": "nut position at detection (m)",
+}
+SUMMARY_DTYPE = _group_dtype(SUMMARY)
+
+# ------------------------------------------------------------------ faults and events
+# Fault rows: (kind, time_s, a, b, c); kinds (model.scenario.Fault):
+F_EXTERNAL_JAM = 1     # a: lock position (m, NaN = where the nut is), b: stop stiffness (N/m, NaN = ths.k_stop)
+F_INTERNAL_JAM = 2     # a: friction factor added to screw.f_c, b: load-independent friction force (N)
+F_LOAD_PATH = 3        # a: backlash inserted between the upper gimbal and the airframe (m)
+FAULT_COLUMNS = 5
+
+# Event codes -> names (SimResult.events).
+EVENTS: dict[int, str] = {1: "upper_blocked", 2: "upper_free", 3: "lower_blocked", 4: "lower_free",
+                          5: "detected", 6: "brake1", 7: "brake2", 8: "fault"}
+E_UPPER_BLOCKED, E_UPPER_FREE, E_LOWER_BLOCKED, E_LOWER_FREE, E_DETECTED, E_BRAKE1, E_BRAKE2, E_FAULT = EVENTS
 MAX_EVENTS = 4096
+
+
+def new_parameters() -> np.record:
+    """A zeroed parameter record (one element of PARAMETER_DTYPE), filled by model.simulator."""
+    return np.zeros(1, PARAMETER_DTYPE)[0]

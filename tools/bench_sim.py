@@ -7,7 +7,7 @@ For both paper scenarios (configuration ``full``) this prints:
 2. step-size convergence: the paper's indexes at the configured dt and at dt/2, with the relative
    change of each (issue 2 asks for under 1 %);
 3. the same scenario integrated by ``scipy.integrate.solve_ivp(method='LSODA')`` on the plain-Python
-   transcription of the same equations (tools/ivp_reference.py), with the speed ratio, the index
+   transcription of the same equations (model/ivp_reference.py), with the speed ratio, the index
    agreement (``verification.metrics`` on both results) and the agreement of the sampled signals;
    and, to show where the E_vmax difference comes from, the kernel's E_vmax at dt/2, dt/4, dt/8
    (it converges to the LSODA value); and the reference's sensitivity to its own
@@ -23,16 +23,23 @@ or kernel / LSODA disagreement beyond the stated tolerances), else 0.
 from __future__ import annotations
 
 import argparse
+import importlib
 import math
 import os
 import statistics
+import subprocess
 import sys
+import tempfile
 import time
 from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
+from thsa_verify.model import layout as L
+from thsa_verify.model.drivetrain import run_kernel
+from thsa_verify.model.simulator import build_parameters, fault_array, initial_state
+from thsa_verify.model.profiles import sample
 
 from thsa_verify.model.result import SimResult  # noqa: E402
 from thsa_verify.model.simulator import simulate  # noqa: E402
@@ -51,6 +58,33 @@ AGREE_PCT = {"I_mo_A": 2.0, "I_ma_A": 2.0, "E_vmax_pct": 5.0}
 AGREE_ABS = {"E_vmean_pct": 0.01}
 AGREE_CLOCK_S = 0.005
 RTF_TARGET = 100.0          # issue 2: the 5.2 scenario at least 100x faster than real time
+# The monolithic kernel before it was split into inline functions (issue 13), timed side by side.
+OLD_KERNEL_REF = "469f637"
+SLOWDOWN_LIMIT_PCT = 5.0     # issue 13: the split kernel no more than 5 % slower
+REPO = Path(__file__).resolve().parents[1]
+# Flat parameter vector of the old kernel (its model/layout.NAMES) from the new record's fields.
+OLD_PARAMETER_NAMES = {
+    "J_M": "derived.J_M", "fv_tot": "derived.fv_total", "k_t": "motor.k_t", "k_e": "motor.k_e", "R_s": "motor.R_s",
+    "L_s": "motor.L_s", "U_dc": "motor.U_dc", "I_max": "motor.I_max", "T_pob": "brake.T_POB", "k_br": "brake.k_stick",
+    "t_eng1": "brake.t_engage", "t_eng2": "brake.t_engage_backup", "i_g": "gearbox.i", "k_g": "gearbox.k_g",
+    "d_g": "gearbox.d_g", "eta": "gearbox.eta", "T_tl": "gearbox.T_tl", "half_backlash_g": "derived.half_backlash_g",
+    "F_p": "noback.F_p", "J_rw": "noback.J_rw", "T_rw": "noback.T_rw", "k_p": "noback.k_p", "d_p": "noback.d_p",
+    "w_st": "noback.omega_st", "mu_s": "noback.mu_s", "mu_c": "noback.mu_c", "clearance": "noback.clearance",
+    "T_block": "noback.T_block", "k_disk": "noback.k_stick", "lead": "screw.l_s", "R_e": "screw.R_e",
+    "f_c": "screw.f_c", "alpha": None, "beta": "screw.beta", "m_b": "screw.m_b", "J_s": "screw.J_s",
+    "k_sn": "screw.k_sn", "d_sn": "screw.d_sn", "b_sn": "screw.b_sn", "v_sn_band": "screw.v_slide",
+    "k_ds": "load_path.k_ds", "d_ds": "load_path.d_ds", "d_pb": "load_path.d_pb", "k_pu": "load_path.k_p_u",
+    "k_pl": "load_path.k_p_l", "b_pb": "load_path.b_pb", "b_rn": "load_path.b_rn", "b_tb": "load_path.b_tb",
+    "m_st": "load_path.m_st", "m_ug": "load_path.m_ug", "k_att": "load_path.k_att", "d_att": "load_path.d_att",
+    "k_sec": "load_path.k_sec", "d_sec": "load_path.d_sec", "m_hs": "ths.m_hs", "k_stop": "ths.k_stop",
+    "d_stop": "ths.d_stop", "Kp_i": "derived.Kp_i", "Ki_i": "derived.Ki_i", "Kp_w": "derived.Kp_w",
+    "Ki_w": "derived.Ki_w", "tau_cmd": "control.tau_cmd", "a_cmd": "control.a_cmd", "dt_ctrl": "control.dt_ctrl",
+    "jam_w_thr": "monitor.jam_speed_threshold", "jam_t_thr": "monitor.jam_time_threshold",
+    "jam_a_thr": "monitor.jam_angle_threshold", "lvdt_thr": "monitor.lvdt_threshold",
+    "lvdt_t_thr": "monitor.lvdt_time_threshold", "tau_f": "monitor.speed_filter_tau", "dt": "run.dt",
+    "log_every": "run.log_every", "drive_on": "run.drive_on", "brakes_initial": "run.brakes_initial",
+    "monitors_on": "run.monitors_on",
+}
 
 
 def rel_pct(a, b):
@@ -86,6 +120,109 @@ def kernel_timing(cfg, scenario, repeats):
         totals.append(time.perf_counter() - start)
         walls.append(res.wall_s)
     return res, statistics.median(walls), statistics.median(totals)
+
+
+def load_old_kernel(workdir: Path):
+    """The kernel module of OLD_KERNEL_REF (drivetrain, layout, components, channel names), checked out
+    from git into ``workdir`` as package ``_thsa_old_kernel``; None (with the reason) if git cannot."""
+    files = ["model/drivetrain.py", "model/layout.py", "model/result.py", "model/components/__init__.py"]
+    try:
+        listing = subprocess.run(["git", "-C", str(REPO), "ls-tree", "--name-only", f"{OLD_KERNEL_REF}:model/components"],
+                                 capture_output=True, text=True, check=True).stdout.split()
+        files += [f"model/components/{name}" for name in listing if name.endswith(".py") and name != "__init__.py"]
+        pkg = workdir / "_thsa_old_kernel"
+        (pkg / "components").mkdir(parents=True)
+        (pkg / "__init__.py").write_text("")
+        for f in files:
+            text = subprocess.run(["git", "-C", str(REPO), "show", f"{OLD_KERNEL_REF}:{f}"], capture_output=True,
+                                  text=True, check=True).stdout
+            text = text.replace("thsa_verify.model.components", "_thsa_old_kernel.components")
+            text = text.replace("thsa_verify.model.layout", "_thsa_old_kernel.layout")
+            (pkg / f.removeprefix("model/")).write_text(text)
+    except (OSError, subprocess.CalledProcessError) as exc:
+        return None, f"git could not check out {OLD_KERNEL_REF} ({exc})"
+    sys.path.insert(0, str(workdir))
+    return importlib.import_module("_thsa_old_kernel"), ""
+
+
+def kernel_inputs(cfg, scenario):
+    """Everything run_kernel reads, built once (so only the kernel is timed)."""
+    p, _ = build_parameters(cfg, None, scenario.drive, scenario.brakes_engaged, scenario.monitors)
+    dt, dt_ctrl = p["run"]["dt"], p["control"]["dt_ctrl"]
+    n_steps = int(round(scenario.duration_s / dt))
+    t_ctrl = np.arange(int(round(scenario.duration_s / dt_ctrl)) + 1) * dt_ctrl
+    cmd = sample(scenario.command, t_ctrl, 1e-3, scenario.duration_s)
+    load = sample(scenario.load, t_ctrl, 1.0, scenario.duration_s)
+    x0 = initial_state(p, float(load[0]), scenario.initial_gap_fraction)
+    return p, x0, cmd, load, fault_array(scenario, x0), n_steps
+
+
+def time_new(inputs):
+    p, x0, cmd, load, faults, n_steps = inputs
+    log = np.zeros(n_steps // int(p["run"]["log_every"]) + 1, L.CHANNEL_DTYPE)
+    events = np.zeros((L.MAX_EVENTS, 3))
+    summary = np.zeros(1, L.SUMMARY_DTYPE)[0]
+    start = time.thread_time()
+    run_kernel(p, x0, cmd, load, faults, n_steps, log, events, summary)
+    return time.thread_time() - start, {name: log[name] for name in L.CHANNELS}
+
+
+def time_old(old, inputs):
+    p, x0, cmd, load, faults, n_steps = inputs
+    OL = old.layout
+    flat = np.zeros(OL.N_PARAMS)
+    for name, field in OLD_PARAMETER_NAMES.items():
+        if field is None:   # the helix angle itself (the new record holds its sine and cosine)
+            flat[OL.K_alpha] = math.atan(p["screw"]["l_s"] / (2 * math.pi * p["screw"]["R_e"]))
+            continue
+        group, sym = field.split(".")
+        flat[getattr(OL, "K_" + name)] = p[group][sym]
+    x = np.array([x0[name] for name in OL.STATE])
+    log = np.zeros((n_steps // int(p["run"]["log_every"]) + 1, OL.N_CHANNELS))
+    events = np.zeros((OL.MAX_EVENTS, 3))
+    summary = np.zeros(OL.N_SUMMARY)
+    start = time.thread_time()
+    old.drivetrain.run_kernel(flat, x, cmd, load, faults, n_steps, log, events, summary)
+    cpu = time.thread_time() - start
+    return cpu, {old.result.PUBLIC_CHANNELS[name]: log[:, j] for j, name in enumerate(OL.CHANNELS)}
+
+
+def old_vs_new(cases, cfgs, repeats, out):
+    """Section 1b: the split kernel against the monolithic one, alternating runs, same inputs."""
+    with tempfile.TemporaryDirectory() as tmp:
+        old, why = load_old_kernel(Path(tmp))
+        if old is None:
+            out(f"    old kernel unavailable: {why}")
+            return True
+        old.drivetrain = importlib.import_module("_thsa_old_kernel.drivetrain")
+        old.layout = importlib.import_module("_thsa_old_kernel.layout")
+        old.result = importlib.import_module("_thsa_old_kernel.result")
+        out(f"    {'case':<28}{'old s':>9}{'new s':>9}{'new/old':>9}{'median old':>12}{'median new':>12}  outputs")
+        ok = True
+        worst = -math.inf
+        for case, cfg in zip(cases, cfgs):
+            inputs = kernel_inputs(cfg, case.scenario)
+            time_old(old, inputs)                   # warm both (compilation / cache load)
+            time_new(inputs)
+            t_old, t_new = [], []
+            for _ in range(max(repeats, 9)):        # alternate so both see the same machine load
+                w, ch_old = time_old(old, inputs)
+                t_old.append(w)
+                w, ch_new = time_new(inputs)
+                t_new.append(w)
+            same = all(np.array_equal(ch_old[k], ch_new[k], equal_nan=True) for k in ch_old)
+            # CPU time of this thread (other work on the shared cores does not count), best of the runs:
+            # cache and frequency effects of that work only ever add time.
+            a, b = min(t_old), min(t_new)
+            worst = max(worst, (b / a - 1.0) * 100.0)
+            out(f"    {case.id:<28}{a:>9.4f}{b:>9.4f}{b / a:>9.3f}{statistics.median(t_old):>12.4f}"
+                f"{statistics.median(t_new):>12.4f}  "
+                f"{'bit-identical' if same else 'differ (the model changed since ' + OLD_KERNEL_REF + ')'}")
+        verdict = worst <= SLOWDOWN_LIMIT_PCT
+        out(f"    largest slowdown {worst:+.1f} % (limit {SLOWDOWN_LIMIT_PCT:g} %): {'PASS' if verdict else 'FAIL'}")
+        ok &= verdict
+        sys.path.remove(tmp)
+        return ok
 
 
 def index_table(rows, head, out):
@@ -134,6 +271,10 @@ def main(argv=None) -> int:
     verdict = "PASS" if rtf52 >= RTF_TARGET else "FAIL"
     out(f"    target (issue 2): {CASES[1]} at >= {RTF_TARGET:.0f}x real time on one core: {rtf52:.0f}x {verdict}")
     out("    simulate() s = the whole call: parameters, speed-loop design (python-control), input sampling, kernel")
+    out("")
+    out(f"1b. The split kernel against the monolithic one of {OLD_KERNEL_REF} (checked out from git into a temp dir),"
+        " same inputs, runs alternated, CPU seconds of the kernel call, best of the runs (and the median)")
+    ok &= old_vs_new(cases, cfgs, repeats, out)
 
     # ---------------------------------------------------------------- 2. step convergence
     out("")
@@ -161,7 +302,7 @@ def main(argv=None) -> int:
 
     # ---------------------------------------------------------------- 3. solve_ivp LSODA
     out("")
-    out(f"3. scipy.integrate.solve_ivp(method='LSODA'), plain-Python RHS (tools/ivp_reference.py), rtol = "
+    out(f"3. scipy.integrate.solve_ivp(method='LSODA'), plain-Python RHS (model/ivp_reference.py), rtol = "
         f"{args.rtol:g}, per-state atol")
     if window is not None:
         out(f"   window: the first {window:g} s of each scenario (inputs of the full scenario; the kernel's "
@@ -233,7 +374,7 @@ def main(argv=None) -> int:
         out("    the peak error sits at a contact transient (5.1: load-path backlash crossing; 5.2: pawl engagement"
             " at the reversal)")
         out("")
-        out("  The reference's own regularisation (tools/ivp_reference.py): largest index change against its defaults")
+        out("  The reference's own regularisation (model/ivp_reference.py): largest index change against its defaults")
         variants = (("s_breakaway", 0.8), ("s_breakaway", 0.97), ("tau_project", 1e-5), ("p_layer", 1e-5),
                     ("w_eff_band", 0.002))
         for case in cases:
