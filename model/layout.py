@@ -5,7 +5,8 @@ from the declarations below, so a quantity keeps one name from the parameter fil
 
 - ``PARAMETER_DTYPE``: one nested record per parameter group, one field per parameter key of the
   YAML (``noback.k_stick`` is ``p.noback.k_stick`` in the kernel), in SI, disabled effects at their
-  "off" value (model/params.py ``Config.effective``); plus ``derived`` (computed once before the run,
+  "off" value (model/params.py ``Config.effective``); the effects' parameters come from their
+  declaration in model/effects.py; plus ``derived`` (computed once before the run,
   each with its formula) and ``run`` (step, logging and operating mode of this run).
 - ``STATE_DTYPE``: the initial state (``model.simulator.initial_state``), one field per state variable.
 - ``CHANNEL_DTYPE``: one logged row; field names are the public channel names of
@@ -18,21 +19,37 @@ from __future__ import annotations
 
 import numpy as np
 
+from thsa_verify.model.effects import REGISTRY as EFFECT_REGISTRY
+
 # ------------------------------------------------------------------ parameters
-# YAML keys the kernel reads, by group (Table 2 symbols, plus assumed ones; see the parameter files).
-PARAMETERS: dict[str, tuple[str, ...]] = {
-    "motor": ("J_m", "n_rotors", "f_v", "k_t", "k_e", "R_s", "L_s", "U_dc", "I_max"),
+# YAML keys the kernel reads, by group (Table 2 symbols, plus assumed ones; see the parameter files),
+# apart from the effects' parameters, which model/effects.py declares and which are added below.
+_BASE_PARAMETERS: dict[str, tuple[str, ...]] = {
+    "motor": ("J_m", "n_rotors", "k_t", "k_e", "R_s", "L_s", "U_dc", "I_max"),
     "brake": ("T_POB", "k_stick", "t_engage", "t_engage_backup"),
-    "gearbox": ("i", "k_g", "d_g", "eta", "T_tl", "backlash"),
-    "noback": ("F_p", "J_rw", "T_rw", "k_p", "d_p", "omega_st", "mu_s", "mu_c", "clearance", "T_block", "k_stick"),
-    "screw": ("l_s", "R_e", "f_c", "beta", "m_b", "J_s", "k_sn", "d_sn", "b_sn", "v_slide"),
-    "load_path": ("k_ds", "d_ds", "d_pb", "k_p_u", "k_p_l", "b_pb", "b_rn", "b_tb", "m_st", "m_ug", "k_att",
-                  "d_att", "k_sec", "d_sec"),
+    "gearbox": ("i", "k_g", "d_g", "eta", "T_tl"),
+    "noback": ("F_p", "J_rw", "T_rw", "k_p", "d_p", "mu_c", "T_block", "k_stick"),
+    "screw": ("l_s", "R_e", "beta", "m_b", "J_s", "k_sn", "d_sn", "b_sn", "v_slide"),
+    "load_path": ("k_ds", "d_ds", "d_pb", "k_p_u", "k_p_l", "b_rn", "b_tb", "m_st", "m_ug", "k_att", "d_att",
+                  "k_sec", "d_sec"),
     "ths": ("m_hs", "k_stop", "d_stop"),
     "control": ("omega_i", "tau_cmd", "a_cmd", "dt_ctrl"),
     "monitor": ("jam_speed_threshold", "jam_time_threshold", "jam_angle_threshold", "lvdt_threshold",
                 "lvdt_time_threshold", "speed_filter_tau"),
 }
+
+
+def _with_effect_parameters(base: dict[str, tuple[str, ...]]) -> dict[str, tuple[str, ...]]:
+    out = {group: list(syms) for group, syms in base.items()}
+    for e in EFFECT_REGISTRY:
+        for p in e.parameters:
+            group, sym = p.key.split(".")
+            if sym not in out.setdefault(group, []):
+                out[group].append(sym)
+    return {group: tuple(syms) for group, syms in out.items()}
+
+
+PARAMETERS: dict[str, tuple[str, ...]] = _with_effect_parameters(_BASE_PARAMETERS)
 
 # Quantities derived once before the run (model.simulator.derived_values computes them), with their meaning.
 DERIVED: dict[str, str] = {

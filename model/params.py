@@ -22,6 +22,7 @@ import numpy as np
 import yaml
 
 from thsa_verify.model import units
+from thsa_verify.model.effects import REGISTRY, effect_parameters_by_key
 
 PARAM_DIR = Path(__file__).parent / "parameters"
 ENV_CONFIG_DIRS = "THSA_VERIFY_CONFIG_DIRS"  # extra folders of named configurations, searched first
@@ -44,25 +45,13 @@ def named_config(ref: str) -> Path | None:
             return d / f"{ref}.yaml"
     return None
 
-# Candidate effects (ids are part of the interface): effect parameter -> (parameter key, unit of the name).
-EFFECTS: dict[str, dict[str, tuple[str, str]]] = {
-    "noback_rotary_backlash": {"clearance_deg": ("noback.clearance", "deg")},
-    "load_path_backlash": {"b_pb_mm": ("load_path.b_pb", "mm")},
-    "noback_stribeck": {"mu_s_m": ("noback.mu_s", "m"), "omega_st_rpm": ("noback.omega_st", "r/min")},
-    "gear_backlash": {"backlash_deg": ("gearbox.backlash", "deg")},
-    "screw_nut_friction": {"f_c": ("screw.f_c", "-")},
-    "motor_viscous_friction": {"f_v_Nms_rad": ("motor.f_v", "N*m*s/rad")},
-}
-
-# Physical bounds of each effect parameter, in the unit its name carries, used by diagnosis fits and input checks.
-EFFECT_BOUNDS: dict[str, dict[str, tuple[float, float]]] = {
-    "noback_rotary_backlash": {"clearance_deg": (0.0, 20.0)},
-    "load_path_backlash": {"b_pb_mm": (0.0, 2.0)},
-    "noback_stribeck": {"mu_s_m": (1e-4, 2e-2), "omega_st_rpm": (0.5, 200.0)},
-    "gear_backlash": {"backlash_deg": (0.0, 5.0)},
-    "screw_nut_friction": {"f_c": (0.0, 0.05)},
-    "motor_viscous_friction": {"f_v_Nms_rad": (0.0, 3e-3)},
-}
+# Views of the effect registry (model/effects.py) for the code that reads effects by id:
+# effect -> {--with name: (parameter key, unit of the name)} and {--with name: physical bounds}.
+EFFECTS: dict[str, dict[str, tuple[str, str]]] = {e.id: {p.name: (p.key, p.unit) for p in e.parameters}
+                                                  for e in REGISTRY}
+EFFECT_BOUNDS: dict[str, dict[str, tuple[float, float]]] = {e.id: {p.name: p.bounds for p in e.parameters}
+                                                           for e in REGISTRY}
+_EFFECT_OF_KEY = effect_parameters_by_key()
 
 
 class ConfigError(Exception):
@@ -106,19 +95,15 @@ class Config:
         self.overrides.append(f"{key}={value}")
 
     def effective(self, key: str) -> float:
-        """SI value the kernel uses, with disabled effects at their neutral value."""
+        """SI value the kernel uses, with disabled effects at their "off" value (model/effects.py)."""
         v = self.si(key)
-        for effect, names in EFFECTS.items():
-            if self.effects.get(effect, False):
-                continue
-            for _name, (pkey, _unit) in names.items():
-                if pkey == key:
-                    if key == "noback.mu_s":  # Coulomb: static = kinetic
-                        return self.si("noback.mu_c")
-                    if key == "noback.omega_st":
-                        return v
-                    return 0.0
-        return v
+        hit = _EFFECT_OF_KEY.get(key)
+        if hit is None or self.effects.get(hit[0].id, False) or hit[1].off is None:
+            return v
+        off = hit[1].off
+        if isinstance(off, str):             # another parameter's value (e.g. Stribeck off: static = kinetic)
+            return self.si(off)
+        return units.to_si(off, hit[1].unit)
 
     def fingerprint(self) -> str:
         data = {
@@ -195,7 +180,12 @@ def load_config(ref: str | Path = "full") -> Config:
             raise ConfigError(f"unknown configuration '{ref}' (known: {', '.join(names)}; or give a YAML file)")
     elif not path.exists():
         raise ConfigError(f"{path}: configuration file not found")
-    return _load(path, seen=())
+    cfg = _load(path, seen=())
+    for e in REGISTRY:          # effect parameters the file does not give: the registry's default
+        for p in e.parameters:
+            if p.key not in cfg.params and p.default is not None:
+                cfg.params[p.key] = Param(p.key, float(p.default[0]), p.unit, p.default[1])
+    return cfg
 
 
 def _load(path: Path, seen: tuple) -> Config:

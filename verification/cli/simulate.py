@@ -1,10 +1,12 @@
 """`verify simulate`: run one case and print its indexes, write its time series or its figure."""
 from __future__ import annotations
 
+import argparse
 import json
 import time
 from pathlib import Path
 
+from thsa_verify.model.effects import help_text
 from thsa_verify.verification.evidence.cases import load_case
 from thsa_verify.verification.errors import InputError
 from thsa_verify.verification.evidence.case_run import run_case
@@ -14,12 +16,14 @@ FAULT_KEYS = ("detected", "monitor", "detection_time_s", "frozen", "post_freeze_
 
 
 def register(sub) -> None:
-    p = sub.add_parser("simulate", help="run one test case and report the paper's performance indexes")
+    p = sub.add_parser("simulate", help="run one test case and report the paper's performance indexes",
+                       epilog=help_text(), formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("case", nargs="?", help="case id (in verification/cases/)")
     p.add_argument("--case", dest="case_file", metavar="FILE", help="a case YAML file")
     p.add_argument("--config", default=None, help="full | baseline | FILE (default: the case's)")
     p.add_argument("--set", dest="sets", action="append", default=[], metavar="group.param=value")
-    p.add_argument("--with", dest="withs", action="append", default=[], metavar="EFFECT[:name=value,...]")
+    p.add_argument("--with", dest="withs", action="append", default=[], metavar="EFFECT[:name=value,...]",
+                   help="switch a fidelity effect on, optionally with its parameters (listed below)")
     p.add_argument("--dt", type=float, default=None, help="override the solver step (s)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--csv", metavar="FILE", help="write the time series in the measured-data format")

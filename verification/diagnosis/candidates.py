@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from thsa_verify.model.effects import BY_ID, REGISTRY
 from thsa_verify.model.params import EFFECT_BOUNDS, EFFECTS, Config
 from thsa_verify.model import units
 
@@ -55,33 +56,14 @@ class Candidate:
         return [{self.id: {p.name: float(v) for p, v in zip(self.params, combo)}} for combo in combos]
 
 
-GRIDS = {  # the smallest values are at the noise level of a typical record: they make the null informative
-    "clearance_deg": (0.05, 0.1, 0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.5, 8.0, 10.0, 13.0, 16.0, 20.0),
-    "b_pb_mm": (0.005, 0.01, 0.02, 0.05, 0.1, 0.15, 0.25, 0.35, 0.5, 0.65, 0.8, 1.0, 1.3, 1.6, 2.0),
-    "backlash_deg": (0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.45, 0.6, 0.8, 1.0, 1.3, 1.7, 2.2, 3.0, 4.0, 5.0),
-    "f_c": (0.0001, 0.0002, 0.0005, 0.001, 0.002, 0.003, 0.0045, 0.006, 0.008, 0.01, 0.013, 0.017, 0.022, 0.03, 0.04, 0.05),
-    "f_v_Nms_rad": (5e-6, 1e-5, 2e-5, 5e-5, 1e-4, 1.5e-4, 2.2e-4, 3e-4, 4e-4, 5.5e-4, 7.5e-4, 1e-3, 1.4e-3, 2e-3, 3e-3),
-    "mu_s_m": (2.5e-3, 4.0e-3, 5.0e-3, 6.5e-3, 8.5e-3, 1.1e-2, 1.5e-2, 2.0e-2),
-    "omega_st_rpm": (3.0, 10.0, 30.0, 100.0),
-}
-SIGNATURES = {
-    "noback_rotary_backlash": ("speed_reversal", "load_reversal"),
-    "gear_backlash": ("speed_reversal", "load_reversal"),
-    "load_path_backlash": ("load_reversal",),
-    "noback_stribeck": ("low_speed", "speed_reversal"),
-    "screw_nut_friction": ("aiding_high_load", "opposing_high_load"),
-    "motor_viscous_friction": ("steady", "aiding_high_load", "opposing_high_load"),
-    SENSOR: ("steady", "aiding_high_load", "opposing_high_load"),
-}
-PHYSICS = {
-    "noback_rotary_backlash": "circumferential clearance of the no-back ratchet pawls (eq. 8-9): delayed engagement after reversals",
-    "gear_backlash": "gear mesh backlash: motor turns without moving the screw while the torque reverses",
-    "load_path_backlash": "load-path backlash b_pb (eq. 7): nonlinear compliance where the load crosses zero",
-    "noback_stribeck": "Stribeck rise of the no-back disk friction at low sliding speed (eq. 10)",
-    "screw_nut_friction": "ball screw-nut Coulomb friction proportional to the axial load (eq. 5)",
-    "motor_viscous_friction": "motor viscous friction: current proportional to motor speed",
-    SENSOR: "current-sensor calibration (gain and offset of the measured current), not physics",
-}
+# Grids, signatures and physics lines of the model's effects come from the effect registry
+# (model/effects.py: an effect with ``diagnose=None`` cannot show in the records and is no candidate);
+# the sensor nuisance is diagnosis' own.
+GRIDS = {p.name: p.grid for e in REGISTRY if e.diagnose is not None for p in e.parameters}
+SIGNATURES = {e.id: e.diagnose for e in REGISTRY if e.diagnose is not None}
+SIGNATURES[SENSOR] = ("steady", "aiding_high_load", "opposing_high_load")
+PHYSICS = {e.id: e.doc for e in REGISTRY if e.diagnose is not None}
+PHYSICS[SENSOR] = "current-sensor calibration (gain and offset of the measured current), not physics"
 # Pairs an engineer could mistake for one another: told apart by the data or reported as ambiguous.
 CONFUSABLE = [
     {"noback_rotary_backlash", "gear_backlash"},
@@ -94,17 +76,17 @@ CONFUSABLE = [
 
 
 def neutral(effect: str, name: str, base: Config) -> float | None:
-    if effect == "noback_stribeck":
-        if name == "mu_s_m":   # no Stribeck rise: static = kinetic friction
-            return base.si("noback.mu_c") / units.TO_SI["m"]
-        return None
-    return 0.0
+    """The parameter's "off" value in the unit of its name (model/effects.py), None if it has none."""
+    p = BY_ID[effect].parameter(name)
+    if isinstance(p.off, str):   # another parameter's value, e.g. Stribeck off: static = kinetic friction
+        return base.si(p.off) / units.TO_SI[p.unit]
+    return p.off
 
 
 def candidates(base: Config, only: list[str] | None = None) -> list[Candidate]:
     out = []
     for effect, names in EFFECTS.items():
-        if only and effect not in only:
+        if effect not in SIGNATURES or (only and effect not in only):
             continue
         specs = []
         for name, (_pkey, unit) in names.items():
@@ -118,11 +100,7 @@ def candidates(base: Config, only: list[str] | None = None) -> list[Candidate]:
 
 
 def known_ids() -> list[str]:
-    return list(EFFECTS) + [SENSOR]
-
-
-def free_params(model: list[Candidate]) -> list[ParamSpec]:
-    return [p for c in model for p in c.params]
+    return list(SIGNATURES)
 
 
 def assignment_from(specs: list[ParamSpec], theta) -> dict[str, dict[str, float]]:
