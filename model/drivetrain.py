@@ -186,13 +186,13 @@ def motor_electrical(p, ctl, cur, w_m):
 
 
 @njit(cache=True, inline="always")
-def gear_train(p, th_m, w_m, th_s, w_s, phi):
+def gear_train(p, th_m, w_m, th_s, w_s, phi, tl_stuck):
     """Gearbox mesh and torque limiter; returns (torque to the screw, slip rate, torque on the motor)."""
     i_g = p.gearbox.i
     delta = th_m / i_g - (th_s + phi)
     rate = w_m / i_g - w_s
     T_tl, phidot = mesh_and_limiter(delta, rate, p.derived.half_backlash_g, p.gearbox.k_g, p.gearbox.d_g,
-                                    p.gearbox.T_tl)
+                                    p.gearbox.T_tl, p.gearbox.breakout_ratio, tl_stuck)
     return T_tl, phidot, motor_side_torque(T_tl, w_m, i_g, p.gearbox.eta)
 
 
@@ -412,7 +412,7 @@ def run_kernel(p, x0, cmd, load, faults, n_steps, log, events, summary):
     x_s = x0.x_s; v_s = x0.v_s; x_g = x0.x_g; v_g = x0.v_g; x_n = x0.x_n; v_n = x0.v_n
     d_b = x0.d_b; v_b = x0.v_b; cur = x0.cur
     F_du = x0.F_du; F_dl = x0.F_dl; F_ru = x0.F_ru; F_rl = x0.F_rl; F_br = x0.F_br
-    st_du = True; st_dl = True; st_ru = True; st_rl = True; st_br = True
+    st_du = True; st_dl = True; st_ru = True; st_rl = True; st_br = True; tl_stuck = True
     x_n0 = x_n
 
     ctl = np.zeros(1, CONTROLLER_DTYPE)[0]
@@ -448,7 +448,7 @@ def run_kernel(p, x0, cmd, load, faults, n_steps, log, events, summary):
 
         # ------------------------------------------------------------ forces (Fig. 2, motor to THS)
         cur, T_em = motor_electrical(p, ctl, cur, w_m)
-        T_tl, phidot, T_mot = gear_train(p, th_m, w_m, th_s, w_s, phi)
+        T_tl, phidot, T_mot = gear_train(p, th_m, w_m, th_s, w_s, phi, tl_stuck)
         tl_stuck = phidot == 0.0
         F_lp, N_u, N_l, lp_contact, F_tb, tb_closed, F_att, att_closed = axial_paths(p, fx, x_s, v_s, x_g, v_g)
         d_b, v_b, F_bs, F_nb, F_snt, c_snf, e_rn, F_rn, rn_closed = screw_nut(p, fx, th_s, w_s, x_s, v_s, x_n, v_n,

@@ -105,6 +105,17 @@ REGISTRY: tuple[Effect, ...] = (
                           2e-3, 3e-3)),),
         ("steady", "aiding_high_load", "opposing_high_load"),
     ),
+    Effect(
+        "torque_limiter_breakout",
+        "torque-limiter breakout hysteresis: a stuck limiter lets through breakout_ratio x T_tl before it slips at T_tl",
+        "section 2 (gearbox) and 5.3 (breakaway friction torque of the torque limiter)",
+        "model.components.gearbox.mesh_and_limiter",
+        (EffectParameter("breakout_ratio", "gearbox.breakout_ratio", "-", (1.0, 2.0), 1.0,
+                         default=(1.25, "assumed: breakaway / sliding torque of the limiter's friction disks; the "
+                                        "paper gives none, Table 2's no-back disks have mu_s / mu_c = 1.56, dry "
+                                        "sintered disks 1.1-1.4")),),
+        None,   # only a jam reaches the limiter: nominal diagnosis records cannot show it
+    ),
 )
 
 BY_ID: dict[str, Effect] = {e.id: e for e in REGISTRY}

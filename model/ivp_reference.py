@@ -53,7 +53,9 @@ What differs from the kernel, and why (the kernel's discrete elements made ODE-f
   and 5.1 did not finish in 15 min; with the forms above both take well under a second. The
   regularisation constants do not drive the results: S_BREAKAWAY 0.8 / 0.97, TAU_PROJECT 1e-5 s
   or P_LAYER 1e-5 rad move no paper index by more than 0.05 % (tools/bench_sim.py prints this).
-- Scope: nominal runs (drive on or off, brakes released or engaged from t = 0). Fault injection,
+- Scope: nominal runs (drive on or off, brakes released or engaged from t = 0), in which the torque
+  limiter never slips, so its breakout hysteresis (effect torque_limiter_breakout) is not
+  transcribed. Fault injection,
   monitor detection and brake engagement after a detection (discrete, latched events) are not
   transcribed: a scenario with faults is rejected. Runs with the brakes engaged agree with the
   kernel but are slow where the motor torque sits at the POBs' limit (stick-slip of the very light
