@@ -33,4 +33,4 @@ def test_report_shows_the_verdict_plots_and_replayable_worst_samples():
     assert [m for _, m in rows] == [f"{w['margin']:+.5f}" for w in st["worst"]]
     assert all(cls == ("fail" if w["failed"] else "pass") for (cls, _), w in zip(rows, st["worst"]))
     top = st["sensitivity"][0]
-    assert f"{top['parameter']}</span> (rho {top['rho']:+.3f})" in html
+    assert f"{top['parameter']}</span> (rho {top['rho']:+.3f}, p " in html  # with its significance

@@ -39,7 +39,8 @@ def test_reports_are_self_contained(tmp_path):
 def test_matrix_rows_are_grouped_under_their_parent(tmp_path):
     run(tmp_path / "req", tmp_path / "out")
     html = (tmp_path / "out" / "traceability.html").read_text()
-    body = html[html.index("<tbody>"):html.index("</tbody>")]
+    matrix = html[html.index('<table id="matrix">'):]
+    body = matrix[matrix.index("<tbody>"):matrix.index("</tbody>")]
     order = re.findall(r'<a href="#req-(THSA-[A-Z]+-\d+)">', body)
     assert order.index("THSA-SAF-011") == order.index("THSA-SAF-001") + 1
     assert 'style="width:1.2em"' in body
@@ -153,4 +154,41 @@ def test_matrix_rows_have_one_cell_per_column(tmp_path):
     c = Counter()
     c.feed(html)
     header, *body = c.rows
-    assert header == 5 + 4 and len(body) == 4 and set(body) == {header}  # 4 cases; SAF-001, -011, -002, -003
+    assert header == 3 + 4 and len(body) == 4 and set(body) == {header}  # pinned id, status, margin + 4 cases; 4 rows
+
+
+def test_inline_svgs_get_ids_unique_per_figure_and_references_follow():
+    from thsa_verify.reports.svg import prefix_ids
+
+    svg = ('<svg><defs><clipPath id="p1"><rect/></clipPath></defs><g id="figure_1"><g id="axes_1" clip-path="url(#p1)">'
+           '<use xlink:href="#p1"/></g></g></svg>')
+    out = prefix_ids(svg, "case-a")
+    assert 'id="case-a-p1"' in out and "url(#case-a-p1)" in out and 'xlink:href="#case-a-p1"' in out
+    assert "figure_1" not in out and "axes_1" not in out  # unreferenced ids are dropped
+    series = {"speed_cmd_mm_s": ([0.0, 1.0, 2.0], [0.0, 15.0, 15.0]), "trim_speed_mm_s": ([0.0, 1.0, 2.0], [0.0, 14.0, 15.0])}
+    a, b = case_svg("case-a", series), case_svg("case-b", series)
+    ids_a, ids_b = set(re.findall(r'\sid="([^"]+)"', a)), set(re.findall(r'\sid="([^"]+)"', b))
+    assert ids_a and not ids_a & ids_b and all(i.startswith("case-a-") for i in ids_a)
+
+
+def _svg_numbers(svg: str) -> str:
+    return " ".join(re.findall(r">([^<>]+)<", svg))
+
+
+def test_criterion_plot_shows_threshold_window_and_the_point_in_the_metric_unit():
+    from thsa_verify.reports.plots import criterion_svg
+
+    t = [i * 0.1 for i in range(111)]
+    x = [-1.5 + 0.001 * min(i, 10) for i in range(111)]  # mm: settles 10 um over the first second, then holds
+    x[60] += 0.004                                          # one 4 um excursion inside the hold window
+    case = {"id": "hold", "hold_window_s": [1.0, 11.0], "faults": []}
+    crit = {"metric": "max_hold_drift_um", "op": "<=", "threshold": 10.0, "unit": "um", "value": 4.0, "status": "pass"}
+    svg = criterion_svg("p", case, crit, {"nut_position_mm": (t, x)})
+    text = _svg_numbers(svg)
+    assert "threshold &lt;= 10 um" in svg and "metric window" in text and "sets the value: 4 um" in text
+    assert "failing region" not in text
+    ticks = [float(v.replace("\u2212", "-")) for v in re.findall(r"[\u2212-]?\d+(?:\.\d+)?", text)]
+    assert max(abs(v) for v in ticks) <= 20  # the axis is scaled to the 10 um threshold, not to the mm position
+    failed = criterion_svg("q", case, {**crit, "threshold": 2.0, "status": "fail"}, {"nut_position_mm": (t, x)})
+    assert "failing region" in _svg_numbers(failed)
+    assert criterion_svg("r", case, {**crit, "metric": "frozen", "threshold": True}, {"nut_position_mm": (t, x)}) == ""

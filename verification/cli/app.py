@@ -10,6 +10,7 @@ import importlib
 import sys
 from pathlib import Path
 
+from thsa_verify.verification.cli.helpfmt import Help
 from thsa_verify.verification.errors import InputError, SimulationDiverged
 
 # Subcommand modules, in the order they appear in --help. A module that is absent is skipped,
@@ -35,7 +36,11 @@ class _Parser(argparse.ArgumentParser):
 def build_parser() -> argparse.ArgumentParser:
     from thsa_verify import __version__
 
-    parser = _Parser(prog="verify", description="Requirements-traced verification of an electro-mechanical THSA.")
+    parser = _Parser(prog="verify", description="Requirements-traced verification of an electro-mechanical THSA.",
+                     epilog="start with:\n  verify simulate --list            the test cases\n"
+                            "  verify run                        verify every requirement; open build/reports/traceability.html\n"
+                            "  verify COMMAND --help             what a command does, with examples",
+                     formatter_class=Help)
     parser.add_argument("--version", action="version", version=f"thsa-verify {__version__}")
     parser.add_argument("--project", type=Path, default=None, metavar="DIR",
                         help="the verification project (default: the nearest thsa-verify.toml at or above the working directory)")

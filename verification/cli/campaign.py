@@ -1,15 +1,27 @@
 """`verify campaign SPEC`: a tolerance / Monte Carlo campaign on Dask, its statistics and its report."""
 from __future__ import annotations
 
+import argparse
 import json
 import sys
 from pathlib import Path
+
+from thsa_verify.verification.cli.helpfmt import Help
 
 DEFAULT_OUT = Path("build/campaigns")
 
 
 def register(sub) -> None:
-    p = sub.add_parser("campaign", help="Monte Carlo campaign over parameter tolerances on Dask: P(violation), margins, drivers")
+    p = sub.add_parser("campaign", help="Monte Carlo campaign over parameter tolerances on Dask: P(violation), margins, drivers",
+                       description="Draw the spec's parameter (and operating-condition) distributions, run every sample's "
+                                   "scenarios on a Dask cluster, and write DIR/results.json (failures / samples with "
+                                   "Clopper-Pearson bounds, margin quantiles, Spearman sensitivity with significance), "
+                                   "DIR/campaign.html and DIR/worst/*.yaml (replayable worst samples). Exit status 1 when a "
+                                   "declared P(violation) target is not demonstrated.",
+                       epilog="examples:\n  verify campaign tolerances --samples 200 --jobs 2\n"
+                              "  verify campaign tolerances --out build/campaigns/tol --resume\n"
+                              "  verify campaign tolerances --scheduler tcp://host:8786 --samples 100000",
+                       formatter_class=Help)
     p.add_argument("spec", metavar="SPEC.yaml", help="campaign spec (a file, or a name in verification/campaigns/)")
     p.add_argument("--samples", type=int, default=None, metavar="N", help="number of samples (default: the spec's)")
     p.add_argument("--seed", type=int, default=None, metavar="S", help="design seed (default: the spec's)")

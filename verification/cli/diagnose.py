@@ -1,10 +1,12 @@
 """`verify diagnose DATA.csv`: what the simulation gets wrong on measured data, its cause, and the gain."""
 from __future__ import annotations
 
+import argparse
 import json
 from datetime import datetime, timezone
 from pathlib import Path
 
+from thsa_verify.verification.cli.helpfmt import Help
 from thsa_verify.model.params import ConfigError, load_config
 
 from thsa_verify.verification.diagnosis.candidates import known_ids
@@ -12,8 +14,22 @@ from thsa_verify.verification.errors import InputError
 
 
 def register(sub) -> None:
-    p = sub.add_parser("diagnose", help="diagnose measured test-rig data: discrepancy, physical cause, extended model")
-    p.add_argument("data", metavar="DATA.csv", help="measured record in the brief's CSV format")
+    p = sub.add_parser("diagnose", help="diagnose measured test-rig data: discrepancy, physical cause, extended model",
+                       description="Replay a measured test-rig record through the base model, characterise where and how "
+                                   "the simulation misses the measurement, name the physical effect(s) that explain it (each "
+                                   "fitted with an interval and tested against the measurement noise), and write the "
+                                   "extended configuration that includes them.\n\n"
+                                   "DATA.csv: optional '# key: value' metadata lines, then one header row and one row per "
+                                   "sample. Required columns: time_s, speed_cmd_mm_s, load_force_N, trim_speed_mm_s, "
+                                   "motor_current_A; optional: nut_position_mm, motor_speed_rpm, lvdt_secondary_mm, "
+                                   "ratchet_upper_blocked, ratchet_lower_blocked. Signs: trim up positive, tensile load "
+                                   "positive, motor current positive when it drives the trim downward. "
+                                   "`verify simulate CASE --csv FILE` writes this format.",
+                       epilog="examples:\n  verify simulate paper-5.1-triangular-load --csv rig.csv   a record to try it on\n"
+                              "  verify diagnose rig.csv --out build/diagnosis        diagnosis.html + extended-config.yaml\n"
+                              "  verify diagnose rig.csv --effects noback_stribeck,load_path_backlash --json",
+                       formatter_class=Help)
+    p.add_argument("data", metavar="DATA.csv", help="measured record (columns in the description above)")
     p.add_argument("--baseline", default="baseline", help="model to start from: full | baseline | FILE (default baseline)")
     p.add_argument("--effects", default=None, metavar="ID,...",
                    help=f"candidates to consider (default all: {', '.join(known_ids())})")

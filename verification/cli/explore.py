@@ -9,16 +9,28 @@ too few valid examples to conclude (inconclusive), 4 when it had none (every sce
 """
 from __future__ import annotations
 
+import argparse
 import json
 import sys
 from pathlib import Path
 
+from thsa_verify.verification.cli.helpfmt import Help
 from thsa_verify.verification.errors import InputError
 from thsa_verify.verification.requirements.items import suggest
 
 
 def register(sub) -> None:
-    p = sub.add_parser("explore", help="search each requirement's exploration domain for a counterexample (Hypothesis)")
+    p = sub.add_parser("explore", help="search each requirement's exploration domain for a counterexample (Hypothesis)",
+                       description="Generate scenarios inside each requirement's 'exploration:' domain (loads, speeds, "
+                                   "fault times) with Hypothesis, run them through the model and judge them by the "
+                                   "requirement's criteria. A falsifying scenario is shrunk and written as a replayable case "
+                                   "file. Exit status 1 when a requirement was falsified, 0 otherwise, 2 on bad input.",
+                       epilog="examples:\n  verify explore                          every requirement with an exploration block (ci profile)\n"
+                              "  verify explore THSA-SAF-011 --profile deep --examples 2000\n"
+                              "  verify explore THSA-PER-001 --set noback.mu_s=0.01   explore a mutated model\n"
+                              "  verify simulate --case verification/cases/found/FILE.yaml   replay a counterexample\n"
+                              "  verify explore --promote verification/cases/found/FILE.yaml  keep it as a regression case",
+                       formatter_class=Help)
     p.add_argument("ids", nargs="*", metavar="ID", help="requirements to explore (default: every one with an exploration block)")
     p.add_argument("--profile", default="ci", choices=("ci", "deep"),
                    help="ci: fixed seed, derandomised, bounded; deep: thousands of examples, example database in .hypothesis/")

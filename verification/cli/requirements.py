@@ -6,8 +6,10 @@ import json
 import re
 import sys
 import time
+from datetime import datetime, timezone
 from pathlib import Path
 
+from thsa_verify.verification.cli.helpfmt import Help
 from thsa_verify.verification.errors import InputError
 from thsa_verify.verification.requirements.items import suggest
 
@@ -22,13 +24,31 @@ def _common(p: argparse.ArgumentParser, cases: bool = True) -> None:
 
 
 def register(sub) -> None:
-    p = sub.add_parser("check", help="check requirement items and test cases (schema, links, cycles, suspect items)")
+    p = sub.add_parser("check", help="check requirement items and test cases (schema, links, cycles, suspect items)",
+                       description="Read every requirement item and test case and report every problem at once, each "
+                                   "with file, line and field: schema errors, unknown metrics or units, links to missing "
+                                   "items or cases, derivation cycles, and suspect items (changed since their review "
+                                   "stamp). Exit status 2 when there is an error, 0 otherwise (suspect items are warnings).",
+                       epilog="examples:\n  verify check\n  verify check --requirements my/requirements --cases my/cases\n"
+                              "  verify check --results build/reports/results.json   also flag verdicts made from older files",
+                       formatter_class=Help)
     _common(p)
     p.add_argument("--results", type=Path, default=None, metavar="FILE",
                    help="also flag verdicts of this results.json that are stale against the current files")
     p.set_defaults(func=cmd_check)
 
-    p = sub.add_parser("run", help="verify every requirement against simulation evidence; write the reports")
+    p = sub.add_parser("run", help="verify every requirement against simulation evidence; write the reports",
+                       description="Run every test case linked to the (selected) requirements, judge every criterion "
+                                   "with its margin, roll parents up from their children, and write OUT/traceability.html "
+                                   "(open this first: the matrix, then each requirement's evidence), OUT/coverage.html "
+                                   "(what the cases did not reach), OUT/results.json and OUT/junit.xml. The first run "
+                                   "compiles the simulator (about 20-60 s, cached afterwards). Exit status 0 when every "
+                                   "requirement passes or is justified, 1 otherwise, 2 on bad input.",
+                       epilog="examples:\n  verify run                                   everything, reports in build/reports/\n"
+                              "  verify run --only THSA-SAF-001 --no-explore  one requirement and its children, no exploration\n"
+                              "  verify run --out build/new --jobs 2\n"
+                              "  verify run --campaigns --campaign-samples 200  add the statistical verdicts of the campaigns",
+                       formatter_class=Help)
     _common(p)
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output directory (default: the project's reports folder, build/reports/)")
     p.add_argument("--only", nargs="+", default=None, metavar="ID", help="verify only these requirements (and their children)")
@@ -48,23 +68,45 @@ def register(sub) -> None:
                         "evidence no mutant fails is 'evidence cannot fail' (a fail unless the item justifies it)")
     p.set_defaults(func=cmd_run)
 
-    p = sub.add_parser("review", help="re-stamp reviewed items: rewrites only their 'reviewed:' line")
-    p.add_argument("ids", nargs="+", metavar="ID")
+    p = sub.add_parser("review", help="record a review: re-stamp items (only their 'reviewed:' line) and log reviewer and date",
+                       description="After reviewing an item (typically a suspect one), record it: the item's 'reviewed:' "
+                                   "line gets the stamp of its current normative content (text, criteria, links, "
+                                   "justification); every other byte of the file stays. The reviewer, the UTC date and "
+                                   "the reviewed content go to reviews/ID.json beside the item, so a later change shows "
+                                   "as a diff against what was reviewed.",
+                       epilog="example: verify review THSA-SAF-011 --by 'A. Reviewer'", formatter_class=Help)
+    p.add_argument("ids", nargs="+", metavar="ID", help="the reviewed items")
+    p.add_argument("--by", default=None, metavar="NAME",
+                   help="who reviewed (default: git config user.name, else $USER)")
     _common(p, cases=True)
     p.set_defaults(func=cmd_review)
 
-    p = sub.add_parser("diff", help="status and margin changes between two results.json files")
-    p.add_argument("old", type=Path, metavar="OLD")
-    p.add_argument("new", type=Path, metavar="NEW")
+    p = sub.add_parser("diff", help="status and margin changes between two results.json files",
+                       description="Compare two results.json files requirement by requirement: status changes and margin "
+                                   "changes, shrinking margins first. Exit status 1 when a status got worse, a margin went "
+                                   "negative or a positive margin fell by more than --threshold, else 0. Keep a copy of the "
+                                   "old results before re-running, e.g. cp build/reports/results.json old-results.json.",
+                       epilog="examples:\n  cp build/reports/results.json old-results.json && verify run\n"
+                              "  verify diff old-results.json build/reports/results.json\n"
+                              "  verify diff old-results.json build/reports/results.json --threshold 0.1 --json",
+                       formatter_class=Help)
+    p.add_argument("old", type=Path, metavar="OLD", help="the earlier results.json (a copy kept before re-running)")
+    p.add_argument("new", type=Path, metavar="NEW", help="the new results.json")
     p.add_argument("--threshold", type=float, default=0.25, metavar="F",
                    help="flag a still-positive margin that fell by more than this fraction (default 0.25)")
     p.add_argument("--json", action="store_true", help="print the rows as JSON")
     p.set_defaults(func=cmd_diff)
 
-    p = sub.add_parser("export", help="export the requirement items and links as ReqIF and/or CSV")
+    p = sub.add_parser("export", help="export the requirement items and links as ReqIF and/or CSV",
+                       description="Write the requirement items, their derivation links and their 'verified by' links to "
+                                   "test cases as ReqIF 1.2 (imports into DOORS, Polarion, StrictDoc) and/or as CSV (one row "
+                                   "per item).",
+                       epilog="examples:\n  verify export --reqif thsa.reqif\n  verify export --reqif thsa.reqif --csv thsa.csv\n"
+                              "  strictdoc convert thsa.reqif sdoc/     (read it back with StrictDoc)",
+                       formatter_class=Help)
     _common(p, cases=True)
-    p.add_argument("--reqif", type=Path, default=None, metavar="FILE")
-    p.add_argument("--csv", type=Path, default=None, metavar="FILE")
+    p.add_argument("--reqif", type=Path, default=None, metavar="FILE", help="write ReqIF 1.2 XML to FILE")
+    p.add_argument("--csv", type=Path, default=None, metavar="FILE", help="write CSV to FILE")
     p.set_defaults(func=cmd_export)
 
 
@@ -206,9 +248,10 @@ def restamp_text(text: str, stamp: str) -> str:
 
 
 def cmd_review(args) -> int:
-    from thsa_verify.verification.requirements.fingerprint import review_stamp
+    from thsa_verify.verification.requirements.fingerprint import record_review, review_stamp
     from thsa_verify.verification.requirements.items import load_requirements
 
+    reviewer = _reviewer(args.by)
     checked = _checked(args)
     by_id = checked.by_id
     for rid in args.ids:
@@ -220,18 +263,38 @@ def cmd_review(args) -> int:
         if own:
             _print_problems(own)
             raise InputError(f"'{rid}' has {len(own)} error(s); fix them before reviewing it", path=str(req.path))
+    when = datetime.now(timezone.utc).strftime("%Y-%m-%d")
     for rid in args.ids:
         req = by_id[rid]
         stamp = review_stamp(req)
         text = req.path.read_text(encoding="utf-8")
         req.path.write_text(restamp_text(text, stamp), encoding="utf-8")
         was = "" if req.reviewed == stamp else f" (was {req.reviewed or 'unreviewed'})"
-        print(f"{rid}: reviewed {stamp}{was}  {req.path}")
+        print(f"{rid}: reviewed {stamp} by {reviewer} on {when}{was}  {req.path}")
     again = {r.id: r for r in load_requirements(args.requirements).requirements}
     bad = [rid for rid in args.ids if again.get(rid) is None or again[rid].reviewed != review_stamp(again[rid])]
     if bad:
         raise InputError(f"re-stamping did not take for {', '.join(bad)}")
+    for rid in args.ids:
+        record_review(again[rid], reviewer, when)
     return 0
+
+
+def _reviewer(name: str | None) -> str:
+    import os
+    import subprocess
+
+    if name is not None:
+        if not name.strip():
+            raise InputError("must name the reviewer", field="--by")
+        return name.strip()
+    try:
+        proc = subprocess.run(["git", "config", "user.name"], capture_output=True, text=True, timeout=10)
+        if proc.returncode == 0 and proc.stdout.strip():
+            return proc.stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        pass
+    return os.environ.get("USER") or os.environ.get("USERNAME") or "unknown"
 
 
 def cmd_diff(args) -> int:

@@ -165,3 +165,29 @@ def run_case(case: Case, *, config: str | Config | None = None, sets=(), withs=(
         rec["phase"] = str(labels[k])
         faults.append(rec)
     return CaseRun(case.id, metrics, res.wall_s, fp, cfg.name, res, quadrants, modes, faults)
+
+
+# ---------------------------------------------------------------- first call: compile before timing
+COMPILE_ESTIMATE_S = (20, 60)  # numba compile of run_kernel: ~20 s on a free core, up to ~60 s on 2 busy cores
+
+
+def simulator_cached() -> bool:
+    """Whether numba's on-disk cache already holds the compiled kernel (else the first call compiles it)."""
+    from pathlib import Path
+
+    from thsa_verify.model.drivetrain import run_kernel
+
+    path = getattr(getattr(run_kernel, "stats", None), "cache_path", None)
+    return bool(path) and any(Path(path).glob("drivetrain.run_kernel-*.nbi"))
+
+
+def warm_up() -> float:
+    """Compile (or load from the cache) the simulator kernel and the speed-loop design with a 10 ms run,
+    so that neither lands in the first case's run time. Returns the seconds it took."""
+    from thsa_verify.model.params import load_config
+    from thsa_verify.model.scenario import Scenario
+
+    start = time.perf_counter()
+    simulate(load_config("baseline"), Scenario(duration_s=0.01, command={"shape": "constant", "value": 0.0},
+                                               load={"shape": "constant", "value": 0.0}))
+    return time.perf_counter() - start

@@ -20,7 +20,7 @@ from thsa_verify.verification.evidence.coverage import compute_coverage, load_ba
 from thsa_verify.verification.errors import EvidenceError, InputError, SimulationDiverged
 from thsa_verify.verification.evidence.evaluate import (CAMPAIGN, ERROR, EXPLORATION, FAIL, INCONCLUSIVE, JUSTIFIED, MUTATION,
                                                         NOT_RUN, CaseOutcome, Evaluation, closure, evaluate, needed_cases)
-from thsa_verify.verification.requirements.fingerprint import case_definition_fingerprint
+from thsa_verify.verification.requirements.fingerprint import case_definition_fingerprint, review_info
 from thsa_verify.verification.requirements.integrity import Checked, children_of
 
 SERIES_BUCKETS = 500
@@ -113,6 +113,10 @@ def outcome_from_run(case, run) -> CaseOutcome:
     if result is not None:
         chans = getattr(result, "channels", {}) or {}
         series = {name: decimate(result.t, chans[name]) for name in PLOT_CHANNELS if name in chans}
+        if "speed_cmd_mm_s" in chans and "trim_speed_mm_s" in chans:  # what E_vmax is taken of, for its plot
+            import numpy as np
+
+            series["tracking_error_mm_s"] = decimate(result.t, np.asarray(chans["speed_cmd_mm_s"]) - np.asarray(chans["trim_speed_mm_s"]))
         speed = chans.get("speed_cmd_mm_s", chans.get("trim_speed_mm_s"))
         if speed is not None and "load_force_N" in chans:
             bands = band_fractions(result.t, speed, chans["load_force_N"])
@@ -148,12 +152,38 @@ def default_evidence() -> Evidence:
     return run_case
 
 
+def prepare_simulator(progress: Progress | None = None) -> float:
+    """Compile the simulator (first run) or load it from numba's cache, saying so with an estimate,
+    before any case is timed; returns the seconds it took."""
+    from thsa_verify.verification.evidence.case_run import COMPILE_ESTIMATE_S, simulator_cached, warm_up
+
+    cached = simulator_cached()
+    if progress:
+        progress("loading the compiled simulator ..." if cached else
+                 f"compiling the simulator (first run only, about {COMPILE_ESTIMATE_S[0]}-{COMPILE_ESTIMATE_S[1]} s; "
+                 "cached on disk afterwards) ...")
+    took = warm_up()
+    if progress:
+        progress(f"simulator {'loaded' if cached else 'compiled'} in {took:.1f} s (not counted in any case's run time)")
+    return took
+
+
+def _warm_worker() -> None:
+    """Pool initializer: each worker process loads the cached kernel before its first case is timed."""
+    from thsa_verify.verification.evidence.case_run import warm_up
+
+    warm_up()
+
+
 def run_cases(cases: list, evidence: Evidence | None = None, jobs: int | None = None,
               progress: Progress | None = None) -> dict[str, CaseOutcome]:
+    default = evidence is None
     evidence = evidence or default_evidence()
     jobs = max(1, jobs or os.cpu_count() or 1)
     total = len(cases)
     out: dict[str, CaseOutcome] = {}
+    if default and total:
+        prepare_simulator(progress)
 
     def note(oc: CaseOutcome) -> None:
         out[oc.case_id] = oc
@@ -165,7 +195,7 @@ def run_cases(cases: list, evidence: Evidence | None = None, jobs: int | None = 
         for case in cases:
             note(run_one(evidence, case))
     else:
-        with ProcessPoolExecutor(max_workers=min(jobs, total)) as pool:
+        with ProcessPoolExecutor(max_workers=min(jobs, total), initializer=_warm_worker if default else None) as pool:
             futures = {pool.submit(run_one, evidence, case): case.id for case in cases}
             from concurrent.futures import as_completed
 
@@ -187,6 +217,26 @@ def _finite(obj: Any) -> Any:
     if isinstance(obj, list):
         return [_finite(v) for v in obj]
     return _num(obj)
+
+
+def _review(req) -> dict | None:
+    """Reviewer, date and, for an item changed since its review, the diff against the reviewed content."""
+    try:
+        return _finite(_plain(review_info(req)))
+    except (OSError, ValueError, TypeError, AttributeError):
+        return None
+
+
+def _plot_context(case) -> dict:
+    """What the criterion plots need of a case beyond its metrics: the tracking amplitude and the hold window."""
+    raw = getattr(case, "raw", None) or {}
+    amp = None
+    if getattr(case, "kind", "") == "simulation":
+        try:
+            amp = float(case.amplitude_mm_s)
+        except (KeyError, TypeError, ValueError, AttributeError):
+            amp = None
+    return {"amplitude_mm_s": amp, "hold_window_s": _plain(raw.get("hold_window_s"))}
 
 
 def results_dict(ev: Evaluation, checked: Checked, generated_at: str | None = None,
@@ -212,7 +262,7 @@ def results_dict(ev: Evaluation, checked: Checked, generated_at: str | None = No
             "suspect_reasons": v.suspect_reasons, "margin": _num(v.margin), "reason": v.reason,
             "justification": None if r.justification is None else {
                 "reason": r.justification.reason, "approved_by": r.justification.approved_by, "reference": r.justification.reference},
-            "fingerprint": v.stamp, "file": Path(r.path).name,
+            "fingerprint": v.stamp, "file": Path(r.path).name, "review": _review(r),
             "criteria": [{
                 "metric": c.criterion.metric, "op": c.criterion.op, "threshold": c.criterion.threshold, "unit": c.criterion.unit,
                 "value": _finite(c.value), "margin": _num(c.margin), "normalised_margin": _num(c.normalised),
@@ -238,6 +288,7 @@ def results_dict(ev: Evaluation, checked: Checked, generated_at: str | None = No
             "quadrants": _finite(dict(sorted(oc.quadrants.items()))), "noback_modes": oc.noback_modes,
             "faults": _finite(oc.faults), "load_bands": _finite(dict(sorted(oc.bands.items()))),
             "details": _finite(oc.details),
+            **_plot_context(case),
         })
     summary = ev.summary()
     summary["exit_status"] = ev.exit_status()

@@ -1,4 +1,9 @@
-"""Export requirement items and their links for requirement tools: ReqIF (DOORS, Polarion) and CSV."""
+"""Export requirement items and their links for requirement tools: ReqIF (DOORS, Polarion, StrictDoc) and CSV.
+
+An attribute with nothing to say (no review stamp yet, no justification) is left out of the spec
+object rather than written as an empty ``THE-VALUE=""``: ReqIF allows a missing value, and real
+importers (StrictDoc) reject empty fields.
+"""
 from __future__ import annotations
 
 import csv
@@ -103,8 +108,8 @@ def to_reqif(reqs: list[Requirement], cases: Mapping | None = None, title: str =
     by_id = {r.id: r for r in reqs}
     objects = []
     for r in sorted(reqs, key=lambda r: r.id):
-        attrs = [SpecObjectAttribute(SpecObjectAttributeType.STRING, d.identifier, get(r))
-                 for d, (_, get) in zip(attr_defs, REQIF_ATTRIBUTES)]
+        attrs = [SpecObjectAttribute(SpecObjectAttributeType.STRING, d.identifier, value)
+                 for d, (_, get) in zip(attr_defs, REQIF_ATTRIBUTES) if (value := get(r))]  # no empty THE-VALUE
         objects.append(ReqIFSpecObject(identifier=_ident("SO", r.id), attributes=attrs, spec_object_type=obj_type.identifier,
                                        long_name=html.escape(r.id), last_change=now))
     relations = [ReqIFSpecRelation(identifier=_ident("SR", f"{r.id}->{p}"), relation_type_ref=rel_type.identifier,
@@ -114,8 +119,8 @@ def to_reqif(reqs: list[Requirement], cases: Mapping | None = None, title: str =
     cases = cases or {}
     linked = sorted({cid for r in reqs for cid in r.verified_by if cid in cases})
     for cid in linked:
-        attrs = [SpecObjectAttribute(SpecObjectAttributeType.STRING, d.identifier, get(cases[cid]))
-                 for d, (_, get) in zip(case_defs, CASE_ATTRIBUTES)]
+        attrs = [SpecObjectAttribute(SpecObjectAttributeType.STRING, d.identifier, value)
+                 for d, (_, get) in zip(case_defs, CASE_ATTRIBUTES) if (value := get(cases[cid]))]
         objects.append(ReqIFSpecObject(identifier=_ident("TC", cid), attributes=attrs, spec_object_type=case_type.identifier,
                                        long_name=html.escape(cid), last_change=now))
     relations += [ReqIFSpecRelation(identifier=_ident("SV", f"{r.id}->{cid}"), relation_type_ref=ver_type.identifier,
