@@ -19,7 +19,7 @@ from thsa_verify.reports.provenance import collect
 from thsa_verify.reports.svg import slug
 
 TEMPLATES = Path(__file__).resolve().parent / "templates"
-STATUSES = ("pass", "fail", "inconclusive", "not-run", "justified")
+STATUSES = ("pass", "fail", "inconclusive", "error", "not-run", "justified")
 
 
 def _margin(x: Any) -> str:
@@ -149,6 +149,8 @@ def render_traceability(results: Mapping, plots: Mapping[str, str], criterion_pl
             headers[col] = reports[col]
         elif col in case_ids:
             headers[col] = f"#case-{col}"
+        elif col == "mutation":
+            headers[col] = "#mutation"
         else:
             headers[col] = "#exploration"
     return environment().get_template("traceability.html.j2").render(
@@ -156,6 +158,7 @@ def render_traceability(results: Mapping, plots: Mapping[str, str], criterion_pl
         headers=headers, evidence_rows=evidence_rows, search_text=_search_text,
         cases=results["cases"], case_ids=case_ids, statuses=STATUSES,
         explored=[r for r in reqs if r.get("exploration")],
+        mutated=[r for r in reqs if any(c["case"] == "mutation" for c in r["criteria"])],
         types=sorted({r["type"] for r in reqs}), levels=sorted({r["level"] for r in reqs}),
         plots={k: Markup(v) for k, v in plots.items()},
         criterion_plots={k: Markup(v) for k, v in (criterion_plots or {}).items()},
@@ -195,6 +198,7 @@ def coverage_view(results: Mapping) -> dict:
         else:
             uncovered.append(u)
     cov["uncovered"], cov["by_exploration"] = uncovered, by_exploration
+    cov["explored_counts"] = {"fault_phases": sum(u["area"] == "fault x phase" for u in by_exploration)}
     cov["explored_faults"] = explored_faults
     return cov
 

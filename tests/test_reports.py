@@ -192,3 +192,21 @@ def test_criterion_plot_shows_threshold_window_and_the_point_in_the_metric_unit(
     failed = criterion_svg("q", case, {**crit, "threshold": 2.0, "status": "fail"}, {"nut_position_mm": (t, x)})
     assert "failing region" in _svg_numbers(failed)
     assert criterion_svg("r", case, {**crit, "metric": "frozen", "threshold": True}, {"nut_position_mm": (t, x)}) == ""
+
+
+def test_coverage_counts_what_exploration_reached_and_links_names(tmp_path):
+    from thsa_verify.reports.render import render_coverage
+
+    _, res, _ = run(tmp_path / "req", tmp_path / "out")
+    assert any(u["item"] == "internal_jam during up-tension" for u in res["coverage"]["uncovered"])
+    res["coverage"]["exploration"] = [{"id": "THSA-SAF-011", "strategy": "fault", "examples": 40, "falsified": False,
+                                       "quadrants": {"up-tension": 12}, "fault_phases": {"internal_jam|up-tension": 8},
+                                       "counterexample": None}]
+    html = render_coverage(res)
+    uncovered = html[html.index('id="uncovered"'):html.index("Covered by exploration only")]
+    assert "internal_jam during up-tension" not in uncovered
+    assert "internal_jam during up-tension &mdash; no test case; reached by exploration of THSA-SAF-011 (8)" in html
+    assert "(+1 by exploration only)" in html and 'class="explored">exploration: THSA-SAF-011 (8)' in html
+    assert '<a href="traceability.html#req-THSA-SAF-011">THSA-SAF-011</a>' in html
+    assert '<a href="traceability.html#case-jam-a">jam-a</a>' in html
+    assert 'class="fail">none' not in html and 'class="none"></td>' not in html  # one style for every uncovered cell

@@ -8,7 +8,7 @@ import pytest
 
 from thsa_verify.verification.cli import app as cli
 
-COMMANDS = ("init", "simulate", "check", "run", "review", "diff", "export", "explore", "diagnose", "campaign")
+COMMANDS = ("init", "simulate", "check", "run", "review", "diff", "export", "explore", "diagnose", "campaign", "mutate")
 
 
 @pytest.mark.parametrize("command", COMMANDS)

@@ -12,12 +12,21 @@ import json
 import sys
 from pathlib import Path
 
+from thsa_verify.verification.cli.helpfmt import Help
 from thsa_verify.verification.errors import InputError
 from thsa_verify.verification.requirements.items import suggest
 
 
 def register(sub) -> None:
-    p = sub.add_parser("mutate", help="run each requirement's evidence against the design-fault mutants: which evidence can fail")
+    p = sub.add_parser("mutate", help="run each requirement's evidence against the design-fault mutants: which evidence can fail",
+                       description="Run every requirement's evidence against each design-fault mutant of the catalogue (a "
+                                   "model with one plausible design fault, each with its physical reason) and print the kill "
+                                   "matrix: per requirement the mutants its evidence catches, per mutant the requirements that "
+                                   "catch it. Evidence no mutant can fail shows nothing. Exit status 0 when every requirement "
+                                   "is killed (or justified) and every mutant is killed (or declared equivalent), 1 otherwise.",
+                       epilog="examples:\n  verify mutate\n  verify mutate --only THSA-SAF-011 --json\n"
+                              "  verify run --mutants                 the same verdicts as a 'mutation' column of the matrix",
+                       formatter_class=Help)
     p.add_argument("--only", nargs="+", default=None, metavar="ID", help="these requirements (and their children) only")
     p.add_argument("--mutants", nargs="+", default=None, metavar="MUTANT", help="these mutants only (default: the whole catalogue)")
     p.add_argument("--catalogue", type=Path, default=None, metavar="FILE",

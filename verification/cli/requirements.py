@@ -232,6 +232,8 @@ def cmd_run(args) -> int:
           f"{s['suspect']} suspect; {s['cases']} cases in {time.perf_counter() - start:.1f} s; reports in {args.out}/")
     if not getattr(args, "mutants", False):
         print("mutation adequacy not assessed in this run (verify run --mutants, or verify mutate)")
+    print(f"open {Path(args.out) / 'traceability.html'} (the matrix and each requirement's evidence), "
+          f"then {Path(args.out) / 'coverage.html'} (what no case reached)")
     return ev.exit_status()
 
 
