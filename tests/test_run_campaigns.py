@@ -98,7 +98,7 @@ def test_a_violated_target_fails_the_requirement_and_the_matrix_shows_the_campai
     assert f"upper bound 1 at 95 % with {SAMPLES} samples" in r["THSA-PER-001"]["reason"]
     assert ev.exit_status() == 1
     html = (out / "traceability.html").read_text()
-    assert f'<a href="{cv["report"]}">campaign:tiny</a>' in html  # the column, linked to the campaign report
+    assert f'<a href="{cv["report"]}" title="campaign:tiny">campaign:<wbr>tiny</a>' in html  # the column, linked to the campaign report
     assert f'<td class="cell fail" title="P(violation) &lt;= 1 (95 %) with {SAMPLES}/{SAMPLES} failures' in html
     assert f'<td class="cell pass" title="P(violation) &lt;= {clopper_pearson_upper(0, SAMPLES):.4g} (95 %)' in html
     junit = (out / "junit.xml").read_text()

@@ -150,7 +150,8 @@ def test_outcome_keeps_metrics_coverage_facts_and_a_decimated_series():
                      noback_modes=[["up-tension", "lower", "freewheeling"]], faults=[{"kind": "external_jam", "time_s": 1.0, "phase": "up-tension"}])
     oc = outcome_from_run(case, fake_evidence(case))
     assert oc.metrics == {"E_vmax_pct": 3.0} and oc.noback_modes == [["up-tension", "lower", "freewheeling"]]
-    assert set(oc.series) == {"speed_cmd_mm_s", "trim_speed_mm_s", "load_force_N", "motor_current_A"}
+    assert set(oc.series) == {"speed_cmd_mm_s", "trim_speed_mm_s", "load_force_N", "motor_current_A",
+                              "tracking_error_mm_s"}  # command - trim speed: what E_vmax is taken of, for its plot
     assert sum(oc.bands.values()) == pytest.approx(1.0, abs=0.01)
     assert set(k.split("|")[0] for k in oc.bands) == {"up-tension", "up-compression", "down-tension", "down-compression"}
 
