@@ -177,8 +177,11 @@ def simulator_cached() -> bool:
 
     from thsa_verify.model.drivetrain import run_kernel
 
-    path = getattr(getattr(run_kernel, "stats", None), "cache_path", None)
-    return bool(path) and any(Path(path).glob("drivetrain.run_kernel-*.nbi"))
+    try:  # numba's index is keyed by the source file's stamp: an index of an older source is empty
+        return bool(run_kernel._cache._cache_file._load_index())
+    except Exception:  # noqa: BLE001 - a probe of numba internals; if they moved, judge by the files
+        path = getattr(getattr(run_kernel, "stats", None), "cache_path", None)
+        return bool(path) and any(Path(path).glob("drivetrain.run_kernel-*.nbi"))
 
 
 def warm_up() -> float:
