@@ -173,6 +173,9 @@ def criterion_svg(prefix: str, case: Mapping, crit: Mapping, series: Mapping[str
                 lo, hi = tf - 0.5, min(float(t[-1]), tf + max(thr, value if isinstance(value, (int, float)) else 0) + 0.6)
                 ax.set_xlim(max(float(t[0]), lo), hi)
         else:
+            for k, f in enumerate(f for f in case.get("faults") or [] if isinstance(f.get("time_s"), (int, float))):
+                ax.axvline(f["time_s"], color=FAULT_COLOR, linestyle="--", linewidth=0.8,
+                           label=f"{f.get('kind', 'fault')} injected".replace("_", " ") if k == 0 else None)
             th = thr * thr_scale
             if window is not None:
                 ax.axvspan(window[0], window[1], color=WINDOW_COLOR, alpha=0.10, label="metric window")

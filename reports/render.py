@@ -111,16 +111,18 @@ def matrix_rows(requirements: list[Mapping]) -> list[dict]:
 
 
 def evidence_rows(r: Mapping) -> list[dict]:
-    """The requirement's criteria grouped by case (stable), the first row of each case carrying its anchor."""
-    order: dict[str, int] = {}
-    for c in r["criteria"]:
-        order.setdefault(c["case"], len(order))
-    rows, seen = [], set()
-    for i, c in sorted(enumerate(r["criteria"]), key=lambda ic: order[ic[1]["case"]]):
-        first = c["case"] not in seen
-        seen.add(c["case"])
-        rows.append({"c": c, "key": f"{r['id']}#{i}", "anchor": evidence_anchor(r["id"], c["case"]) if first else None,
-                     "span": sum(1 for x in r["criteria"] if x["case"] == c["case"]) if first else 0})
+    """The requirement's criteria grouped by case (first-seen order): each case's criterion rows, the first
+    carrying the case x criterion anchor, then that case's plot rows (``plot`` True), so a plot never splits
+    the rows of its case."""
+    order: dict[str, list[int]] = {}
+    for i, c in enumerate(r["criteria"]):
+        order.setdefault(c["case"], []).append(i)
+    rows = []
+    for case, idx in order.items():
+        for k, i in enumerate(idx):
+            rows.append({"c": r["criteria"][i], "key": f"{r['id']}#{i}", "plot": False,
+                         "anchor": evidence_anchor(r["id"], case) if k == 0 else None})
+        rows += [{"c": r["criteria"][i], "key": f"{r['id']}#{i}", "plot": True, "anchor": None} for i in idx]
     return rows
 
 

@@ -210,3 +210,15 @@ def test_coverage_counts_what_exploration_reached_and_links_names(tmp_path):
     assert '<a href="traceability.html#req-THSA-SAF-011">THSA-SAF-011</a>' in html
     assert '<a href="traceability.html#case-jam-a">jam-a</a>' in html
     assert 'class="fail">none' not in html and 'class="none"></td>' not in html  # one style for every uncovered cell
+
+
+def test_evidence_rows_keep_a_cases_criteria_together_and_anchor_the_first():
+    from thsa_verify.reports.render import evidence_rows
+
+    crit = lambda case, m: {"case": case, "metric": m}  # noqa: E731
+    r = {"id": "R-1", "criteria": [crit("a", "m1"), crit("b", "m1"), crit("a", "m2")]}
+    rows = evidence_rows(r)
+    assert [(x["c"]["case"], x["c"]["metric"], x["plot"]) for x in rows] == [
+        ("a", "m1", False), ("a", "m2", False), ("a", "m1", True), ("a", "m2", True), ("b", "m1", False), ("b", "m1", True)]
+    assert [x["anchor"] for x in rows if x["anchor"]] == ["ev-R-1-a", "ev-R-1-b"]
+    assert [x["key"] for x in rows if x["plot"]] == ["R-1#0", "R-1#2", "R-1#1"]
