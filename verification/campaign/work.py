@@ -91,6 +91,9 @@ def run_sample(job: Job, index: int, values) -> dict:
     try:
         for case in job.cases:
             run = run_case(vary_case(case, conditions), config=base_config(case.config), sets=sets, dt=job.dt_s)
+            lacking = sorted(m for m in needed[case.id] if m in run.not_applicable)
+            if lacking:  # the model under test cannot give them: an error sample, never a judged one
+                raise InputError(f"case {case.id}: not applicable: " + "; ".join(f"{m}: {run.not_applicable[m]}" for m in lacking))
             metrics[case.id] = {m: run.metrics.get(m) for m in sorted(needed[case.id])}
     except (SimulationDiverged, InputError) as exc:
         return {"index": int(index), "params": params, "error": str(exc), "requirements": {}, "metrics": metrics,

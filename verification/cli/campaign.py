@@ -32,6 +32,9 @@ def register(sub) -> None:
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help=f"output directory (default: {DEFAULT_OUT}/<spec id>/)")
     p.add_argument("--json", action="store_true", help="print the results (statistics) as JSON on stdout")
     p.add_argument("--resume", action="store_true", help="continue a stopped campaign in DIR without recomputing its finished samples")
+    from thsa_verify.verification.model_under_test.cli import add_model_options
+
+    add_model_options(p)
     p.set_defaults(func=run)
 
 
@@ -43,6 +46,9 @@ def run(args) -> int:
     if args.seed is not None and args.seed < 0:
         raise InputError("must not be negative", field="--seed")
     spec = load_spec(args.spec).with_overrides(args.samples, args.seed)
+    from thsa_verify.verification.model_under_test.cli import activate_from
+
+    activate_from(args)  # the model under test of the campaign's workers too (exported in the environment)
     from thsa_verify.verification import project
 
     out = args.out or project.current().root / DEFAULT_OUT / spec.id

@@ -16,6 +16,7 @@ from pathlib import Path
 
 from thsa_verify.verification.cli.helpfmt import Help
 from thsa_verify.verification.errors import InputError
+from thsa_verify.verification.model_under_test.cli import activate_from, add_model_options
 from thsa_verify.verification.requirements.items import suggest
 
 
@@ -44,12 +45,14 @@ def register(sub) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--promote", type=Path, default=None, metavar="FILE",
                    help="copy a found case into verification/cases/ as a regression case linked to its requirement")
+    add_model_options(p)
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
     if args.promote is not None:
         return _promote(args)
+    activate_from(args)
     from thsa_verify.verification.exploration.explore import found_dir, merge_scoped, run_tasks, tasks_for
     from thsa_verify.verification.evidence.evaluate import EXIT, exploration_status, worst
     from thsa_verify.verification.requirements.integrity import load_cases_checked

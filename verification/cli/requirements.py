@@ -11,6 +11,7 @@ from pathlib import Path
 
 from thsa_verify.verification.cli.helpfmt import Help
 from thsa_verify.verification.errors import InputError
+from thsa_verify.verification.model_under_test.cli import activate_from, add_export_options, add_model_options
 from thsa_verify.verification.requirements.items import suggest
 
 
@@ -66,6 +67,7 @@ def register(sub) -> None:
     p.add_argument("--mutants", action="store_true",
                    help="also run every requirement's evidence against the design-fault mutants (verify mutate): "
                         "evidence no mutant fails is 'evidence cannot fail' (a fail unless the item justifies it)")
+    add_model_options(p)
     p.set_defaults(func=cmd_run)
 
     p = sub.add_parser("review", help="record a review: re-stamp items (only their 'reviewed:' line) and log reviewer and date",
@@ -107,6 +109,7 @@ def register(sub) -> None:
     _common(p, cases=True)
     p.add_argument("--reqif", type=Path, default=None, metavar="FILE", help="write ReqIF 1.2 XML to FILE")
     p.add_argument("--csv", type=Path, default=None, metavar="FILE", help="write CSV to FILE")
+    add_export_options(p)
     p.set_defaults(func=cmd_export)
 
 
@@ -197,6 +200,7 @@ def cmd_run(args) -> int:
 
         args.out = project.current().reports
     ensure_writable(args.out)
+    model = activate_from(args)  # the model under test, checked before any case runs (verification/model_under_test)
     show, tty = _progress()
     from thsa_verify.verification.exploration.explore import run_hook  # issue 5: the ci exploration profile, counterexamples under OUT/found/
 
@@ -221,14 +225,18 @@ def cmd_run(args) -> int:
     if tty:
         print()
     results = write_artifacts(args.out, ev, checked)
+    if model.kind != "native":
+        print(f"model under test: {model.describe()} ({model.identity().get('generation_tool')}, "
+              f"FMI {model.identity().get('fmi_version')}, GUID {model.identity().get('guid')})")
     for r in results["requirements"]:
         m = "—" if r["margin"] is None else "0.000" if r["margin"] == 0 else f"{r['margin']:+.3f}"
         flag = " [suspect]" if r["suspect"] else ""
         why = f"  ({r['reason']})" if r["status"] != "pass" and r["reason"] else ""
         print(f"{r['status']:>9}  {m:>8}  {r['id']}  {r['title']}{flag}{why}")
     s = results["summary"]
+    na = f"{s['not_applicable']} not applicable, " if s.get("not_applicable") else ""
     print(f"{s['passed']} passed, {s['failed']} failed, {s['justified']} justified, {s['inconclusive']} inconclusive, "
-          f"{s['errors']} error(s), {s['not_run']} not run, "
+          f"{s['errors']} error(s), {s['not_run']} not run, {na}"
           f"{s['suspect']} suspect; {s['cases']} cases in {time.perf_counter() - start:.1f} s; reports in {args.out}/")
     if not getattr(args, "mutants", False):
         print("mutation adequacy not assessed in this run (verify run --mutants, or verify mutate)")
@@ -317,8 +325,14 @@ def cmd_export(args) -> int:
     from thsa_verify.verification.requirements.integrity import check_all, load_cases_checked
     from thsa_verify.verification.requirements.items import load_requirements
 
+    if args.fmu is not None:
+        from thsa_verify.verification.model_under_test.cli import export_fmu_command
+
+        export_fmu_command(args)
+        if args.reqif is None and args.csv is None:
+            return 0
     if args.reqif is None and args.csv is None:
-        raise InputError("give --reqif FILE and/or --csv FILE")
+        raise InputError("give --reqif FILE, --csv FILE and/or --fmu FILE")
     loaded = load_requirements(args.requirements)
     errors = [p for p in loaded.problems if p.level == "error"]
     if errors:

@@ -12,6 +12,7 @@ from thsa_verify.model.effects import help_text
 from thsa_verify.verification.errors import InputError
 from thsa_verify.verification.evidence.case_run import run_case
 from thsa_verify.verification.evidence.cases import load_case
+from thsa_verify.verification.model_under_test.cli import activate_from, add_model_options
 
 INDEX_KEYS = ("I_mo_A", "I_ma_A", "E_vmax_pct", "E_vmean_pct", "t_bf_l_s", "t_bf_u_s", "t_fb_l_s", "t_fb_u_s")
 FAULT_KEYS = ("detected", "monitor", "detection_time_s", "frozen", "post_freeze_drift_mm")
@@ -62,6 +63,7 @@ def register(sub) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--csv", metavar="FILE", help="write the time series in the measured-data format")
     p.add_argument("--plot", metavar="FILE.png", help="draw the paper-style panels")
+    add_model_options(p)
     p.set_defaults(func=run)
 
 
@@ -119,6 +121,7 @@ def run(args) -> int:
     if bool(args.case) == bool(args.case_file):
         raise InputError("give a case id or --case FILE (one of them); `verify simulate --list` lists the cases")
     case = load_case(args.case_file or args.case)
+    model = activate_from(args)  # the model under test (verification/model_under_test)
     if case.kind != "simulation":
         raise InputError(f"case '{case.id}' is an analysis, not a simulation; `verify run` evaluates it")
     _prepare(args.json)
@@ -134,6 +137,9 @@ def run(args) -> int:
         "metrics": cr.metrics,
         "fingerprint": cr.fingerprint,
     }
+    if model.kind != "native":
+        out["model_under_test"] = model.identity()
+        out["not_applicable"] = cr.not_applicable
     paper = _paper_rows(case.id, cr.config_name, args.sets, args.withs)
     if paper:
         out["paper"] = {label: values for label, values in paper}
@@ -153,7 +159,8 @@ def run(args) -> int:
     if args.json:
         print(json.dumps(out, indent=None, sort_keys=False))
         return 0
-    print(f"{case.id} [{cr.config_name}]  {res.sim_time_s:g} s simulated in {res.wall_s:.3f} s "
+    on = f" on {model.describe()}" if model.kind != "native" else ""
+    print(f"{case.id} [{cr.config_name}]{on}  {res.sim_time_s:g} s simulated in {res.wall_s:.3f} s "
           f"(x{res.sim_time_s / max(res.wall_s, 1e-9):.0f} real time; total {time.perf_counter() - start:.2f} s)")
     legend = _legend()
     labels = [label for label, _ in paper]
@@ -171,6 +178,8 @@ def run(args) -> int:
         print(f"  (the paper's {PAPER_TABLE[case.id]} values apply to the shipped 'full' model without --set, "
               "and to its documented --with rows)")
     print("  '-': the event did not occur in this run (e.g. the upper ratchet never switches under tension)")
+    for k, why in sorted(cr.not_applicable.items()):
+        print(f"  {k}: not applicable ({why})")
     return 0
 
 

@@ -41,7 +41,11 @@ def classify_internal_jam(cfg: Config, force_N: float, dt: float = 5e-5) -> str:
     discrepancy to the jam monitor's angle threshold within MAX_LATE_DETECTION_S of the jam.
     """
     sc = Scenario(faults=(Fault("internal_jam", JAM_TIME_S, friction_force_N=force_N),), **JAM_SCENARIO)
-    r = simulate(cfg, sc, dt=dt)
+    from thsa_verify.verification.model_under_test.model import current as model_under_test
+
+    model = model_under_test()  # the sweep runs on the model under test (an FMU too, verification/model_under_test)
+    model.check_case(cfg, sc)
+    r = model.simulate(cfg, sc, dt=dt)
     s = r.summary
     if s["det_time"] >= 0:
         return "detected" if s["frozen"] > 0.5 else "undetected-harmful"

@@ -18,17 +18,19 @@ import numpy as np
 
 from thsa_verify.model.params import Config, ConfigError, resolve
 from thsa_verify.model.result import SimResult
-from thsa_verify.model.simulator import SimulationDiverged as _ModelDiverged, simulate
+from thsa_verify.model.simulator import SimulationDiverged as _ModelDiverged
 
 from thsa_verify.verification.evidence import metrics as M
 from thsa_verify.verification.evidence.analyses import ANALYSES
 from thsa_verify.verification.evidence.metric_registry import METRICS
 from thsa_verify.verification.evidence.cases import Case
 from thsa_verify.verification.errors import EvidenceError, InputError, SimulationDiverged
+from thsa_verify.verification.model_under_test.model import NotApplicable, current as model_under_test, drop_not_applicable
 
 QUADRANTS = ("up-tension", "up-compression", "down-tension", "down-compression")
 MONITOR_NAMES = {0: "none", 1: "jam", 2: "load_path"}
 SOLVER_VERSION = "semi-implicit-euler/1"
+EQUATION_ANALYSES = ("speed_loop_margins",)  # analyses of the built-in model's equations (the others simulate)
 
 
 @dataclass
@@ -43,6 +45,7 @@ class CaseRun:
     noback_modes: set = field(default_factory=set)
     faults: list[dict] = field(default_factory=list)
     details: dict = field(default_factory=dict)   # analysis detail (e.g. the jam sweep), shown with the evidence
+    not_applicable: dict = field(default_factory=dict)  # metric -> why the model under test cannot give it
 
 
 def case_config(case: Case, config: str | Config | None = None, sets=(), withs=()) -> Config:
@@ -55,6 +58,9 @@ def case_config(case: Case, config: str | Config | None = None, sets=(), withs=(
 
 def fingerprint(case: Case, cfg: Config, dt: float | None) -> str:
     data = {"case": case.definition_fingerprint(), "config": cfg.fingerprint(), "dt": dt, "solver": SOLVER_VERSION}
+    model = model_under_test()
+    if model.kind != "native":  # evidence from a model built elsewhere (verification/model_under_test) is another evidence
+        data["model"] = model.fingerprint()
     return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()[:16]
 
 
@@ -127,6 +133,9 @@ def run_case(case: Case, *, config: str | Config | None = None, sets=(), withs=(
     cfg = case_config(case, config, sets, withs)
     fp = fingerprint(case, cfg, dt)
     start = time.perf_counter()
+    model = model_under_test()
+    if case.kind == "analysis" and model.kind != "native" and case.raw["analysis"] in EQUATION_ANALYSES:
+        raise NotApplicable(f"analysis '{case.raw['analysis']}' studies the built-in model's equations, not {model.describe()}")
     if case.kind == "analysis":
         values = ANALYSES[case.raw["analysis"]](cfg)
         metrics = {k: (_r(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else v) for k, v in values.items()
@@ -135,7 +144,8 @@ def run_case(case: Case, *, config: str | Config | None = None, sets=(), withs=(
         run.details = {k: v for k, v in values.items() if k not in METRICS}
         return run
     try:
-        res = simulate(cfg, case.scenario, dt=dt)
+        model.check_case(cfg, case.scenario)
+        res = model.simulate(cfg, case.scenario, dt=dt)
     except _ModelDiverged as exc:
         raise SimulationDiverged(f"case '{case.id}': {exc}") from None
     except ValueError as exc:
@@ -144,13 +154,14 @@ def run_case(case: Case, *, config: str | Config | None = None, sets=(), withs=(
         raise EvidenceError(f"case '{case.id}': the kernel's event buffer overflowed: switching clocks, detections "
                             "and brake events after the buffer filled were lost, so the event metrics cannot be trusted")
     metrics = simulation_metrics(case, cfg, res)
+    not_applicable = drop_not_applicable(model, metrics)
     labels = quadrant_labels(res, case.amplitude_mm_s)
     n = max(len(labels), 1)
     quadrants = {q: round(float(np.count_nonzero(labels == q)) / n, 6) for q in QUADRANTS + ("stop",)}
     modes = set()
     for q in QUADRANTS + ("stop",):
         sel = labels == q
-        if not sel.any():
+        if not sel.any() or not {"ratchet_upper_blocked", "ratchet_lower_blocked"} <= model.channels:
             continue
         for ratchet, ch in (("upper", "ratchet_upper_blocked"), ("lower", "ratchet_lower_blocked")):
             states = res[ch][sel]
@@ -164,7 +175,8 @@ def run_case(case: Case, *, config: str | Config | None = None, sets=(), withs=(
         rec = f.as_dict()
         rec["phase"] = str(labels[k])
         faults.append(rec)
-    return CaseRun(case.id, metrics, res.wall_s, fp, cfg.name, res, quadrants, modes, faults)
+    return CaseRun(case.id, metrics, res.wall_s, fp, cfg.name, res, quadrants, modes, faults,
+                   not_applicable=not_applicable)
 
 
 # ---------------------------------------------------------------- first call: compile before timing

@@ -23,12 +23,16 @@ INCONCLUSIVE, ERROR = "inconclusive", "error"
 # valid exploration examples, a campaign short of the samples its target needs), not-run (a case the
 # selection or the evidence does not cover yet), justified (a reviewed waiver), pass.
 SEVERITY = {FAIL: 5, ERROR: 4, INCONCLUSIVE: 3, NOT_RUN: 2, JUSTIFIED: 1, PASS: 0}
+# The model under test (verification/model_under_test) lacks what a criterion needs (a channel, a
+# fault kind, a parameter): no evidence, by the model's nature rather than the selection; never a pass.
+NOT_APPLICABLE = "not-applicable"
+SEVERITY[NOT_APPLICABLE] = SEVERITY[NOT_RUN] - 0.5
 EXPLORATION = "exploration"
 CAMPAIGN = "campaign:"  # pseudo-case column of a campaign's statistical verdict: campaign:<spec id>
 MUTATION = "mutation"   # pseudo-case column of the mutation adequacy verdict (verify mutate / verify run --mutants)
 # Exit status of `verify run` (README): 0 every requirement passes or is justified, 1 one fails, 2 bad
 # input (raised before any verdict), 3 some are only inconclusive or not run, 4 an evidence error.
-EXIT = {PASS: 0, JUSTIFIED: 0, FAIL: 1, INCONCLUSIVE: 3, NOT_RUN: 3, ERROR: 4}
+EXIT = {PASS: 0, JUSTIFIED: 0, FAIL: 1, INCONCLUSIVE: 3, NOT_RUN: 3, ERROR: 4, NOT_APPLICABLE: 3}
 MIN_VALID_FRACTION = 0.5  # an exploration with fewer valid examples than this share of its budget is inconclusive
 
 
@@ -49,6 +53,7 @@ class CaseOutcome:
     bands: dict = field(default_factory=dict)  # (quadrant|band) -> time fraction, from the time series
     series: dict | None = None  # decimated {channel: (t, y)} for the plots
     details: dict = field(default_factory=dict)  # analysis detail (e.g. a magnitude sweep) shown with the evidence
+    not_applicable: dict = field(default_factory=dict)  # metric -> why the model under test cannot give it
 
 
 @dataclass
@@ -106,7 +111,7 @@ class Evaluation:
         st = [v.status for v in self.requirements]
         return {"requirements": len(st), "passed": st.count(PASS), "failed": st.count(FAIL),
                 "not_run": st.count(NOT_RUN), "justified": st.count(JUSTIFIED),
-                "inconclusive": st.count(INCONCLUSIVE), "errors": st.count(ERROR),
+                "inconclusive": st.count(INCONCLUSIVE), "errors": st.count(ERROR), "not_applicable": st.count(NOT_APPLICABLE),
                 "suspect": sum(v.suspect for v in self.requirements), "cases": len(self.outcomes)}
 
     def exit_status(self) -> int:
@@ -154,6 +159,11 @@ def _own_verdicts(req: Requirement, outcomes: Mapping[str, CaseOutcome], cases: 
             fp = verdict_fingerprint(stamp, cfp, oc.fingerprint if oc else "")
             if oc is None:
                 out.append(CriterionVerdict(req.id, c, cid, NOT_RUN, reason=f"case '{cid}' was not run", fingerprint=fp))
+            elif oc.status == NOT_APPLICABLE:
+                out.append(CriterionVerdict(req.id, c, cid, NOT_APPLICABLE, reason=f"case '{cid}': {oc.reason}", fingerprint=fp))
+            elif c.metric in oc.not_applicable:
+                out.append(CriterionVerdict(req.id, c, cid, NOT_APPLICABLE, fingerprint=fp,
+                                            reason=f"case '{cid}': {c.metric} not applicable: {oc.not_applicable[c.metric]}"))
             elif oc.status != "ran":
                 st = ERROR if oc.status == ERROR else NOT_RUN
                 out.append(CriterionVerdict(req.id, c, cid, st, reason=f"case '{cid}': {oc.reason}", fingerprint=fp))

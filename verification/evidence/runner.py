@@ -19,7 +19,8 @@ from typing import Any, Callable, Mapping
 from thsa_verify.verification.evidence.coverage import compute_coverage, load_band
 from thsa_verify.verification.errors import EvidenceError, InputError, SimulationDiverged
 from thsa_verify.verification.evidence.evaluate import (CAMPAIGN, ERROR, EXPLORATION, FAIL, INCONCLUSIVE, JUSTIFIED, MUTATION,
-                                                        NOT_RUN, CaseOutcome, Evaluation, closure, evaluate, needed_cases)
+                                                        NOT_APPLICABLE, NOT_RUN, CaseOutcome, Evaluation, closure, evaluate, needed_cases)
+from thsa_verify.verification.model_under_test.model import NotApplicable
 from thsa_verify.verification.requirements.fingerprint import case_definition_fingerprint, review_info
 from thsa_verify.verification.requirements.integrity import Checked, children_of
 
@@ -127,7 +128,8 @@ def outcome_from_run(case, run) -> CaseOutcome:
         quadrants=_plain(dict(getattr(run, "quadrants", {}) or {})),
         noback_modes=sorted([list(m) for m in (getattr(run, "noback_modes", None) or set())]),
         faults=_plain(list(getattr(run, "faults", []) or [])), bands=bands, series=series,
-        details=_plain(dict(getattr(run, "details", {}) or {})))
+        details=_plain(dict(getattr(run, "details", {}) or {})),
+        not_applicable=_plain(dict(getattr(run, "not_applicable", {}) or {})))
 
 
 def run_one(evidence: Evidence, case) -> CaseOutcome:
@@ -137,6 +139,8 @@ def run_one(evidence: Evidence, case) -> CaseOutcome:
         run = evidence(case)
     except NotImplementedError as exc:
         return CaseOutcome(case.id, "not-run", f"evidence not available: {exc}", wall_s=time.perf_counter() - start)
+    except NotApplicable as exc:
+        return CaseOutcome(case.id, NOT_APPLICABLE, str(exc), wall_s=time.perf_counter() - start)
     except SimulationDiverged as exc:
         return CaseOutcome(case.id, "error", f"simulation diverged: {exc}", wall_s=time.perf_counter() - start)
     except EvidenceError as exc:
@@ -205,6 +209,13 @@ def run_cases(cases: list, evidence: Evidence | None = None, jobs: int | None = 
 
 
 # ---------------------------------------------------------------- results.json
+def model_identity() -> dict:
+    """The model the evidence came from (verification/model_under_test): native kernel, or an FMU's GUID, tool, hash."""
+    from thsa_verify.verification.model_under_test.model import current
+
+    return current().identity()
+
+
 def _num(x: Any) -> Any:
     if isinstance(x, float) and not math.isfinite(x):
         return None
@@ -277,7 +288,8 @@ def results_dict(ev: Evaluation, checked: Checked, generated_at: str | None = No
         case = checked.cases.get(cid)
         sts = case_status.get(cid, [])
         status = oc.status if oc.status != "ran" else (FAIL if FAIL in sts else ERROR if ERROR in sts
-                                                       else NOT_RUN if NOT_RUN in sts or not sts else "pass")
+                                                       else NOT_RUN if NOT_RUN in sts or not sts
+                                                       else NOT_APPLICABLE if NOT_APPLICABLE in sts else "pass")
         cases.append({
             "id": cid, "title": getattr(case, "title", cid), "kind": getattr(case, "kind", ""),
             "status": status, "reason": oc.reason, "wall_s": round(oc.wall_s, 4),
@@ -294,7 +306,7 @@ def results_dict(ev: Evaluation, checked: Checked, generated_at: str | None = No
     summary["exit_status"] = ev.exit_status()
     summary["wall_s"] = round(sum(oc.wall_s for oc in ev.outcomes.values()), 4)
     out = {"schema": "thsa-verify-results/1", "generated_at": generated_at, "summary": summary,
-           "requirements": reqs, "cases": cases}
+           "requirements": reqs, "cases": cases, "model_under_test": _finite(model_identity())}
     if coverage is not None:
         out["coverage"] = _finite(coverage)
     return out
@@ -349,10 +361,10 @@ def junit_xml(results: Mapping) -> str:
                 msg = "; ".join(c["reason"] for c in crit if c["status"] == ERROR) or "evidence error"
                 ET.SubElement(tc, "error", message=msg, type="evidence").text = "\n".join(lines)
                 continue
-            if cell["status"] in (NOT_RUN, INCONCLUSIVE, JUSTIFIED) or (r["status"] == JUSTIFIED and cell["status"] != "pass"):
+            if cell["status"] in (NOT_RUN, INCONCLUSIVE, JUSTIFIED, NOT_APPLICABLE) or (r["status"] == JUSTIFIED and cell["status"] != "pass"):
                 counts["skipped"] += 1
                 why = r["reason"] if r["status"] == JUSTIFIED else \
-                    "; ".join(c["reason"] for c in crit if c["status"] in (NOT_RUN, INCONCLUSIVE, JUSTIFIED)) or "not run"
+                    "; ".join(c["reason"] for c in crit if c["status"] in (NOT_RUN, INCONCLUSIVE, JUSTIFIED, NOT_APPLICABLE)) or "not run"
                 ET.SubElement(tc, "skipped", message=why)
             if lines:
                 ET.SubElement(tc, "system-out").text = "\n".join(lines)

@@ -199,6 +199,9 @@ class Explorer:
         try:
             case = parse_case(raw, Path(f"<generated for {self.task.requirement}>"))
             run = run_case(case, config=self.cfg)
+            lacking = {c.metric: run.not_applicable[c.metric] for c in self.task.criteria if c.metric in run.not_applicable}
+            if lacking:  # a model under test that cannot give the metric judges nothing (verification/model_under_test)
+                raise InputError("not applicable: " + "; ".join(f"{k}: {v}" for k, v in sorted(lacking.items())))
         except (SimulationDiverged, InputError) as exc:
             self.invalid += 1
             if len(self.invalid_reasons) < 5:

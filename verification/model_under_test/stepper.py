@@ -1,0 +1,77 @@
+"""Our compiled kernel advanced one communication step at a time (the exported FMU's engine).
+
+:class:`KernelStepper` sets a run up exactly as :func:`thsa_verify.model.simulator.simulate` does
+(parameter vector, speed-loop design, static initial equilibrium under the initial load, fault
+table) and then advances it with :func:`thsa_verify.model.drivetrain.run_chunk`, which carries the
+kernel's whole state between calls: stepping a scenario in pieces with the inputs ``simulate``
+would sample gives its result bit for bit. Inputs are held over a step (the co-simulation master's
+zero-order hold) and sampled at every EMCU tick inside it.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from thsa_verify.model import drivetrain, layout as L
+from thsa_verify.model.result import PUBLIC_CHANNELS
+from thsa_verify.model.simulator import FAIL_STATES, build_parameters, fault_array, initial_state
+
+CHANNEL_NAMES = tuple(PUBLIC_CHANNELS[c] for c in L.CHANNELS)
+CAN_STEP = hasattr(drivetrain, "run_chunk")  # the kernel's resumable entry point
+
+
+class StepError(RuntimeError):
+    """A step the kernel cannot take (diverged, or a step that is not a whole number of EMCU ticks)."""
+
+
+class KernelStepper:
+    def __init__(self, cfg, scenario, F0: float):
+        if not CAN_STEP:
+            raise StepError("this build of the kernel cannot be stepped: model/drivetrain.py has no run_chunk")
+        p, design = build_parameters(cfg, None, scenario.drive, scenario.brakes_engaged, scenario.monitors)
+        self.p, self.design, self.cfg = p, design, cfg
+        self.dt = float(p[L.K_dt])
+        self.ctrl_every = max(1, int(round(p[L.K_dt_ctrl] / self.dt)))
+        self.log_every = int(p[L.K_log_every])
+        self.x0 = initial_state(p, float(F0), scenario.initial_gap_fraction)
+        self.faults = fault_array(scenario, self.x0)
+        self.carry = np.zeros(drivetrain.N_CARRY + self.faults.shape[0])
+        self.events = np.zeros((L.MAX_EVENTS, 3))
+        self.summary = np.zeros(L.N_SUMMARY)
+        self.step = 0
+        self.started = False
+
+    def steps_of(self, h: float) -> int:
+        n = int(round(h / self.dt))
+        if n < 0 or abs(n * self.dt - h) > 1e-9 * max(1.0, h) or n % self.ctrl_every:
+            raise StepError(f"communication step {h:g} s is not a whole number of EMCU periods "
+                            f"({self.ctrl_every * self.dt:g} s)")
+        return n
+
+    def advance(self, h: float, v_cmd: float, F_L: float) -> None:
+        """Integrate one step ``h`` (s) with the trim speed command ``v_cmd`` (m/s) and load ``F_L`` (N) held."""
+        n = self.steps_of(h)
+        if n == 0:
+            return
+        ticks = n // self.ctrl_every + 1
+        cmd = np.full(ticks, float(v_cmd))
+        load = np.full(ticks, float(F_L))
+        log = np.zeros((n // self.log_every + 2, L.N_CHANNELS))
+        status = drivetrain.run_chunk(self.p, self.x0, self.carry, self.started, cmd, load, self.faults, self.step, n, False,
+                           log, self.events, self.summary)
+        self.started = True
+        self.step += n
+        if status != 0:
+            what = FAIL_STATES.get(int(self.summary[L.S_fail_code]), "state")
+            raise StepError(f"{what} left its physical range at t = {self.summary[L.S_fail_time]:.4f} s "
+                            f"(configuration '{self.cfg.name}'; NaN or runaway)")
+
+    def observe(self, v_cmd: float, F_L: float) -> tuple[dict[str, float], dict[str, float]]:
+        """The logged channels and the run-wide figures at the current time with these inputs, as the
+        whole-run kernel logs them at this step (nothing is integrated, nothing is kept)."""
+        carry, summary = self.carry.copy(), self.summary.copy()
+        log = np.zeros((1, L.N_CHANNELS))
+        drivetrain.run_chunk(self.p, self.x0, carry, self.started, np.array([float(v_cmd)]), np.array([float(F_L)]),
+                  self.faults, self.step, 0, True, log, self.events, summary)
+        row = {name: float(log[0, j]) for j, name in enumerate(CHANNEL_NAMES)}
+        figs = {name: float(summary[j]) for j, name in enumerate(L.SUMMARY)}
+        return row, figs
