@@ -34,7 +34,7 @@ from thsa_verify.model.components.motor import current_step, pi_step
 from thsa_verify.model.components.noback import pawl_lower, pawl_upper
 from thsa_verify.model.components.screw_nut import ball_step
 from thsa_verify.model.layout import (
-    CONTROLLER_DTYPE, E_BRAKE1, E_BRAKE2, E_DETECTED, E_FAULT, E_LOWER_BLOCKED, E_LOWER_FREE,
+    CONTROLLER_DTYPE, MEMO_DTYPE, STATE_DTYPE, E_BRAKE1, E_BRAKE2, E_DETECTED, E_FAULT, E_LOWER_BLOCKED, E_LOWER_FREE,
     E_UPPER_BLOCKED, E_UPPER_FREE, F_EXTERNAL_JAM, F_INTERNAL_JAM, F_LOAD_PATH, FAULT_EFFECTS_DTYPE, MAX_EVENTS,
 )
 
@@ -387,7 +387,6 @@ def run_wide_figures(summary, ctl, cur, T_em, T_tl, phidot, dt, F_tb, F_rn, F_lp
 # error_model="numpy": a float division by zero gives inf/NaN (which the divergence guards report,
 # naming the state) instead of a ZeroDivisionError check on every division; this buys back the cost
 # of reading the parameter record in the loop (tools/bench_sim.py section 1b).
-@njit(cache=True, error_model="numpy")
 def run_kernel(p, x0, cmd, load, faults, n_steps, log, events, summary):
     """Integrate ``n_steps`` fixed steps from state ``x0``.
 
@@ -396,7 +395,27 @@ def run_kernel(p, x0, cmd, load, faults, n_steps, log, events, summary):
     ``dt_ctrl``; ``faults`` rows are (kind, time_s, a, b, c). Writes the time series into ``log``
     (CHANNEL_DTYPE rows, one every ``run.log_every`` steps), switching events into ``events`` and
     run-wide figures into ``summary`` (SUMMARY_DTYPE). Returns 0, or 1 if the run diverged
-    (``summary`` then holds the time and the code of the offending state).
+    (``summary`` then holds the time and the code of the offending state). ``x0`` is not changed.
+    """
+    state = np.array([x0], dtype=STATE_DTYPE)[0]  # run_chunk leaves the final state in the record it is given
+    ctl = np.zeros(1, CONTROLLER_DTYPE)[0]
+    fx = np.zeros(1, FAULT_EFFECTS_DTYPE)[0]
+    memo = np.zeros(1, MEMO_DTYPE)[0]
+    active = np.zeros(faults.shape[0], dtype=np.bool_)
+    return run_chunk(p, state, ctl, fx, active, memo, False, cmd, load, faults, 0, n_steps, True, log, events, summary)
+
+
+@njit(cache=True, error_model="numpy")
+def run_chunk(p, state, ctl, fx, active, memo, resume, cmd, load, faults, step0, n_steps, final, log, events, summary):
+    """The same integration in pieces: steps ``step0 .. step0 + n_steps - 1`` (global step numbers).
+
+    The run's whole state lives in the records it is given and is left there for the next call:
+    ``state`` (STATE_DTYPE), ``ctl`` (CONTROLLER_DTYPE), ``fx`` (FAULT_EFFECTS_DTYPE), ``active`` (one
+    flag per fault), ``memo`` (MEMO_DTYPE). ``resume`` False starts a run from ``state``, as
+    run_kernel does; True continues one. ``final`` also evaluates and logs step ``step0 + n_steps``
+    (run_kernel's last, observation-only step) without integrating past it. ``cmd`` and ``load`` hold
+    the samples from the EMCU tick of ``step0`` on. Same equations in the same order: a run in chunks
+    is the whole run bit for bit (the co-simulation slave of verification/model_under_test steps it so).
     """
     dt = p.run.dt
     log_every = int(p.run.log_every)
@@ -406,39 +425,48 @@ def run_kernel(p, x0, cmd, load, faults, n_steps, log, events, summary):
     clearance = p.noback.clearance
 
     # ---------------------------------------------------------------- state
-    th_m = x0.th_m; w_m = x0.w_m; phi = x0.phi; th_s = x0.th_s; w_s = x0.w_s
-    th_u = x0.th_u; w_u = x0.w_u; th_l = x0.th_l; w_l = x0.w_l
-    ref_u = x0.ref_u; ref_l = x0.ref_l
-    x_s = x0.x_s; v_s = x0.v_s; x_g = x0.x_g; v_g = x0.v_g; x_n = x0.x_n; v_n = x0.v_n
-    d_b = x0.d_b; v_b = x0.v_b; cur = x0.cur
-    F_du = x0.F_du; F_dl = x0.F_dl; F_ru = x0.F_ru; F_rl = x0.F_rl; F_br = x0.F_br
-    st_du = True; st_dl = True; st_ru = True; st_rl = True; st_br = True; tl_stuck = True
-    x_n0 = x_n
+    th_m = state.th_m; w_m = state.w_m; phi = state.phi; th_s = state.th_s; w_s = state.w_s
+    th_u = state.th_u; w_u = state.w_u; th_l = state.th_l; w_l = state.w_l
+    ref_u = state.ref_u; ref_l = state.ref_l
+    x_s = state.x_s; v_s = state.v_s; x_g = state.x_g; v_g = state.v_g; x_n = state.x_n; v_n = state.v_n
+    d_b = state.d_b; v_b = state.v_b; cur = state.cur
+    F_du = state.F_du; F_dl = state.F_dl; F_ru = state.F_ru; F_rl = state.F_rl; F_br = state.F_br
+    if resume:
+        st_du = memo.st_du; st_dl = memo.st_dl; st_ru = memo.st_ru; st_rl = memo.st_rl; st_br = memo.st_br
+        tl_stuck = memo.tl_stuck
+        x_n0 = memo.x_n0
+        blk_u = memo.blk_u; blk_l = memo.blk_l
+        first_step = memo.first_step
+    else:
+        st_du = True; st_dl = True; st_ru = True; st_rl = True; st_br = True; tl_stuck = True
+        x_n0 = x_n
 
-    ctl = np.zeros(1, CONTROLLER_DTYPE)[0]
-    ctl.v_cmd = cmd[0]; ctl.F_L = load[0]; ctl.v_f = cmd[0]; ctl.v_r = cmd[0]
-    ctl.wf_rvdt = w_s; ctl.wf_mot = w_m / i_g
-    ctl.t_cmd_brake = -1.0
-    ctl.b1 = p.run.brakes_initial > 0.5; ctl.b2 = ctl.b1
-    fx = np.zeros(1, FAULT_EFFECTS_DTYPE)[0]
-    fx.k_stop = p.ths.k_stop
-    active = np.zeros(faults.shape[0], dtype=np.bool_)
+        ctl.v_cmd = cmd[0]; ctl.F_L = load[0]; ctl.v_f = cmd[0]; ctl.v_r = cmd[0]
+        ctl.wf_rvdt = w_s; ctl.wf_mot = w_m / i_g
+        ctl.t_cmd_brake = -1.0
+        ctl.b1 = p.run.brakes_initial > 0.5; ctl.b2 = ctl.b1
+        fx.k_stop = p.ths.k_stop
+        active[:] = False
 
-    blk_u = False; blk_l = False
-    first_step = True
+        blk_u = False; blk_l = False
+        first_step = True
+        summary.brake1_time = 0.0 if ctl.b1 else -1.0
+        summary.brake2_time = 0.0 if ctl.b2 else -1.0
+        summary.det_time = -1.0
+        summary.x_freeze = math.nan
     n_log = log.shape[0]
     i_log = 0
-    summary.brake1_time = 0.0 if ctl.b1 else -1.0
-    summary.brake2_time = 0.0 if ctl.b2 else -1.0
-    summary.det_time = -1.0
-    summary.x_freeze = math.nan
     status = 0
+    k0 = step0 // ctrl_every
+    step_end = step0 + n_steps
 
-    for step in range(n_steps + 1):
+    for step in range(step0, step_end + 1):
+        if step == step_end and not final:
+            break
         t = step * dt
         # ------------------------------------------------------------ EMCU tick
         if step % ctrl_every == 0:
-            k = min(step // ctrl_every, cmd.shape[0] - 1)
+            k = min(step // ctrl_every - k0, cmd.shape[0] - 1)
             ctl.v_cmd = cmd[k]
             ctl.F_L = load[k]
             fault_schedule(faults, active, fx, t, x_n, events, summary)
@@ -476,7 +504,7 @@ def run_kernel(p, x0, cmd, load, faults, n_steps, log, events, summary):
                 if new_blk_l != blk_l:
                     _event(events, summary, t, E_LOWER_BLOCKED if new_blk_l else E_LOWER_FREE, 0.0)
                     blk_l = new_blk_l
-        if step % log_every == 0:
+        if step % log_every == 0 or (final and step == step_end):  # a chunk's last row: the slave's outputs
             if i_log < n_log:
                 row = log[i_log]
                 row.t = t
@@ -514,7 +542,7 @@ def run_kernel(p, x0, cmd, load, faults, n_steps, log, events, summary):
                 status = 1
                 break
         first_step = False
-        if step == n_steps:
+        if step == step_end:
             break
         run_wide_figures(summary, ctl, cur, T_em, T_tl, phidot, dt, F_tb, F_rn, F_lp, st_br, w_m, x_n)
 
@@ -546,4 +574,16 @@ def run_kernel(p, x0, cmd, load, faults, n_steps, log, events, summary):
     summary.status = status
     summary.frozen = 1.0 if (ctl.frozen and ctl.b1 and ctl.b2) else 0.0
     summary.steps = step
+    # ---------------------------------------------------------------- left for the next chunk
+    state.th_m = th_m; state.w_m = w_m; state.phi = phi; state.th_s = th_s; state.w_s = w_s
+    state.th_u = th_u; state.w_u = w_u; state.th_l = th_l; state.w_l = w_l
+    state.ref_u = ref_u; state.ref_l = ref_l
+    state.x_s = x_s; state.v_s = v_s; state.x_g = x_g; state.v_g = v_g; state.x_n = x_n; state.v_n = v_n
+    state.d_b = d_b; state.v_b = v_b; state.cur = cur
+    state.F_du = F_du; state.F_dl = F_dl; state.F_ru = F_ru; state.F_rl = F_rl; state.F_br = F_br
+    memo.st_du = st_du; memo.st_dl = st_dl; memo.st_ru = st_ru; memo.st_rl = st_rl; memo.st_br = st_br
+    memo.tl_stuck = tl_stuck
+    memo.x_n0 = x_n0
+    memo.blk_u = blk_u; memo.blk_l = blk_l
+    memo.first_step = first_step
     return status

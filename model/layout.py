@@ -144,6 +144,19 @@ FAULT_EFFECTS: dict[str, tuple[type, str]] = {
 }
 FAULT_EFFECTS_DTYPE = np.dtype([(name, typ) for name, (typ, _doc) in FAULT_EFFECTS.items()])
 
+# What else a run carries from one step to the next (model.drivetrain.run_chunk keeps it between chunks).
+MEMO: dict[str, tuple[type, str]] = {
+    "st_du": (np.bool_, "upper no-back disk stuck"), "st_dl": (np.bool_, "lower no-back disk stuck"),
+    "st_ru": (np.bool_, "upper ratchet freewheel stuck"), "st_rl": (np.bool_, "lower ratchet freewheel stuck"),
+    "st_br": (np.bool_, "POB friction stuck"),
+    "tl_stuck": (np.bool_, "torque limiter stuck (its breakout torque holds)"),
+    "x_n0": (np.float64, "nut position at the start (m): nut_position_mm is measured from it"),
+    "blk_u": (np.bool_, "upper ratchet seen blocked at the last logged step"),
+    "blk_l": (np.bool_, "lower ratchet seen blocked at the last logged step"),
+    "first_step": (np.bool_, "no step observed yet"),
+}
+MEMO_DTYPE = np.dtype([(name, typ) for name, (typ, _doc) in MEMO.items()])
+
 # ------------------------------------------------------------------ logged channels
 # Public channel names (units in the name; speeds positive = trim upward, load positive = tensile,
 # motor current with the paper's sign: positive current drives the trim downward, as in Tables 3-4).

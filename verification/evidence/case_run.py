@@ -187,13 +187,13 @@ def simulator_cached() -> bool:
     """Whether numba's on-disk cache already holds the compiled kernel (else the first call compiles it)."""
     from pathlib import Path
 
-    from thsa_verify.model.drivetrain import run_kernel
+    from thsa_verify.model.drivetrain import run_chunk  # the compiled kernel (run_kernel calls it)
 
     try:  # numba's index is keyed by the source file's stamp: an index of an older source is empty
-        return bool(run_kernel._cache._cache_file._load_index())
+        return bool(run_chunk._cache._cache_file._load_index())
     except Exception:  # noqa: BLE001 - a probe of numba internals; if they moved, judge by the files
-        path = getattr(getattr(run_kernel, "stats", None), "cache_path", None)
-        return bool(path) and any(Path(path).glob("drivetrain.run_kernel-*.nbi"))
+        path = getattr(getattr(run_chunk, "stats", None), "cache_path", None)
+        return bool(path) and any(Path(path).glob("drivetrain.run_chunk-*.nbi"))
 
 
 def warm_up() -> float:

@@ -1,26 +1,29 @@
 """Our compiled kernel advanced one communication step at a time (the exported FMU's engine).
 
 :class:`KernelStepper` sets a run up exactly as :func:`thsa_verify.model.simulator.simulate` does
-(parameter vector, speed-loop design, static initial equilibrium under the initial load, fault
-table) and then advances it with :func:`thsa_verify.model.drivetrain.run_chunk`, which carries the
-kernel's whole state between calls: stepping a scenario in pieces with the inputs ``simulate``
-would sample gives its result bit for bit. Inputs are held over a step (the co-simulation master's
-zero-order hold) and sampled at every EMCU tick inside it.
+(parameter record, speed-loop design, static initial equilibrium under the initial load, fault
+table) and then advances it with :func:`thsa_verify.model.drivetrain.run_chunk`, which leaves the
+kernel's whole state in records between calls: stepping a scenario in pieces with the inputs
+``simulate`` would sample gives its result bit for bit. Inputs are held over a step (the
+co-simulation master's zero-order hold) and sampled at every EMCU tick inside it.
 """
 from __future__ import annotations
 
 import numpy as np
 
 from thsa_verify.model import drivetrain, layout as L
-from thsa_verify.model.result import PUBLIC_CHANNELS
 from thsa_verify.model.simulator import FAIL_STATES, build_parameters, fault_array, initial_state
 
-CHANNEL_NAMES = tuple(PUBLIC_CHANNELS[c] for c in L.CHANNELS)
 CAN_STEP = hasattr(drivetrain, "run_chunk")  # the kernel's resumable entry point
+CHANNEL_NAMES = tuple(c for c in L.CHANNELS if c != "t")
 
 
 class StepError(RuntimeError):
     """A step the kernel cannot take (diverged, or a step that is not a whole number of EMCU ticks)."""
+
+
+def _copy(record, dtype):
+    return np.array([record], dtype=dtype)[0]
 
 
 class KernelStepper:
@@ -29,14 +32,18 @@ class KernelStepper:
             raise StepError("this build of the kernel cannot be stepped: model/drivetrain.py has no run_chunk")
         p, design = build_parameters(cfg, None, scenario.drive, scenario.brakes_engaged, scenario.monitors)
         self.p, self.design, self.cfg = p, design, cfg
-        self.dt = float(p[L.K_dt])
-        self.ctrl_every = max(1, int(round(p[L.K_dt_ctrl] / self.dt)))
-        self.log_every = int(p[L.K_log_every])
-        self.x0 = initial_state(p, float(F0), scenario.initial_gap_fraction)
-        self.faults = fault_array(scenario, self.x0)
-        self.carry = np.zeros(drivetrain.N_CARRY + self.faults.shape[0])
+        self.dt = float(p["run"]["dt"])
+        self.ctrl_every = int(p["derived"]["ctrl_every"])
+        self.log_every = int(p["run"]["log_every"])
+        x0 = initial_state(p, float(F0), scenario.initial_gap_fraction)
+        self.faults = fault_array(scenario, x0)
+        self.state = _copy(x0, L.STATE_DTYPE)
+        self.ctl = np.zeros(1, L.CONTROLLER_DTYPE)[0]
+        self.fx = np.zeros(1, L.FAULT_EFFECTS_DTYPE)[0]
+        self.memo = np.zeros(1, L.MEMO_DTYPE)[0]
+        self.active = np.zeros(self.faults.shape[0], dtype=np.bool_)
         self.events = np.zeros((L.MAX_EVENTS, 3))
-        self.summary = np.zeros(L.N_SUMMARY)
+        self.summary = np.zeros(1, L.SUMMARY_DTYPE)[0]
         self.step = 0
         self.started = False
 
@@ -55,23 +62,26 @@ class KernelStepper:
         ticks = n // self.ctrl_every + 1
         cmd = np.full(ticks, float(v_cmd))
         load = np.full(ticks, float(F_L))
-        log = np.zeros((n // self.log_every + 2, L.N_CHANNELS))
-        status = drivetrain.run_chunk(self.p, self.x0, self.carry, self.started, cmd, load, self.faults, self.step, n, False,
-                           log, self.events, self.summary)
+        log = np.zeros(n // self.log_every + 2, L.CHANNEL_DTYPE)
+        status = drivetrain.run_chunk(self.p, self.state, self.ctl, self.fx, self.active, self.memo, self.started,
+                                      cmd, load, self.faults, self.step, n, False, log, self.events, self.summary)
         self.started = True
         self.step += n
         if status != 0:
-            what = FAIL_STATES.get(int(self.summary[L.S_fail_code]), "state")
-            raise StepError(f"{what} left its physical range at t = {self.summary[L.S_fail_time]:.4f} s "
+            what = FAIL_STATES.get(int(self.summary["fail_code"]), "state")
+            raise StepError(f"{what} left its physical range at t = {self.summary['fail_time']:.4f} s "
                             f"(configuration '{self.cfg.name}'; NaN or runaway)")
 
     def observe(self, v_cmd: float, F_L: float) -> tuple[dict[str, float], dict[str, float]]:
         """The logged channels and the run-wide figures at the current time with these inputs, as the
         whole-run kernel logs them at this step (nothing is integrated, nothing is kept)."""
-        carry, summary = self.carry.copy(), self.summary.copy()
-        log = np.zeros((1, L.N_CHANNELS))
-        drivetrain.run_chunk(self.p, self.x0, carry, self.started, np.array([float(v_cmd)]), np.array([float(F_L)]),
-                  self.faults, self.step, 0, True, log, self.events, summary)
-        row = {name: float(log[0, j]) for j, name in enumerate(CHANNEL_NAMES)}
-        figs = {name: float(summary[j]) for j, name in enumerate(L.SUMMARY)}
+        state, ctl = _copy(self.state, L.STATE_DTYPE), _copy(self.ctl, L.CONTROLLER_DTYPE)
+        fx, memo = _copy(self.fx, L.FAULT_EFFECTS_DTYPE), _copy(self.memo, L.MEMO_DTYPE)
+        summary = _copy(self.summary, L.SUMMARY_DTYPE)
+        log = np.zeros(1, L.CHANNEL_DTYPE)
+        drivetrain.run_chunk(self.p, state, ctl, fx, self.active.copy(), memo, self.started,
+                             np.array([float(v_cmd)]), np.array([float(F_L)]), self.faults, self.step, 0, True,
+                             log, self.events, summary)
+        row = {name: float(log[0][name]) for name in CHANNEL_NAMES}
+        figs = {name: float(summary[name]) for name in L.SUMMARY}
         return row, figs
