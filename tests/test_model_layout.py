@@ -45,7 +45,10 @@ def test_derived_values_are_exactly_the_declared_ones():
 
 
 def test_the_state_record_is_the_kernels_state_and_the_log_row_the_results_channels():
-    assert set(re.findall(r"\bx0\.(\w+)", KERNEL_SOURCE)) == set(L.STATE)
+    # run_chunk reads the state record and leaves the state it reached in it (and in its memo record)
+    assert set(re.findall(r"= state\.(\w+)", KERNEL_SOURCE)) == set(L.STATE)
+    assert set(re.findall(r"\bstate\.(\w+) =", KERNEL_SOURCE)) == set(L.STATE)
+    assert set(re.findall(r"\bmemo\.(\w+) =", KERNEL_SOURCE)) == set(re.findall(r"= memo\.(\w+)", KERNEL_SOURCE)) == set(L.MEMO)
     written = set(re.findall(r"\brow\.(\w+) =", KERNEL_SOURCE))
     assert written == set(L.CHANNELS)
     summary_fields = set(re.findall(r"\bsummary\.(\w+)", KERNEL_SOURCE))
