@@ -19,7 +19,7 @@ from thsa_verify.reports.provenance import collect
 from thsa_verify.reports.svg import slug
 
 TEMPLATES = Path(__file__).resolve().parent / "templates"
-STATUSES = ("pass", "fail", "inconclusive", "error", "not-run", "justified")
+STATUSES = ("pass", "fail", "inconclusive", "error", "not-run", "not-applicable", "justified")
 
 
 def _margin(x: Any) -> str:
