@@ -5,9 +5,7 @@ The FMU is exported once for the module; a few short scenarios go through it.
 from __future__ import annotations
 
 import json
-import math
 import re
-import shutil
 from dataclasses import replace
 from pathlib import Path
 
@@ -19,7 +17,6 @@ fmpy = pytest.importorskip("fmpy")
 pytest.importorskip("pythonfmu")
 
 from thsa_verify.model.params import resolve  # noqa: E402
-from thsa_verify.model.profiles import sample  # noqa: E402
 from thsa_verify.model.scenario import Fault, Scenario  # noqa: E402
 from thsa_verify.model.simulator import simulate  # noqa: E402
 from thsa_verify.verification.cli.app import main  # noqa: E402
@@ -182,7 +179,7 @@ def _case(raw) -> object:
 
 @steps
 def test_a_model_without_a_channel_or_a_fault_gives_not_applicable_never_pass(exported, tmp_path):
-    from thsa_verify.verification.evidence.evaluate import NOT_APPLICABLE, CaseOutcome, judge  # noqa: F401
+    from thsa_verify.verification.evidence.evaluate import NOT_APPLICABLE
     from thsa_verify.verification.evidence.runner import outcome_from_run, run_one
 
     def strip(m):

@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 
 from thsa_verify.model.params import resolve
-from thsa_verify.model.scenario import Fault
 from thsa_verify.model.simulator import simulate
 from thsa_verify.verification.evidence.case_run import simulation_metrics
 from thsa_verify.verification.evidence.cases import parse_case

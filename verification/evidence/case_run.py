@@ -18,7 +18,7 @@ import numpy as np
 
 from thsa_verify.model.params import Config, ConfigError, resolve
 from thsa_verify.model.result import SimResult
-from thsa_verify.model.simulator import SimulationDiverged as _ModelDiverged
+from thsa_verify.model.simulator import SimulationDiverged as _ModelDiverged, simulate
 
 from thsa_verify.verification.evidence import metrics as M
 from thsa_verify.verification.evidence.analyses import ANALYSES
