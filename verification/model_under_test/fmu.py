@@ -295,13 +295,24 @@ class FMUModel(ModelUnderTest):
             slave.enterInitializationMode()
             slave.exitInitializationMode()
             stage = "step"
+            # The loop calls FMPy's low-level functions on arrays made once (its list wrappers cost more
+            # than the kernel's step); inputs converted for the whole run up front.
+            from ctypes import c_double, c_uint
+
+            u_fmu = np.column_stack([e.to_fmu(u[e.ours]) for e in in_e])
+            vr_in, val_in = (c_uint * len(in_vr))(*in_vr), (c_double * len(in_vr))()
+            vr_out, val_out = (c_uint * len(out_vr))(*out_vr), (c_double * len(out_vr))()
+            comp = slave.component
             for k in range(n + 1):
                 t_now = k * h
-                slave.setReal(in_vr, [e.to_fmu(u[e.ours][k]) for e in in_e])
+                val_in[:] = u_fmu[k].tolist()
+                slave.fmi2SetReal(comp, vr_in, len(in_vr), val_in)
                 if k % every == 0 or k == n:
-                    rows.append(slave.getReal(out_vr) if out_vr else [])
+                    if out_vr:
+                        slave.fmi2GetReal(comp, vr_out, len(out_vr), val_out)
+                    rows.append(val_out[:])
                 if k < n:
-                    slave.doStep(t_now, h)
+                    slave.fmi2DoStep(comp, t_now, h, 1)
             figs = slave.getReal(fig_vr) if fig_vr else []
             stage = "terminate"
             slave.terminate()

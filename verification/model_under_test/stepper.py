@@ -15,7 +15,6 @@ from thsa_verify.model import drivetrain, layout as L
 from thsa_verify.model.simulator import FAIL_STATES, build_parameters, fault_array, initial_state
 
 CAN_STEP = hasattr(drivetrain, "run_chunk")  # the kernel's resumable entry point
-CHANNEL_NAMES = tuple(c for c in L.CHANNELS if c != "t")
 
 
 class StepError(RuntimeError):
@@ -82,6 +81,6 @@ class KernelStepper:
         drivetrain.run_chunk(self.p, state, ctl, fx, self.active.copy(), memo, self.started,
                              np.array([float(v_cmd)]), np.array([float(F_L)]), self.faults, self.step, 0, True,
                              log, self.events, summary)
-        row = {name: float(log[0][name]) for name in CHANNEL_NAMES}
-        figs = {name: float(summary[name]) for name in L.SUMMARY}
+        row = dict(zip(L.CHANNELS, log[0].tolist()))  # all float64 fields, in declaration order
+        figs = dict(zip(L.SUMMARY, summary.tolist()))
         return row, figs
