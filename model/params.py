@@ -10,7 +10,6 @@ Overrides:
 """
 from __future__ import annotations
 
-import difflib
 import hashlib
 import json
 import math
@@ -18,10 +17,14 @@ from dataclasses import dataclass, field
 import os
 from pathlib import Path
 
-import numpy as np
-import yaml
+from typing import Annotated
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from thsa_verify.model import units
+from thsa_verify.schema import Document, FileErrors, NumberError, Problem, did_you_mean, load_yaml
+from thsa_verify.schema import parse_number as _parse_number
+from thsa_verify.schema import problems_from_validation
 from thsa_verify.model.effects import REGISTRY, effect_parameters_by_key
 
 PARAM_DIR = Path(__file__).parent / "parameters"
@@ -119,54 +122,69 @@ class Config:
 
 
 def _did_you_mean(key: str, known) -> str:
-    close = difflib.get_close_matches(key, list(known), n=1)
-    return f" (did you mean '{close[0]}'?)" if close else ""
+    return did_you_mean(key, known)
 
 
-def _read_yaml(path: Path) -> dict:
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read configuration: {exc.strerror}") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f":{mark.line + 1}" if mark is not None else ""
-        raise ConfigError(f"{path}{where}: invalid YAML: {getattr(exc, 'problem', exc)}") from None
+class _Entry(BaseModel):
+    """One parameter: ``{value, unit, source}``."""
+    model_config = ConfigDict(extra="forbid")
+    value: Annotated[float, Field(strict=True, allow_inf_nan=False)]
+    unit: str
+    source: Annotated[str, Field(min_length=1)]
+
+
+class _ParameterFile(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    name: str | None = None
+    description: str | None = None
+    inherits: str | None = None
+    source_note: str | None = None
+    effects: dict[str, Annotated[bool, Field(strict=True)]] | None = None
+    parameters: dict[str, dict[str, _Entry]] | None = None
+    solver: dict[str, _Entry] | None = None
+
+
+_FILE_FIELDS = list(_ParameterFile.model_fields)
+
+
+def _file_problems(doc: Document) -> list[Problem]:
+    """Every problem of one parameter file, file:line:field each."""
+    data = doc.data
     if not isinstance(data, dict):
-        raise ConfigError(f"{path}: a configuration file must be a mapping")
-    return data
+        return [Problem(doc.path, None, None, "a configuration file must be a mapping")]
+    problems = list(doc.duplicates)
+    try:
+        _ParameterFile.model_validate(data)
+    except ValidationError as exc:
+        for pr in problems_from_validation(exc, doc, (), {(): _FILE_FIELDS}):
+            if pr.field and pr.field.count(".") >= 1 and pr.message == "required field is missing":
+                pr = Problem(pr.path, pr.line, pr.field, "required field is missing (each parameter needs "
+                             "'value', 'unit' and 'source': Table 2, or 'assumed: reason')")
+            problems.append(pr)
+    for section in ("parameters", "solver"):
+        groups = data.get(section)
+        if not isinstance(groups, dict):
+            continue
+        entries = [((g, s), e) for g, syms in groups.items() if isinstance(syms, dict) for s, e in syms.items()] \
+            if section == "parameters" else [((g,), e) for g, e in groups.items()]
+        for loc, entry in entries:
+            unit = entry.get("unit") if isinstance(entry, dict) else None
+            if isinstance(unit, str) and unit not in units.TO_SI:
+                problems.append(Problem(doc.path, doc.line((section, *loc, "unit")), ".".join((section, *loc, "unit")),
+                                        f"unknown unit '{unit}'{did_you_mean(unit, units.TO_SI)}"))
+    for eff in (data.get("effects") or {}) if isinstance(data.get("effects"), dict) else ():
+        if eff not in EFFECTS:
+            problems.append(Problem(doc.path, doc.line(("effects", eff)), f"effects.{eff}",
+                                    f"unknown effect '{eff}'{did_you_mean(eff, EFFECTS)}"))
+    return problems
 
 
-def _parse_params(raw, path: Path, section: str) -> dict[str, Param]:
+def _params(raw, section: str) -> dict[str, Param]:
     out: dict[str, Param] = {}
-    if raw is None:
-        return out
-    if not isinstance(raw, dict):
-        raise ConfigError(f"{path}: '{section}' must be a mapping of groups")
-    for group, entries in raw.items():
-        if section == "solver":
-            entries = {group: entries}
-            group_prefix = ""
-        else:
-            group_prefix = f"{group}."
-            if not isinstance(entries, dict):
-                raise ConfigError(f"{path}: {section}.{group} must be a mapping of parameters")
-        for sym, spec in entries.items():
-            key = f"{group_prefix}{sym}"
-            if not isinstance(spec, dict) or "value" not in spec or "unit" not in spec:
-                raise ConfigError(f"{path}: {section}.{key} needs 'value' and 'unit'")
-            unit = str(spec["unit"])
-            if unit not in units.TO_SI:
-                raise ConfigError(f"{path}: {section}.{key}: unknown unit '{unit}'{_did_you_mean(unit, units.TO_SI)}")
-            if not str(spec.get("source", "")).strip():
-                raise ConfigError(f"{path}: {section}.{key}: every parameter needs a 'source' (Table 2, or 'assumed: reason')")
-            try:
-                value = float(spec["value"])
-            except (TypeError, ValueError):
-                raise ConfigError(f"{path}: {section}.{key}: value '{spec['value']}' is not a number") from None
-            out[key] = Param(key, value, unit, str(spec["source"]))
+    for group, entries in (raw or {}).items():
+        pairs = [(group, entries)] if section == "solver" else [(f"{group}.{s}", e) for s, e in entries.items()]
+        for key, spec in pairs:
+            out[key] = Param(key, float(spec["value"]), str(spec["unit"]), str(spec["source"]))
     return out
 
 
@@ -191,12 +209,15 @@ def load_config(ref: str | Path = "full") -> Config:
 def _load(path: Path, seen: tuple) -> Config:
     if path.resolve() in seen:
         raise ConfigError(f"{path}: 'inherits' forms a cycle")
-    data = _read_yaml(path)
-    unknown = set(data) - {"name", "description", "inherits", "effects", "parameters", "solver", "source_note"}
-    if unknown:
-        k = sorted(unknown)[0]
-        raise ConfigError(f"{path}: unknown key '{k}'{_did_you_mean(k, ['name', 'description', 'inherits', 'effects', 'parameters', 'solver'])}")
-    if "inherits" in data:
+    try:
+        doc = load_yaml(path)
+    except FileErrors as exc:
+        raise ConfigError(str(exc)) from None
+    problems = _file_problems(doc)
+    if problems:
+        raise ConfigError("\n".join(str(p) for p in problems))
+    data = doc.data
+    if data.get("inherits") is not None:
         parent_ref = str(data["inherits"])
         parent_path = Path(parent_ref) if parent_ref.endswith((".yaml", ".yml")) else (named_config(parent_ref) or PARAM_DIR / f"{parent_ref}.yaml")
         if not parent_path.is_absolute() and not parent_path.exists():
@@ -205,30 +226,21 @@ def _load(path: Path, seen: tuple) -> Config:
     else:
         base = Config(name="", params={}, effects={e: False for e in EFFECTS}, solver={})
     params = dict(base.params)
-    for key, p in _parse_params(data.get("parameters"), path, "parameters").items():
-        params[key] = p
+    params.update(_params(data.get("parameters"), "parameters"))
     solver = dict(base.solver)
-    solver.update(_parse_params(data.get("solver"), path, "solver"))
+    solver.update(_params(data.get("solver"), "solver"))
     effects = dict(base.effects)
-    for eff, on in (data.get("effects") or {}).items():
-        if eff not in EFFECTS:
-            raise ConfigError(f"{path}: effects: unknown effect '{eff}'{_did_you_mean(eff, EFFECTS)}")
-        if not isinstance(on, bool):
-            raise ConfigError(f"{path}: effects.{eff} must be true or false")
-        effects[eff] = on
-    name = str(data.get("name", path.stem))
+    effects.update(data.get("effects") or {})
+    name = str(data.get("name") or path.stem)
     return Config(name=name, params=params, effects=effects, solver=solver, path=str(path),
-                  description=str(data.get("description", "")))
+                  description=str(data.get("description") or ""))
 
 
 def parse_number(text: str, origin: str) -> float:
     try:
-        v = float(text)
-    except ValueError:
-        raise ConfigError(f"{origin}: '{text}' is not a number") from None
-    if not math.isfinite(v):
-        raise ConfigError(f"{origin}: '{text}' is not a finite number")
-    return v
+        return _parse_number(text)
+    except NumberError as exc:
+        raise ConfigError(f"{origin}: {exc}") from None
 
 
 def apply_sets(cfg: Config, sets: list[str] | None) -> Config:

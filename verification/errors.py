@@ -17,6 +17,15 @@ class InputError(Exception):
             where += f"field '{field}': "
         super().__init__(where + message)
 
+    @classmethod
+    def from_problems(cls, problems) -> "InputError":
+        """Every problem of a file (thsa_verify.schema.Problem, located each), one per line; the
+        attributes name the first."""
+        first = problems[0]
+        err = cls("\n".join(str(p) for p in problems))
+        err.path, err.line, err.field, err.problems = first.path, first.line, first.field, list(problems)
+        return err
+
 
 class SimulationDiverged(Exception):
     """A simulation left the physical range (NaN or runaway state): an error, never a verdict."""

@@ -45,7 +45,6 @@ Every problem in a spec is reported with file, line and field.
 """
 from __future__ import annotations
 
-import difflib
 import hashlib
 import json
 import math
@@ -55,9 +54,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 from thsa_verify.model.params import ConfigError, resolve
+from thsa_verify.schema import FileErrors, Problem, did_you_mean, load_yaml
 
 from thsa_verify.verification.evidence.cases import Case, load_case
 from thsa_verify.verification.errors import InputError
@@ -193,22 +192,7 @@ class Spec:
         return hashlib.sha256(json.dumps(data, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
-# ---------------------------------------------------------------- YAML with locations
-def _line_map(node, prefix: tuple = (), out: dict | None = None) -> dict[tuple, int]:
-    """(key, key, index, ...) -> 1-based line of every mapping key and sequence item."""
-    out = {} if out is None else out
-    if isinstance(node, yaml.MappingNode):
-        for k, v in node.value:
-            path = prefix + (str(k.value),)
-            out[path] = k.start_mark.line + 1
-            _line_map(v, path, out)
-    elif isinstance(node, yaml.SequenceNode):
-        for i, v in enumerate(node.value):
-            out[prefix + (i,)] = v.start_mark.line + 1
-            _line_map(v, prefix + (i,), out)
-    return out
-
-
+# ---------------------------------------------------------------- locations of problems
 class _Where:
     def __init__(self, path: Path, lines: dict[tuple, int]):
         self.path, self.lines = path, lines
@@ -220,12 +204,21 @@ class _Where:
             if line is not None:
                 break
         name = ".".join(str(k) if not isinstance(k, int) else f"[{k}]" for k in keys).replace(".[", "[") or None
-        return InputError(message, path=str(self.path), line=line, field=name)
+        err = InputError(message, path=str(self.path), line=line, field=name)
+        err.problem = Problem(str(self.path), line, name, message)
+        return err
 
 
-def _hint(name: str, choices) -> str:
-    close = difflib.get_close_matches(str(name), list(choices), n=1)
-    return f" (did you mean '{close[0]}'?)" if close else ""
+def _collect(problems: list, fn, *args):
+    """Run one independent check of the spec; record its problem instead of stopping at it."""
+    try:
+        return fn(*args)
+    except InputError as exc:
+        problems.extend(getattr(exc, "problems", None) or [getattr(exc, "problem", None) or Problem(None, None, None, str(exc))])
+        return None
+
+
+_hint = did_you_mean
 
 
 def _is_number(x: Any) -> bool:
@@ -436,58 +429,74 @@ def _scenarios(raw: Any, spec_path: Path, w: _Where) -> tuple[Case, ...]:
 
 
 def parse_spec(raw: Any, path: Path, lines: dict[tuple, int] | None = None, requirements_dir: Path | None = None) -> Spec:
+    """The campaign spec; every independent problem of the file is reported at once (InputError)."""
     w = _Where(Path(path), lines or {})
     if not isinstance(raw, dict):
         raise w.error("a campaign spec must be a YAML mapping")
+    problems: list[Problem] = []
     for k in raw:
         if k not in TOP_FIELDS:
-            raise w.error(f"unknown field{_hint(k, TOP_FIELDS)}", k)
+            problems.append(w.error(f"unknown field{_hint(k, TOP_FIELDS)}", k).problem)
     for k in REQUIRED:
         if k not in raw:
-            raise w.error("required field is missing", k)
+            problems.append(w.error("required field is missing", k).problem)
     samples = raw.get("samples", 1000)
     if isinstance(samples, bool) or not isinstance(samples, int) or not 1 <= samples <= MAX_SAMPLES:
-        raise w.error(f"expected a whole number of samples between 1 and {MAX_SAMPLES}, got {samples!r}", "samples")
+        problems.append(w.error(f"expected a whole number of samples between 1 and {MAX_SAMPLES}, got {samples!r}",
+                                "samples").problem)
     seed = raw.get("seed", 0)
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-        raise w.error(f"expected a non-negative whole number, got {seed!r}", "seed")
+        problems.append(w.error(f"expected a non-negative whole number, got {seed!r}", "seed").problem)
     design = raw.get("design", "lhs")
     if design not in DESIGNS:
-        raise w.error(f"expected one of {', '.join(DESIGNS)}, got {design!r}{_hint(design, DESIGNS)}", "design")
+        problems.append(w.error(f"expected one of {', '.join(DESIGNS)}, got {design!r}{_hint(design, DESIGNS)}",
+                                "design").problem)
     dt = raw.get("dt_s")
     if dt is not None and (not _is_number(dt) or not 0 < float(dt) <= 1e-4):
-        raise w.error(f"a solver step in (0, 1e-4] s (the explicit step is unstable above ~1e-4 s), got {dt!r}", "dt_s")
+        problems.append(w.error(f"a solver step in (0, 1e-4] s (the explicit step is unstable above ~1e-4 s), got {dt!r}",
+                                "dt_s").problem)
     config = str(raw.get("config", "full"))
     try:
         cfg = resolve(config)
     except ConfigError as exc:
-        raise w.error(str(exc), "config") from None
+        problems.append(w.error(str(exc), "config").problem)
+        cfg = None
+    if any(k not in raw for k in REQUIRED):
+        raise InputError.from_problems(problems)
     params = raw["parameters"]
+    dists: list = []
     if not isinstance(params, dict) or not params:
-        raise w.error("expected a mapping of parameter key: distribution", "parameters")
-    dists = tuple(_distribution(str(k), v, cfg, w) for k, v in params.items())
-    cases = _scenarios(raw["scenarios"], Path(path), w)
+        problems.append(w.error("expected a mapping of parameter key: distribution", "parameters").problem)
+    elif cfg is not None:
+        dists = [_collect(problems, _distribution, str(k), v, cfg, w) for k, v in params.items()]
+    cases = _collect(problems, _scenarios, raw["scenarios"], Path(path), w) or ()
     for i, case in enumerate(cases):
         try:
             case_cfg = resolve(case.config, sets=list(case.sets), withs=list(case.withs))
         except ConfigError as exc:
-            raise w.error(f"case '{case.id}': {exc}", "scenarios", i) from None
-        missing = [d.key for d in dists if d.key not in case_cfg.params]
+            problems.append(w.error(f"case '{case.id}': {exc}", "scenarios", i).problem)
+            continue
+        missing = [d.key for d in dists if d is not None and d.key not in case_cfg.params]
         if missing:
-            raise w.error(f"case '{case.id}' runs configuration '{case.config}', which has no parameter '{missing[0]}'",
-                          "scenarios", i)
-    checks = _checks(raw["requirements"], cases, requirements_dir, w)
+            problems.append(w.error(f"case '{case.id}' runs configuration '{case.config}', which has no parameter "
+                                    f"'{missing[0]}'", "scenarios", i).problem)
+    checks = _collect(problems, _checks, raw["requirements"], cases, requirements_dir, w) if cases else None
     conds_raw = raw.get("conditions") or {}
+    conditions: list = []
     if not isinstance(conds_raw, dict):
-        raise w.error("expected a mapping of profile field: distribution", "conditions")
-    conditions = tuple(_condition(str(k), v, cases, w) for k, v in conds_raw.items())
-    if design == "saltelli":
+        problems.append(w.error("expected a mapping of profile field: distribution", "conditions").problem)
+    else:
+        conditions = [_collect(problems, _condition, str(k), v, cases, w) for k, v in conds_raw.items()]
+    if design == "saltelli" and not problems:
         why = saltelli_problem(int(samples), len(dists) + len(conditions))
         if why:
-            raise w.error(why, "samples")
+            problems.append(w.error(why, "samples").problem)
+    if problems:
+        raise InputError.from_problems(problems)
     return Spec(id=str(raw["id"]), title=str(raw["title"]), path=Path(path), samples=int(samples), seed=int(seed),
                 design=design, dt_s=None if dt is None else float(dt), config=config, checks=checks, cases=cases,
-                parameters=dists, description=str(raw.get("description", "")), raw=raw, conditions=conditions)
+                parameters=tuple(dists), description=str(raw.get("description", "")), raw=raw,
+                conditions=tuple(conditions))
 
 
 def load_spec(ref: str | Path, requirements_dir: Path | None = None) -> Spec:
@@ -500,17 +509,12 @@ def load_spec(ref: str | Path, requirements_dir: Path | None = None) -> Spec:
         raise InputError(f"campaign spec not found{_hint(Path(ref).stem, known)}; shipped specs: {', '.join(known) or 'none'}",
                          path=str(ref))
     try:
-        text = path.read_text()
-    except OSError as exc:
-        raise InputError(f"cannot read campaign spec: {exc.strerror}", path=str(path)) from None
-    try:
-        raw = yaml.safe_load(text)
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        raise InputError(f"invalid YAML: {getattr(exc, 'problem', None) or exc}", path=str(path),
-                         line=mark.line + 1 if mark is not None else None) from None
-    return parse_spec(raw, path, _line_map(node), requirements_dir)
+        doc = load_yaml(path)
+    except FileErrors as exc:
+        raise InputError.from_problems(exc.problems) from None
+    if doc.duplicates:
+        raise InputError.from_problems(doc.duplicates)
+    return parse_spec(doc.data, path, doc.lines, requirements_dir)
 
 
 # ---------------------------------------------------------------- the design

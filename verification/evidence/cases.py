@@ -19,19 +19,19 @@ An analysis case (``kind: analysis``) names an analysis instead of a scenario
 """
 from __future__ import annotations
 
-import difflib
 import hashlib
 import json
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Annotated, Any, Literal
 
-import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from thsa_verify.model.profiles import ProfileError, validate as validate_profile
 from thsa_verify.model.scenario import Fault, Scenario
-
+from thsa_verify.schema import Document, FileErrors, Problem, did_you_mean, load_yaml, problems_from_validation
 from thsa_verify.verification.errors import InputError
+
 
 def project_cases_dir() -> Path:
     """The active project's test cases (:mod:`thsa_verify.verification.project`)."""
@@ -49,14 +49,8 @@ TOP_FIELDS = {
     "analysis": "analysis name (kind: analysis)", "seed": "seed of a generated case", "generated_by": "provenance",
     "amplitude_mm_s": "command amplitude for normalising tracking errors",
 }
-REQUIRED = ("id", "title", "kind", "verifies")
 SIM_REQUIRED = ("duration_s", "command", "load")
 ANALYSES = ("speed_loop_margins", "internal_jam_boundary")
-FAULT_FIELDS = {
-    "external_jam": {"position_mm", "stiffness_N_m"},
-    "internal_jam": {"friction_factor", "friction_force_N"},
-    "load_path_failure": {"backlash_mm"},
-}
 
 
 @dataclass(frozen=True)
@@ -86,166 +80,209 @@ class Case:
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-def _lines(text: str) -> dict[str, int]:
+Number = Annotated[float, Field(strict=True, allow_inf_nan=False)]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class ExternalJam(_Strict):
+    kind: Literal["external_jam"]
+    time_s: Number
+    position_mm: Number | None = None
+    stiffness_N_m: Annotated[Number, Field(gt=0)] | None = None
+
+
+class InternalJam(_Strict):
+    kind: Literal["internal_jam"]
+    time_s: Number
+    friction_factor: Annotated[Number, Field(ge=0)] | None = None
+    friction_force_N: Annotated[Number, Field(ge=0)] | None = None
+
+
+class LoadPathFailure(_Strict):
+    kind: Literal["load_path_failure"]
+    time_s: Number
+    backlash_mm: Annotated[Number, Field(gt=0)] = 10.0
+
+
+FAULT_MODELS = {"external_jam": ExternalJam, "internal_jam": InternalJam, "load_path_failure": LoadPathFailure}
+FAULT_FIELDS = {kind: set(m.model_fields) - {"kind", "time_s"} for kind, m in FAULT_MODELS.items()}
+
+
+class GapFraction(_Strict):
+    upper: Annotated[Number, Field(ge=0, le=1)] = 1.0
+    lower: Annotated[Number, Field(ge=0, le=1)] = 1.0
+
+
+class Initial(_Strict):
+    gap_fraction: GapFraction
+
+
+class CaseFile(_Strict):
+    """The fields of a case file (TOP_FIELDS documents each); cross-field rules are in parse_case."""
+
+    id: str
+    title: str
+    kind: Literal["simulation", "analysis"]
+    verifies: list[str] | None
+    description: str | None = None
+    source: str | None = None
+    config: str | None = None
+    duration_s: Annotated[Number, Field(gt=0, le=3600)] | None = None
+    command: dict | None = None
+    load: dict | None = None
+    faults: list | None = None
+    drive: Literal["on", "off", True, False] = "on"
+    brakes: Literal["released", "engaged"] = "released"
+    monitors: Annotated[bool, Field(strict=True)] = True
+    initial: Initial | None = None
+    sets: dict[str, Any] | None = None
+    withs: list[str] | None = None
+    hold_window_s: tuple[Number, Number] | None = None
+    analysis: str | None = None
+    seed: Any = None
+    generated_by: Any = None
+    amplitude_mm_s: Number | None = None
+
+
+HINTS = {(): list(TOP_FIELDS), ("initial",): ["gap_fraction"], ("initial", "gap_fraction"): ["upper", "lower"]}
+MESSAGES = {  # clearer words than pydantic's for the fields users get wrong most
+    "kind": "expected 'simulation' or 'analysis'",
+    "drive": "expected 'on' or 'off'",
+    "brakes": "expected 'released' or 'engaged'",
+    "monitors": "expected true or false",
+    "verifies": "expected a list of requirement ids",
+    "withs": "expected a list of effect[:name=value] strings",
+    "sets": "expected a mapping of parameter: value",
+    "hold_window_s": "expected [start_s, end_s]",
+    "faults": "expected a list of fault records",
+}
+
+
+def _fault_problems(rec, doc: Document, index: int, duration: float | None) -> tuple[list[Problem], Fault | None]:
+    loc = ("faults", index)
+    where = f"faults[{index}]"
+    if not isinstance(rec, dict):
+        return [Problem(doc.path, doc.line(loc), where, "a fault record must be a mapping with 'kind' and 'time_s'")], None
+    kind = rec.get("kind")
+    if kind not in FAULT_MODELS:
+        more = did_you_mean(kind, FAULT_MODELS) or f" (kinds: {', '.join(FAULT_MODELS)})"
+        return [Problem(doc.path, doc.line(loc + ("kind",)), f"{where}.kind", f"unknown fault kind {kind!r}{more}")], None
+    model = FAULT_MODELS[kind]
     try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-    except yaml.YAMLError:
-        return {}
-    out = {}
-    if isinstance(node, yaml.MappingNode):
-        for key, _value in node.value:
-            out[str(key.value)] = key.start_mark.line + 1
-    return out
-
-
-def _number(raw, key, path, lines, positive=False, where=None) -> float:
-    val = raw.get(key)
-    name = where or key
-    if isinstance(val, bool) or not isinstance(val, (int, float)) or not math.isfinite(float(val)):
-        raise InputError(f"expected a number, got {val!r}", path=path, line=lines.get(key), field=name)
-    if positive and float(val) <= 0:
-        raise InputError("must be positive", path=path, line=lines.get(key), field=name)
-    return float(val)
+        f = model.model_validate({k: v for k, v in rec.items() if v is not None})
+    except ValidationError as exc:
+        hints = {tuple(str(x) for x in loc if not isinstance(x, int)): list(model.model_fields)}
+        probs = problems_from_validation(exc, doc, loc, hints)
+        return [Problem(p.path, p.line, p.field, p.message.replace("unknown field", f"unknown field for a {kind} fault", 1))
+                for p in probs], None
+    if f.time_s < 0 or (duration is not None and f.time_s > duration):
+        span = f"[0, {duration:g}] s" if duration is not None else "the run"
+        return [Problem(doc.path, doc.line(loc + ("time_s",)), f"{where}.time_s",
+                        f"time_s = {f.time_s:g} lies outside the run {span}")], None
+    if kind == "external_jam":
+        return [], Fault(kind, f.time_s, position_m=None if f.position_mm is None else f.position_mm * 1e-3,
+                         stiffness_N_m=f.stiffness_N_m)
+    if kind == "internal_jam":
+        ff, fF = f.friction_factor or 0.0, f.friction_force_N or 0.0
+        if ff == 0 and fF == 0:
+            return [Problem(doc.path, doc.line(loc), where, "give friction_factor and/or friction_force_N")], None
+        return [], Fault(kind, f.time_s, friction_factor=ff, friction_force_N=fF)
+    return [], Fault(kind, f.time_s, backlash_m=f.backlash_mm * 1e-3)
 
 
 def parse_fault(rec, path, line, index: int, duration: float | None = None) -> Fault:
     """One fault record ``{kind, time_s, ...}`` -> :class:`model.scenario.Fault` (SI)."""
-    where = f"faults[{index}]"
-    if not isinstance(rec, dict):
-        raise InputError("a fault record must be a mapping with 'kind' and 'time_s'", path=path, line=line, field=where)
-    kind = rec.get("kind")
-    if kind not in FAULT_FIELDS:
-        hint = difflib.get_close_matches(str(kind), list(FAULT_FIELDS), n=1)
-        more = f" (did you mean '{hint[0]}'?)" if hint else f" (kinds: {', '.join(FAULT_FIELDS)})"
-        raise InputError(f"unknown fault kind {kind!r}{more}", path=path, line=line, field=f"{where}.kind")
-    allowed = FAULT_FIELDS[kind] | {"kind", "time_s"}
-    for key in rec:
-        if key not in allowed:
-            hint = difflib.get_close_matches(str(key), list(allowed), n=1)
-            more = f" (did you mean '{hint[0]}'?)" if hint else ""
-            raise InputError(f"unknown field for a {kind} fault{more}", path=path, line=line, field=f"{where}.{key}")
-    for key, val in rec.items():
-        if key == "kind" or val is None:
-            continue
-        if isinstance(val, bool) or not isinstance(val, (int, float)) or not math.isfinite(float(val)):
-            raise InputError(f"expected a number, got {val!r}", path=path, line=line, field=f"{where}.{key}")
-    if "time_s" not in rec or rec["time_s"] is None:
-        raise InputError("required", path=path, line=line, field=f"{where}.time_s")
-    t = float(rec["time_s"])
-    if t < 0 or (duration is not None and t > duration):
-        raise InputError(f"time_s = {t:g} lies outside the run [0, {duration:g}] s", path=path, line=line, field=f"{where}.time_s")
-    if kind == "external_jam":
-        pos = rec.get("position_mm")
-        k = rec.get("stiffness_N_m")
-        if k is not None and float(k) <= 0:
-            raise InputError("must be positive", path=path, line=line, field=f"{where}.stiffness_N_m")
-        return Fault(kind, t, position_m=None if pos is None else float(pos) * 1e-3,
-                     stiffness_N_m=None if k is None else float(k))
-    if kind == "internal_jam":
-        ff = float(rec.get("friction_factor") or 0.0)
-        fF = float(rec.get("friction_force_N") or 0.0)
-        if ff < 0 or fF < 0:
-            raise InputError("friction increase must not be negative", path=path, line=line, field=where)
-        if ff == 0 and fF == 0:
-            raise InputError("give friction_factor and/or friction_force_N", path=path, line=line, field=where)
-        return Fault(kind, t, friction_factor=ff, friction_force_N=fF)
-    b = float(rec.get("backlash_mm", 10.0))
-    if b <= 0:
-        raise InputError("must be positive", path=path, line=line, field=f"{where}.backlash_mm")
-    return Fault(kind, t, backlash_m=b * 1e-3)
+    doc = Document(Path(path) if path else None, None, {("faults", index): line} if line else {})
+    problems, fault = _fault_problems(rec, doc, index, duration)
+    if problems:
+        raise InputError.from_problems(problems)
+    return fault
 
 
-def parse_case(raw: dict, path: Path, lines: dict[str, int] | None = None) -> Case:
-    lines = lines or {}
+def _document(raw, path: Path, lines) -> Document:
+    if isinstance(lines, Document):
+        return lines
+    return Document(Path(path), raw, {(k,): v for k, v in (lines or {}).items()})
+
+
+def case_problems(raw, path: Path, lines=None) -> tuple[list[Problem], Case | None]:
+    """Every problem of one case (file:line:field each) and the case, if there is none."""
+    doc = _document(raw, path, lines)
+    top = doc.top_lines()
     if not isinstance(raw, dict):
-        raise InputError("a case file must be a YAML mapping", path=path)
-    for key in raw:
-        if key not in TOP_FIELDS:
-            hint = difflib.get_close_matches(str(key), list(TOP_FIELDS), n=1)
-            more = f" (did you mean '{hint[0]}'?)" if hint else ""
-            raise InputError(f"unknown field{more}", path=path, line=lines.get(key), field=str(key))
-    for key in REQUIRED:
-        if key not in raw:
-            raise InputError("required field is missing", path=path, field=key)
-    kind = raw["kind"]
-    if kind not in ("simulation", "analysis"):
-        raise InputError(f"expected 'simulation' or 'analysis', got {kind!r}", path=path, line=lines.get("kind"), field="kind")
-    verifies = raw.get("verifies") or []
-    if not isinstance(verifies, list) or not all(isinstance(v, str) for v in verifies):
-        raise InputError("expected a list of requirement ids", path=path, line=lines.get("verifies"), field="verifies")
-    config = str(raw.get("config", "full"))
-    if kind == "analysis":
-        if raw.get("analysis") not in ANALYSES:
-            raise InputError(f"unknown analysis {raw.get('analysis')!r} (analyses: {', '.join(ANALYSES)})",
-                             path=path, line=lines.get("analysis"), field="analysis")
-        return Case(id=str(raw["id"]), title=str(raw["title"]), path=path, kind=kind, verifies=tuple(verifies),
-                    config=config, duration_s=0.0, raw=raw, lines=lines)
-    for key in SIM_REQUIRED:
-        if key not in raw:
-            raise InputError("required field is missing", path=path, field=key)
-    duration = _number(raw, "duration_s", path, lines, positive=True)
-    if duration > 3600:
-        raise InputError("longer than an hour of simulated time; split the case", path=path, line=lines.get("duration_s"), field="duration_s")
-    for key in ("command", "load"):
-        try:
-            validate_profile(raw[key], key)
-        except ProfileError as exc:
-            raise InputError(str(exc), path=path, line=lines.get(key)) from None
-    faults_raw = raw.get("faults") or []
-    if not isinstance(faults_raw, list):
-        raise InputError("expected a list of fault records", path=path, line=lines.get("faults"), field="faults")
-    faults = tuple(parse_fault(rec, path, lines.get("faults"), i, duration) for i, rec in enumerate(faults_raw))
-    drive = raw.get("drive", "on")
-    if drive not in ("on", "off", True, False):
-        raise InputError("expected 'on' or 'off'", path=path, line=lines.get("drive"), field="drive")
-    brakes = raw.get("brakes", "released")
-    if brakes not in ("released", "engaged"):
-        raise InputError("expected 'released' or 'engaged'", path=path, line=lines.get("brakes"), field="brakes")
-    monitors = raw.get("monitors", True)
-    if not isinstance(monitors, bool):
-        raise InputError("expected true or false", path=path, line=lines.get("monitors"), field="monitors")
-    gap = None
-    initial = raw.get("initial") or {}
-    if initial:
-        gf = initial.get("gap_fraction") if isinstance(initial, dict) else None
-        if not isinstance(gf, dict) or set(gf) - {"upper", "lower"}:
-            raise InputError("expected {gap_fraction: {upper: 0..1, lower: 0..1}}", path=path, line=lines.get("initial"), field="initial")
-        vals = []
-        for side in ("upper", "lower"):
-            v = gf.get(side, 1.0)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0.0 <= float(v) <= 1.0:
-                raise InputError("a fraction between 0 and 1", path=path, line=lines.get("initial"), field=f"initial.gap_fraction.{side}")
-            vals.append(float(v))
-        gap = (vals[0], vals[1])
-    sets = raw.get("sets") or {}
-    if not isinstance(sets, dict):
-        raise InputError("expected a mapping of parameter: value", path=path, line=lines.get("sets"), field="sets")
-    withs = raw.get("withs") or []
-    if not isinstance(withs, list) or not all(isinstance(w, str) for w in withs):
-        raise InputError("expected a list of effect[:name=value] strings", path=path, line=lines.get("withs"), field="withs")
-    hw = raw.get("hold_window_s")
-    if hw is not None and not (isinstance(hw, list) and len(hw) == 2 and all(isinstance(x, (int, float)) for x in hw) and hw[0] < hw[1]):
-        raise InputError("expected [start_s, end_s]", path=path, line=lines.get("hold_window_s"), field="hold_window_s")
-    scenario = Scenario(duration_s=duration, command=raw["command"], load=raw["load"], faults=faults,
-                        drive=drive in ("on", True), brakes_engaged=brakes == "engaged", monitors=monitors,
-                        initial_gap_fraction=gap)
-    return Case(id=str(raw["id"]), title=str(raw["title"]), path=path, kind=kind, verifies=tuple(verifies),
-                config=config, duration_s=duration, raw=raw, lines=lines, scenario=scenario,
-                sets=tuple(f"{k}={v}" for k, v in sets.items()), withs=tuple(withs))
+        return [Problem(doc.path, None, None, "a case file must be a YAML mapping")], None
+    problems = list(doc.duplicates)
+    try:
+        cf = CaseFile.model_validate(raw)
+    except ValidationError as exc:
+        found = problems_from_validation(exc, doc, (), HINTS)
+        for p in found:
+            head = (p.field or "").split(".")[0].split("[")[0]
+            if head in MESSAGES and p.field == head and p.message != "required field is missing":
+                p = Problem(p.path, p.line, p.field, MESSAGES[head])
+            problems.append(p)
+        cf = None
+    kind = raw.get("kind")
+    # Cross-field rules (checked even when a field above is wrong, so a file shows all its problems).
+    duration = raw.get("duration_s") if isinstance(raw.get("duration_s"), (int, float)) else None
+    if kind == "analysis" and raw.get("analysis") not in ANALYSES:
+        problems.append(Problem(doc.path, top.get("analysis"), "analysis",
+                                f"unknown analysis {raw.get('analysis')!r} (analyses: {', '.join(ANALYSES)})"))
+    faults = []
+    if kind == "simulation":
+        for key in SIM_REQUIRED:
+            if key not in raw:
+                problems.append(Problem(doc.path, None, key, "required field is missing"))
+        for key in ("command", "load"):
+            if isinstance(raw.get(key), dict) or key in raw:
+                try:
+                    validate_profile(raw.get(key), key)
+                except ProfileError as exc:
+                    problems.append(Problem(doc.path, doc.line((key,)), None, str(exc)))
+        if isinstance(raw.get("faults"), list):
+            for i, rec in enumerate(raw["faults"]):
+                probs, fault = _fault_problems(rec, doc, i, duration)
+                problems += probs
+                faults.append(fault)
+        hw = raw.get("hold_window_s")
+        if cf is not None and hw is not None and not hw[0] < hw[1]:
+            problems.append(Problem(doc.path, top.get("hold_window_s"), "hold_window_s", MESSAGES["hold_window_s"]))
+    if problems or cf is None:
+        return problems, None
+    verifies = tuple(cf.verifies or ())
+    config = str(cf.config or "full")
+    if cf.kind == "analysis":
+        return [], Case(id=str(cf.id), title=str(cf.title), path=path, kind=cf.kind, verifies=verifies,
+                        config=config, duration_s=0.0, raw=raw, lines=top)
+    gap = (cf.initial.gap_fraction.upper, cf.initial.gap_fraction.lower) if cf.initial else None
+    scenario = Scenario(duration_s=float(cf.duration_s), command=raw["command"], load=raw["load"],
+                        faults=tuple(faults), drive=cf.drive in ("on", True), brakes_engaged=cf.brakes == "engaged",
+                        monitors=cf.monitors, initial_gap_fraction=gap)
+    return [], Case(id=str(cf.id), title=str(cf.title), path=path, kind=cf.kind, verifies=verifies, config=config,
+                    duration_s=float(cf.duration_s), raw=raw, lines=top, scenario=scenario,
+                    sets=tuple(f"{k}={v}" for k, v in (cf.sets or {}).items()), withs=tuple(cf.withs or ()))
+
+
+def parse_case(raw: dict, path: Path, lines=None) -> Case:
+    """A case from its YAML data; every problem is reported at once (:class:`InputError`).
+
+    ``lines``: a :class:`thsa_verify.schema.Document` of the file, or the line of each top-level key.
+    """
+    problems, case = case_problems(raw, path, lines)
+    if problems:
+        raise InputError.from_problems(problems)
+    return case
 
 
 def read_case_file(path: Path) -> Case:
     try:
-        text = path.read_text()
-    except OSError as exc:
-        raise InputError(f"cannot read case file: {exc.strerror}", path=path) from None
-    try:
-        raw = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        raise InputError(f"invalid YAML: {getattr(exc, 'problem', None) or exc}", path=path,
-                         line=mark.line + 1 if mark is not None else None) from None
-    return parse_case(raw, path, _lines(text))
+        doc = load_yaml(path)
+    except FileErrors as exc:
+        raise InputError.from_problems(exc.problems) from None
+    return parse_case(doc.data, path, doc)
 
 
 def load_cases(cases_dir: Path | None = None) -> dict[str, Case]:
@@ -275,6 +312,4 @@ def load_case(ref: str | Path, cases_dir: Path | None = None) -> Case:
     if path.exists():
         return read_case_file(path)
     known = sorted(q.stem for q in d.glob("*.yaml"))
-    hint = difflib.get_close_matches(str(ref), known, n=1)
-    more = f" (did you mean '{hint[0]}'?)" if hint else ""
-    raise InputError(f"unknown case '{ref}'{more}; cases are in {d}")
+    raise InputError(f"unknown case '{ref}'{did_you_mean(ref, known)}; cases are in {d}")

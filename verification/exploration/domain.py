@@ -29,7 +29,6 @@ and the field (``exploration.tolerances.noback.mu_s``).
 """
 from __future__ import annotations
 
-import difflib
 import hashlib
 import json
 import math
@@ -37,8 +36,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
-
+from thsa_verify.schema import FileErrors, did_you_mean, load_yaml
 from thsa_verify.verification.errors import InputError
 
 STRATEGIES = ("hold", "tracking", "nominal", "fault")
@@ -108,30 +106,18 @@ class Domain:
         return hashlib.sha256(json.dumps(data, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
-def _key_lines(node: yaml.Node | None, prefix: str = "") -> dict[str, int]:
-    """Dotted key path -> 1-based line, for every mapping key below ``node``."""
-    out: dict[str, int] = {}
-    if isinstance(node, yaml.MappingNode):
-        for k, v in node.value:
-            if isinstance(k, yaml.ScalarNode):
-                name = f"{prefix}{k.value}"
-                out[name] = k.start_mark.line + 1
-                out.update(_key_lines(v, name + "."))
-    return out
-
-
-def _block_node(path: Path) -> tuple[Any, yaml.Node | None, int | None]:
+def _block(path: Path) -> tuple[Any, dict[str, int] | None, int | None]:
+    """The ``exploration`` block of a requirement file: (data, dotted key -> line, line of the block)."""
     try:
-        text = Path(path).read_text(encoding="utf-8")
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-        data = yaml.safe_load(text)
-    except (OSError, yaml.YAMLError) as exc:
-        raise InputError(f"cannot read the requirement file: {exc}", path=str(path)) from None
-    if isinstance(node, yaml.MappingNode):
-        for k, v in node.value:
-            if isinstance(k, yaml.ScalarNode) and k.value == "exploration":
-                return (data or {}).get("exploration"), v, k.start_mark.line + 1
-    return None, None, None
+        doc = load_yaml(path)
+    except FileErrors as exc:
+        raise InputError(f"cannot read the requirement file: {exc.first.message}", path=str(path),
+                         line=exc.first.line) from None
+    if not isinstance(doc.data, dict) or "exploration" not in doc.data:
+        return None, None, None
+    lines = {".".join(str(x) for x in loc[1:]): line for loc, line in doc.lines.items()
+             if len(loc) > 1 and loc[0] == "exploration" and all(isinstance(x, str) for x in loc)}
+    return doc.data["exploration"], lines, doc.line(("exploration",))
 
 
 class _Where:
@@ -172,8 +158,7 @@ def _names(w: _Where, fld: str, v: Any, allowed: tuple[str, ...]) -> tuple[str, 
         raise w.error(fld, f"expected a non-empty list of names from: {', '.join(allowed)}")
     for x in v:
         if x not in allowed:
-            hint = difflib.get_close_matches(x, allowed, n=1)
-            more = f" (did you mean '{hint[0]}'?)" if hint else f" (known: {', '.join(allowed)})"
+            more = did_you_mean(x, allowed) or f" (known: {', '.join(allowed)})"
             raise w.error(fld, f"unknown name '{x}'{more}")
     return tuple(dict.fromkeys(v))
 
@@ -207,21 +192,20 @@ def _tolerance(w: _Where, key: str, v: Any) -> tuple[str, str, float, float]:
     return key, kind, lo, hi
 
 
-def parse_domain(raw: Any, requirement: str, path: str, node: yaml.Node | None = None, top: int | None = None) -> Domain:
+def parse_domain(raw: Any, requirement: str, path: str, lines: dict[str, int] | None = None,
+                 top: int | None = None) -> Domain:
     """Validate one ``exploration`` mapping (see the module docstring) into a :class:`Domain`.
 
-    ``node`` (the composed YAML value) gives the line of every nested key; ``top`` is the line of
-    the ``exploration:`` key itself.
+    ``lines`` gives the line of every nested key (dotted, below ``exploration``); ``top`` is the
+    line of the ``exploration:`` key itself.
     """
-    lines = _key_lines(node)
+    lines = dict(lines or {})
     w = _Where(str(path), lines, top)
     if not isinstance(raw, dict):
         raise w.error("", "must be a mapping (strategy, load_N, ...)")
     for key in raw:
         if key not in FIELDS:
-            hint = difflib.get_close_matches(str(key), FIELDS, n=1)
-            more = f" (did you mean '{hint[0]}'?)" if hint else ""
-            raise w.error(str(key), f"unknown field{more}; fields: {', '.join(FIELDS)}")
+            raise w.error(str(key), f"unknown field{did_you_mean(key, FIELDS)}; fields: {', '.join(FIELDS)}")
     strategy = raw.get("strategy")
     if strategy not in STRATEGIES:
         raise w.error("strategy", f"expected one of {', '.join(STRATEGIES)}, got {strategy!r}")
@@ -326,10 +310,10 @@ def parse_domain(raw: Any, requirement: str, path: str, node: yaml.Node | None =
 
 def domain_of(req) -> Domain | None:
     """The exploration domain of a requirement item (None when it declares none)."""
-    raw, node, top = _block_node(Path(req.path))
-    if node is None:
+    raw, lines, top = _block(Path(req.path))
+    if lines is None:
         return None
-    return parse_domain(raw, req.id, str(req.path), node, top)
+    return parse_domain(raw, req.id, str(req.path), lines, top)
 
 
 def check_tolerances(domain: Domain, cfg) -> list[tuple[str, float, float, float]]:
@@ -339,9 +323,7 @@ def check_tolerances(domain: Domain, cfg) -> list[tuple[str, float, float, float
     for key, kind, lo, hi in domain.tolerances:
         p = cfg.params.get(key)
         if p is None:
-            hint = difflib.get_close_matches(key, list(cfg.params), n=1)
-            more = f" (did you mean '{hint[0]}'?)" if hint else ""
-            raise w.error(f"tolerances.{key}", f"unknown parameter '{key}'{more}")
+            raise w.error(f"tolerances.{key}", f"unknown parameter '{key}'{did_you_mean(key, cfg.params)}")
         nom = float(p.value)
         a, b = (nom * (1 + lo / 100.0), nom * (1 + hi / 100.0)) if kind == "rel" else (lo, hi)
         a, b = min(a, b), max(a, b)

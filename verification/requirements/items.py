@@ -6,15 +6,13 @@ read together with every :class:`Problem` it found (file, line, field, message),
 """
 from __future__ import annotations
 
-import difflib
 import math
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any
 
-import yaml
-
+from thsa_verify.schema import Document, FileErrors, did_you_mean, load_yaml
 from thsa_verify.verification.evidence.metric_registry import METRICS
 
 TYPES = ("safety", "performance", "function", "interface")
@@ -127,44 +125,19 @@ class LoadResult:
 
 
 # ---------------------------------------------------------------- YAML with line numbers
-def _node_lines(node: yaml.Node) -> dict[str, int]:
-    """Top-level key -> 1-based line, from a composed (safe) mapping node."""
-    out: dict[str, int] = {}
-    if isinstance(node, yaml.MappingNode):
-        for key, _value in node.value:
-            if isinstance(key, yaml.ScalarNode):
-                out.setdefault(str(key.value), key.start_mark.line + 1)
-    return out
-
-
-def _sequence_item_lines(node: yaml.Node, key: str) -> list[int]:
-    if isinstance(node, yaml.MappingNode):
-        for k, v in node.value:
-            if isinstance(k, yaml.ScalarNode) and k.value == key and isinstance(v, yaml.SequenceNode):
-                return [item.start_mark.line + 1 for item in v.value]
-    return []
-
-
-def read_yaml(path: Path) -> tuple[Any, yaml.Node | None, Problem | None]:
-    """Parse one file with the safe loader. Returns (data, node, problem)."""
+def read_yaml(path: Path) -> tuple[Any, Document | None, Problem | None]:
+    """Parse one file with the suite's loader (thsa_verify.schema). Returns (data, document, problem)."""
     try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        return None, None, Problem("error", "unreadable", f"cannot read file: {exc}", str(path))
-    try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-        data = yaml.load(text, Loader=yaml.SafeLoader)  # noqa: S506 - SafeLoader only
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
-        line = mark.line + 1 if mark is not None else None
-        what = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        return None, None, Problem("error", "yaml-syntax", f"YAML syntax error: {what}", str(path), line)
-    return data, node, None
+        doc = load_yaml(path)
+    except FileErrors as exc:
+        p = exc.first
+        code = "yaml-syntax" if p.message.startswith("invalid YAML") else "unreadable"
+        msg = p.message.replace("invalid YAML:", "YAML syntax error:", 1)
+        return None, None, Problem("error", code, msg, str(path), p.line)
+    return doc.data, doc, None
 
 
-def suggest(name: str, choices) -> str:
-    close = difflib.get_close_matches(name, list(choices), n=1, cutoff=0.6)
-    return f" (did you mean '{close[0]}'?)" if close else ""
+suggest = did_you_mean   # the suite's one did-you-mean (kept under its old name for the callers here)
 
 
 # ---------------------------------------------------------------- schema
@@ -238,18 +211,19 @@ def _criterion(raw: Any, index: int, line: int | None, path: str, item: str | No
     return Criterion(metric, op, threshold, unit.strip(), cases, float(scale) if scale is not None else None, line), []
 
 
-def parse_requirement(data: Any, node: yaml.Node | None, path: Path) -> tuple[Requirement | None, list[Problem]]:
+def parse_requirement(data: Any, doc: Document | None, path: Path) -> tuple[Requirement | None, list[Problem]]:
     """Validate one item's mapping. Returns the item (None when unusable) and all problems found."""
     spath = str(path)
     if not isinstance(data, dict):
         return None, [Problem("error", "schema", "a requirement file must hold one mapping (id, title, text, ...)", spath, 1)]
-    lines = _node_lines(node) if node is not None else {}
+    lines = doc.top_lines() if doc is not None else {}
     item = data.get("id") if isinstance(data.get("id"), str) else None
 
     def at(key: str, code: str, msg: str, level: str = "error") -> Problem:
         return Problem(level, code, msg, spath, lines.get(key, 1 if key not in data else None), key, item)
 
-    probs: list[Problem] = []
+    probs: list[Problem] = [Problem("error", "duplicate-key", d.message, spath, d.line, d.field, item)
+                            for d in (doc.duplicates if doc is not None else [])]
     for key in data:
         if key not in FIELDS:
             probs.append(at(str(key), "unknown-field", f"unknown field '{key}'{suggest(str(key), FIELDS)}"))
@@ -285,9 +259,8 @@ def parse_requirement(data: Any, node: yaml.Node | None, path: Path) -> tuple[Re
     if raw_criteria is not None and not isinstance(raw_criteria, list):
         probs.append(at("criteria", "schema", "must be a list of criteria"))
     elif raw_criteria:
-        item_lines = _sequence_item_lines(node, "criteria") if node is not None else []
         for i, raw in enumerate(raw_criteria):
-            line = item_lines[i] if i < len(item_lines) else lines.get("criteria")
+            line = doc.line(("criteria", i)) if doc is not None else lines.get("criteria")
             c, p = _criterion(raw, i, line, spath, item)
             probs += p
             if c is not None:
@@ -309,6 +282,8 @@ def parse_requirement(data: Any, node: yaml.Node | None, path: Path) -> tuple[Re
         probs.append(at("criteria", "schema", "criteria given but no verified_by case to evaluate them on"))
 
     reviewed = data.get("reviewed")
+    if reviewed is not None and not isinstance(reviewed, str) and doc is not None:
+        reviewed = doc.text.get(("reviewed",), reviewed)   # a stamp that reads as a number: its source text
     if reviewed is not None and not (isinstance(reviewed, str) and re.fullmatch(r"[0-9a-f]{16}", reviewed)):
         probs.append(at("reviewed", "schema", "must be the 16-hex-digit stamp written by `verify review`"))
         reviewed = None
@@ -391,18 +366,15 @@ def load_requirements(directory: Path | None = None) -> LoadResult:
     if not files:
         problems.append(Problem("error", "missing-dir", "no requirement files (*.yaml) found", str(directory)))
     for path in files:
-        data, node, problem = read_yaml(path)
+        data, doc, problem = read_yaml(path)
         if problem is not None:
             problems.append(problem)
             unreadable.add(path.stem)
             continue
-        req, probs = parse_requirement(data, node, path)
+        req, probs = parse_requirement(data, doc, path)
         problems += probs
         if req is not None:
             reqs.append(req)
     reqs.sort(key=lambda r: (r.id, str(r.path)))
     return LoadResult(reqs, problems, unreadable)
 
-
-def iter_ids(reqs) -> Iterator[str]:
-    return (r.id for r in reqs)
