@@ -1,16 +1,14 @@
 """The paper's validation scenarios (sections 5.1, 5.2): indexes near Tables 3-4."""
 import pytest
 
+from thsa_verify.model.paper_reference import TABLES
+
 from thsa_verify.verification.evidence.cases import load_case
 from thsa_verify.verification.evidence.case_run import run_case
 
-PAPER = {
-    # (case, withs): {index: (paper value, tolerance kind)}
-    ("paper-5.1-triangular-load", ()): {"I_mo_A": 3.41, "I_ma_A": 4.35, "E_vmax_pct": 31.8, "t_bf_l_s": 9.360, "t_fb_l_s": 1.116},
-    ("paper-5.1-triangular-load", ("load_path_backlash:b_pb_mm=0",)): {"E_vmax_pct": 14.8},
-    ("paper-5.2-triangular-speed", ()): {"I_mo_A": -4.98, "I_ma_A": 6.23, "E_vmax_pct": 8.08, "t_bf_l_s": 0.688, "t_fb_l_s": 12.818},
-    ("paper-5.2-triangular-speed", ("noback_rotary_backlash:clearance_deg=0",)): {"I_mo_A": -4.98, "I_ma_A": 6.38, "E_vmax_pct": 4.81, "t_bf_l_s": 0.688, "t_fb_l_s": 12.414},
-}
+# The paper's simulation rows (model/paper_reference.py); E_vmean (a mean error near zero) is not compared.
+PAPER = {(case_id, r.withs): {k: v for k, v in r.values.items() if k != "E_vmean_pct"}
+         for case_id, (_title, rows) in TABLES.items() for r in rows.values() if r.withs is not None}
 
 
 @pytest.fixture(scope="module")

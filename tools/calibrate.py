@@ -21,25 +21,27 @@ import sys
 from pathlib import Path
 
 
+from thsa_verify.model.paper_reference import row, value as paper_value
 from thsa_verify.verification.evidence.cases import load_case, parse_case  # noqa: E402
 from thsa_verify.verification.evidence.case_run import run_case  # noqa: E402
 
 DT = 5e-5  # within 0.5 % of the default step on every index (tools/bench_sim.py)
 C51, C52 = "paper-5.1-triangular-load", "paper-5.2-triangular-speed"
-NO_LP, NO_RB = ("load_path_backlash:b_pb_mm=0",), ("noback_rotary_backlash:clearance_deg=0",)
+NO_LP, NO_RB = row(C51, "without").withs, row(C52, "without").withs
+P = paper_value   # the paper's printed figure (model/paper_reference.py)
 
 KNOBS = {
     "eta": ("gearbox.eta", [0.58, 0.6, 0.625, 0.65, 0.7], 0.625,
-            [(C51, (), "I_mo_A", 3.41), (C51, (), "I_ma_A", 4.35), (C52, (), "I_mo_A", -4.98), (C52, (), "I_ma_A", 6.23)]),
+            [(C51, (), "I_mo_A", P(C51, "full", "I_mo_A")), (C51, (), "I_ma_A", P(C51, "full", "I_ma_A")), (C52, (), "I_mo_A", P(C52, "full", "I_mo_A")), (C52, (), "I_ma_A", P(C52, "full", "I_ma_A"))]),
     "clearance": ("noback.clearance", [0.0, 3.0, 5.0, 6.1, 7.0], 6.1,
-                  [(C52, (), "t_fb_l_s", 12.818), (C51, (), "t_fb_l_s", 1.116)]),
+                  [(C52, (), "t_fb_l_s", P(C52, "full", "t_fb_l_s")), (C51, (), "t_fb_l_s", P(C51, "full", "t_fb_l_s"))]),
     "a_cmd": ("control.a_cmd", [20.0, 24.0, 26.0, 28.0, 0.0], 26.0,
-              [(C51, NO_LP, "E_vmax_pct", 14.8), (C51, (), "E_vmax_pct", 31.8), (C52, (), "E_vmax_pct", 8.08)]),
+              [(C51, NO_LP, "E_vmax_pct", P(C51, "without", "E_vmax_pct")), (C51, (), "E_vmax_pct", P(C51, "full", "E_vmax_pct")), (C52, (), "E_vmax_pct", P(C52, "full", "E_vmax_pct"))]),
     "omega_c": ("control.omega_c", [60.0, 90.0, 115.0, 150.0, 200.0], 115.0,
-                [(C52, NO_RB, "E_vmax_pct", 4.81), (C52, (), "E_vmax_pct", 8.08), (C52, NO_RB, "t_fb_l_s", 12.414),
-                 (C52, (), "t_fb_l_s", 12.818)]),
-    "d_ds": ("load_path.d_ds", [0.0, 2.0e4, 4.0e4, 8.0e4], 4.0e4, [(C51, (), "E_vmax_pct", 31.8)]),
-    "delay": ("load.delay_s", [0.0, 0.5, 0.75, 1.0], 0.75, [(C51, (), "t_bf_l_s", 9.360), (C51, (), "I_ma_A", 4.35)]),
+                [(C52, NO_RB, "E_vmax_pct", P(C52, "without", "E_vmax_pct")), (C52, (), "E_vmax_pct", P(C52, "full", "E_vmax_pct")), (C52, NO_RB, "t_fb_l_s", P(C52, "without", "t_fb_l_s")),
+                 (C52, (), "t_fb_l_s", P(C52, "full", "t_fb_l_s"))]),
+    "d_ds": ("load_path.d_ds", [0.0, 2.0e4, 4.0e4, 8.0e4], 4.0e4, [(C51, (), "E_vmax_pct", P(C51, "full", "E_vmax_pct"))]),
+    "delay": ("load.delay_s", [0.0, 0.5, 0.75, 1.0], 0.75, [(C51, (), "t_bf_l_s", P(C51, "full", "t_bf_l_s")), (C51, (), "I_ma_A", P(C51, "full", "I_ma_A"))]),
 }
 
 

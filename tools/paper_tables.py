@@ -14,24 +14,13 @@ import sys
 from pathlib import Path
 
 
+from thsa_verify.model.paper_reference import TABLES
 from thsa_verify.verification.evidence.cases import load_case  # noqa: E402
 from thsa_verify.verification.evidence.case_run import run_case  # noqa: E402
 
 KEYS = ("t_bf_l_s", "t_fb_l_s", "I_mo_A", "I_ma_A", "E_vmax_pct", "E_vmean_pct")
-ROWS = [
-    ("Table 3 (5.1)", "paper-5.1-triangular-load", [
-        ("without load-path nonlinear compliance", ("load_path_backlash:b_pb_mm=0",),
-         {"E_vmax_pct": 14.8, "E_vmean_pct": 0.00}),
-        ("full model", (), {"t_bf_l_s": 9.360, "t_fb_l_s": 1.116, "I_mo_A": 3.41, "I_ma_A": 4.35, "E_vmax_pct": 31.8, "E_vmean_pct": 0.00}),
-        ("experiment", None, {"I_mo_A": 2.75, "I_ma_A": 3.75, "E_vmax_pct": 29.9, "E_vmean_pct": 0.19}),
-    ]),
-    ("Table 4 (5.2)", "paper-5.2-triangular-speed", [
-        ("without no-back rotary backlash", ("noback_rotary_backlash:clearance_deg=0",),
-         {"t_bf_l_s": 0.688, "t_fb_l_s": 12.414, "I_mo_A": -4.98, "I_ma_A": 6.38, "E_vmax_pct": 4.81, "E_vmean_pct": 0.02}),
-        ("full model", (), {"t_bf_l_s": 0.688, "t_fb_l_s": 12.818, "I_mo_A": -4.98, "I_ma_A": 6.23, "E_vmax_pct": 8.08, "E_vmean_pct": 0.02}),
-        ("experiment", None, {"I_mo_A": -4.5, "I_ma_A": 7.01, "E_vmax_pct": 7.85, "E_vmean_pct": 0.01}),
-    ]),
-]
+ROWS = [(title, case_id, [(r.label, r.withs, r.values) for r in rows.values()])
+        for case_id, (title, rows) in TABLES.items()]
 
 
 def fmt(v, nd=3):

@@ -20,11 +20,3 @@ def backlash_contact(e, de, half_gap, k, d):
         return (f if f < 0.0 else 0.0), True
     return 0.0, False
 
-
-@njit(cache=True, inline="always")
-def unilateral_contact(pen, dpen, k, d):
-    """Compressive contact force for penetration ``pen`` > 0 (zero otherwise), damping clamped."""
-    if pen <= 0.0:
-        return 0.0, False
-    f = k * pen + d * dpen
-    return (f if f > 0.0 else 0.0), True

@@ -12,7 +12,6 @@ from typing import Mapping
 QUADRANTS = ("up-tension", "up-compression", "down-tension", "down-compression")
 PHASES = QUADRANTS + ("stop",)
 FAULT_KINDS = ("external_jam", "internal_jam", "load_path_failure")
-RATCHETS = ("upper", "lower")
 LOAD_BANDS = ("light <10 kN", "medium 10-20 kN", "heavy >=20 kN")
 
 # (quadrant, ratchet) -> [(state, condition)]; the first state is the one with residual preload.

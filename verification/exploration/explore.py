@@ -15,7 +15,6 @@ worker process, so the results do not depend on ``--jobs``.
 """
 from __future__ import annotations
 
-import contextlib
 import hashlib
 import json
 import math
@@ -226,52 +225,78 @@ class Explorer:
         return failed, margin, reasons, run
 
 
-@contextlib.contextmanager
-def shrink_budget(max_shrinks: int, seconds: int):
-    """Bound Hypothesis' shrinking for simulation-length tests (its engine constants, restored after)."""
-    from hypothesis.internal.conjecture import engine
+class ShrinkBudget:
+    """Bounds Hypothesis' shrinking of simulation-length examples through its public interface.
 
-    old = engine.MAX_SHRINKS, engine.MAX_SHRINKING_SECONDS
-    engine.MAX_SHRINKS, engine.MAX_SHRINKING_SECONDS = max_shrinks, seconds
-    try:
-        yield
-    finally:
-        engine.MAX_SHRINKS, engine.MAX_SHRINKING_SECONDS = old
+    Every failing example found while shrinking counts as one successful shrink; once ``max_shrinks``
+    of them are found or ``seconds`` have passed since the first failure, examples not seen before
+    are not simulated any more (they count as passing), so Hypothesis ends with the smallest failure
+    found so far. A failing example seen before fails again (Hypothesis replays the final one).
+    """
+
+    def __init__(self, max_shrinks: int, seconds: float):
+        self.max_shrinks, self.seconds = max_shrinks, seconds
+        self.failures: dict[str, tuple] = {}
+        self.started: float | None = None
+
+    @staticmethod
+    def key(body: dict) -> str:
+        return json.dumps(body, sort_keys=True, default=repr)
+
+    def exhausted(self) -> bool:
+        return self.started is not None and (len(self.failures) > self.max_shrinks
+                                             or time.monotonic() - self.started > self.seconds)
+
+    def failed(self, key: str, failure: tuple) -> None:
+        if self.started is None:
+            self.started = time.monotonic()
+        self.failures[key] = failure
 
 
 def _search_hypothesis(task: Task, ex: Explorer, bands) -> tuple[Falsified | None, int]:
     """Search, then shrink. The search phase never fails the property, so targeting keeps climbing
     past the first failure toward the worst margin; if it found a failure, a second run with the same
-    seed replays the same generation up to that failure and Hypothesis shrinks it."""
+    seed replays the same generation up to that failure and Hypothesis shrinks it. Only Hypothesis'
+    public interface is used: the seed by ``@seed``, the database by ``@settings`` applied over it
+    (one directory per requirement, domain and configuration), the shrink budget by ShrinkBudget."""
     from hypothesis import HealthCheck, Phase, Verbosity, given, reject, settings, target
     from hypothesis import seed as hseed
     from hypothesis.database import DirectoryBasedExampleDatabase
 
     prof = task.profile
     seed = task.seed if task.seed is not None else random.SystemRandom().randrange(2**32)
+    key = f"{task.requirement}|{task.domain.fingerprint()}|{ex.cfg.fingerprint()}"
+    db_dir = database_dir() / hashlib.sha256(key.encode()).hexdigest()[:24]
 
     def build(raising: bool):
-        def prop(body):
-            out = ex.run(body)
-            if out is None:
-                reject()
-            failed, margin, reasons, _run = out
-            target(float(np.clip(-margin, -1e6, 1e6)), label=TARGET_LABEL)
-            if failed and raising:
-                raise Falsified(body, margin, reasons)
+        budget = ShrinkBudget(prof.max_shrinks, prof.shrink_seconds) if raising else None
 
-        db = DirectoryBasedExampleDatabase(str(database_dir())) if prof.database else None
-        test = settings(max_examples=task.examples, deadline=None, derandomize=False, database=db,
+        def prop(body):
+            failure = None
+            if budget is not None:
+                failure = budget.failures.get(budget.key(body))
+                if failure is None and budget.exhausted():
+                    return
+            if failure is None:
+                out = ex.run(body)
+                if out is None:
+                    reject()
+                failed, margin, reasons, _run = out
+                target(float(np.clip(-margin, -1e6, 1e6)), label=TARGET_LABEL)
+                if failed and raising:
+                    failure = (body, margin, reasons)
+                    budget.failed(budget.key(body), failure)
+            if failure is not None:   # one raise site: Hypothesis tells failures apart by where they are raised
+                raise Falsified(*failure)
+
+        db = DirectoryBasedExampleDatabase(str(db_dir)) if prof.database else None
+        # @settings over @seed: a seeded search that still saves and replays its failures.
+        return settings(max_examples=task.examples, deadline=None, derandomize=False, database=db,
                         verbosity=Verbosity.quiet, print_blob=False, report_multiple_bugs=False,
                         phases=(Phase.explicit, Phase.reuse, Phase.generate, Phase.target, Phase.shrink),
                         suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
-                                               HealthCheck.filter_too_much])(given(scenarios(task.domain, bands))(prop))
-        key = f"{task.requirement}|{task.domain.fingerprint()}|{ex.cfg.fingerprint()}"
-        test._hypothesis_internal_database_key = hashlib.sha384(key.encode()).digest()
-        test = hseed(seed)(test)
-        if db is not None:  # @seed switches the database off; the deep profile wants both (seeded search, saved failures)
-            test._hypothesis_internal_use_settings = settings(test._hypothesis_internal_use_settings, database=db)
-        return test
+                                               HealthCheck.filter_too_much])(
+            hseed(seed)(given(scenarios(task.domain, bands))(prop)))
 
     from hypothesis.errors import Unsatisfiable
 
@@ -284,8 +309,7 @@ def _search_hypothesis(task: Task, ex: Explorer, bands) -> tuple[Falsified | Non
             return None, seed
         ex.phase = "shrink"
     try:
-        with shrink_budget(prof.max_shrinks, prof.shrink_seconds):
-            build(raising=True)()
+        build(raising=True)()
     except Falsified as exc:
         return exc, seed
     except Unsatisfiable:
