@@ -81,3 +81,14 @@ def test_hex_stamps_and_fingerprints_stay_strings_or_keep_their_source_text():
     doc = loads_yaml("a: 8123e45678901234\nb: 1e05c8d6cafe1a06\nc: 1234567890123456\n")
     assert doc.data["a"] == "8123e45678901234" and doc.data["b"] == "1e05c8d6cafe1a06"
     assert doc.data["c"] == 1234567890123456 and doc.text[("c",)] == "1234567890123456"
+
+
+def test_every_problem_of_an_exploration_domain_is_reported_at_once():
+    from thsa_verify.verification.exploration.domain import STRATEGIES, parse_domain
+
+    raw = {"strategy": STRATEGIES[0], "load_N": [0.0, 1e4], "speed_mm_s": [5.0, 99.0], "accel_mm_s2": 1e3, "bogus": 1}
+    with pytest.raises(InputError) as exc:
+        parse_domain(raw, "THSA-X-001", "r.yaml", {"bogus": 9, "speed_mm_s": 7, "accel_mm_s2": 8}, 5)
+    fields = [p.field for p in exc.value.problems]
+    assert fields == ["exploration.bogus", "exploration.speed_mm_s", "exploration.accel_mm_s2"], str(exc.value)
+    assert "r.yaml:7: field 'exploration.speed_mm_s': above the actuator's speed limit" in str(exc.value)

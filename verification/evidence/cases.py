@@ -251,7 +251,7 @@ def case_problems(raw, path: Path, lines=None) -> tuple[list[Problem], Case | No
         if cf is not None and hw is not None and not hw[0] < hw[1]:
             problems.append(Problem(doc.path, top.get("hold_window_s"), "hold_window_s", MESSAGES["hold_window_s"]))
     if problems or cf is None:
-        return problems, None
+        return sorted(problems, key=lambda p: p.line or 0), None
     verifies = tuple(cf.verifies or ())
     config = str(cf.config or "full")
     if cf.kind == "analysis":

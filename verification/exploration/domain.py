@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from thsa_verify.schema import FileErrors, did_you_mean, load_yaml
+from thsa_verify.schema import FileErrors, Problem, did_you_mean, load_yaml
 from thsa_verify.verification.errors import InputError
 
 STRATEGIES = ("hold", "tracking", "nominal", "fault")
@@ -130,7 +130,10 @@ class _Where:
         while probe and line is None:
             line = self.lines.get(probe)
             probe = probe.rpartition(".")[0]
-        return InputError(msg, path=self.path, line=line or self.top, field=f"exploration.{fld}" if fld else "exploration")
+        name = f"exploration.{fld}" if fld else "exploration"
+        err = InputError(msg, path=self.path, line=line or self.top, field=name)
+        err.problem = Problem(self.path, line or self.top, name, msg)
+        return err
 
 
 def _num(w: _Where, fld: str, v: Any, positive: bool = False) -> float:
@@ -203,109 +206,138 @@ def parse_domain(raw: Any, requirement: str, path: str, lines: dict[str, int] | 
     w = _Where(str(path), lines, top)
     if not isinstance(raw, dict):
         raise w.error("", "must be a mapping (strategy, load_N, ...)")
+    problems: list[InputError] = []   # every independent problem of the block, reported together
+
+    def attempt(fn, *args, default=None):
+        try:
+            return fn(*args)
+        except InputError as exc:
+            problems.append(exc)
+            return default
+
+    def done():
+        if problems:
+            raise InputError.from_problems([p.problem for p in problems])
+
     for key in raw:
         if key not in FIELDS:
-            raise w.error(str(key), f"unknown field{did_you_mean(key, FIELDS)}; fields: {', '.join(FIELDS)}")
+            problems.append(w.error(str(key), f"unknown field{did_you_mean(key, FIELDS)}; fields: {', '.join(FIELDS)}"))
     strategy = raw.get("strategy")
     if strategy not in STRATEGIES:
-        raise w.error("strategy", f"expected one of {', '.join(STRATEGIES)}, got {strategy!r}")
+        problems.append(w.error("strategy", f"expected one of {', '.join(STRATEGIES)}, got {strategy!r}"))
+        done()
     dflt = DEFAULTS[strategy]
+    load = None
     if "load_N" not in raw:
-        raise w.error("load_N", "required: the load envelope [min, max] in N (tensile positive)")
-    load = _band(w, "load_N", raw["load_N"])
-    duration = _band(w, "duration_s", raw.get("duration_s", list(dflt["duration_s"])), positive=True)
-    if duration[1] > 120:
-        raise w.error("duration_s", "longer than 120 s per scenario: explore shorter scenarios")
-    rate = _num(w, "load_rate_N_s", raw.get("load_rate_N_s", dflt["load_rate_N_s"]), positive=True)
-    speed = _band(w, "speed_mm_s", raw.get("speed_mm_s", [5.0, ACTUATOR_SPEED_MM_S]), positive=True)
-    if speed[1] > ACTUATOR_SPEED_MM_S:
-        raise w.error("speed_mm_s", f"above the actuator's speed limit of {ACTUATOR_SPEED_MM_S:g} mm/s")
-    accel = _num(w, "accel_mm_s2", raw.get("accel_mm_s2", ACTUATOR_ACCEL_MM_S2), positive=True)
-    if accel > ACTUATOR_ACCEL_MM_S2:
-        raise w.error("accel_mm_s2", f"above the actuator's acceleration limit of {ACTUATOR_ACCEL_MM_S2:g} mm/s^2")
-    load_shapes = _names(w, "load_shapes", raw["load_shapes"], LOAD_SHAPES) if "load_shapes" in raw else dflt["load_shapes"]
-    command_shapes = (_names(w, "command_shapes", raw["command_shapes"], COMMAND_SHAPES)
+        problems.append(w.error("load_N", "required: the load envelope [min, max] in N (tensile positive)"))
+    else:
+        load = attempt(_band, w, "load_N", raw["load_N"])
+    duration = attempt(_band, w, "duration_s", raw.get("duration_s", list(dflt["duration_s"])), True)
+    if duration is not None and duration[1] > 120:
+        problems.append(w.error("duration_s", "longer than 120 s per scenario: explore shorter scenarios"))
+    rate = attempt(_num, w, "load_rate_N_s", raw.get("load_rate_N_s", dflt["load_rate_N_s"]), True)
+    speed = attempt(_band, w, "speed_mm_s", raw.get("speed_mm_s", [5.0, ACTUATOR_SPEED_MM_S]), True)
+    if speed is not None and speed[1] > ACTUATOR_SPEED_MM_S:
+        problems.append(w.error("speed_mm_s", f"above the actuator's speed limit of {ACTUATOR_SPEED_MM_S:g} mm/s"))
+    accel = attempt(_num, w, "accel_mm_s2", raw.get("accel_mm_s2", ACTUATOR_ACCEL_MM_S2), True)
+    if accel is not None and accel > ACTUATOR_ACCEL_MM_S2:
+        problems.append(w.error("accel_mm_s2", f"above the actuator's acceleration limit of {ACTUATOR_ACCEL_MM_S2:g} mm/s^2"))
+    load_shapes = attempt(_names, w, "load_shapes", raw["load_shapes"], LOAD_SHAPES) if "load_shapes" in raw \
+        else dflt["load_shapes"]
+    command_shapes = (attempt(_names, w, "command_shapes", raw["command_shapes"], COMMAND_SHAPES)
                       if "command_shapes" in raw else dflt["command_shapes"])
-    min_abs = _num(w, "min_abs_load_N", raw.get("min_abs_load_N", 0.0))
-    if min_abs < 0:
-        raise w.error("min_abs_load_N", "must not be negative")
-    if min_abs > 0 and load_shapes != ("constant",):
-        raise w.error("min_abs_load_N", "applies to constant loads only: set load_shapes: [constant]")
-    if min_abs > max(abs(load[0]), abs(load[1])):
-        raise w.error("min_abs_load_N", f"no load of the envelope [{load[0]:g}, {load[1]:g}] N is that large")
-    if strategy == "hold" and command_shapes != ("hold",):
-        raise w.error("command_shapes", "the hold strategy runs with the motor unpowered: the command is always 'hold'")
-    if strategy == "fault" and set(command_shapes) - {"trapezoid"}:
-        raise w.error("command_shapes", "the fault strategy injects faults during a steady trapezoidal trim: use [trapezoid]")
+    min_abs = attempt(_num, w, "min_abs_load_N", raw.get("min_abs_load_N", 0.0))
+    if min_abs is not None and min_abs < 0:
+        problems.append(w.error("min_abs_load_N", "must not be negative"))
+    elif min_abs is not None and min_abs > 0 and load_shapes is not None and load_shapes != ("constant",):
+        problems.append(w.error("min_abs_load_N", "applies to constant loads only: set load_shapes: [constant]"))
+    elif min_abs is not None and load is not None and min_abs > max(abs(load[0]), abs(load[1])):
+        problems.append(w.error("min_abs_load_N", f"no load of the envelope [{load[0]:g}, {load[1]:g}] N is that large"))
+    if command_shapes is not None and strategy == "hold" and command_shapes != ("hold",):
+        problems.append(w.error("command_shapes", "the hold strategy runs with the motor unpowered: the command is always 'hold'"))
+    if command_shapes is not None and strategy == "fault" and set(command_shapes) - {"trapezoid"}:
+        problems.append(w.error("command_shapes", "the fault strategy injects faults during a steady trapezoidal trim: use [trapezoid]"))
     tol = raw.get("tolerances") or {}
+    tolerances: tuple = ()
     if not isinstance(tol, dict):
-        raise w.error("tolerances", "expected a mapping of parameter key: [low, high]")
-    tolerances = tuple(_tolerance(w, str(k), v) for k, v in tol.items())
+        problems.append(w.error("tolerances", "expected a mapping of parameter key: [low, high]"))
+    else:
+        tolerances = tuple(attempt(_tolerance, w, str(k), v) for k, v in tol.items())
     faults: tuple[str, ...] = ()
     fault_time = None
     mags: list[tuple[str, str, float, float]] = []
     if strategy == "fault":
-        if "faults" not in raw:
-            raise w.error("faults", f"required for the fault strategy: a list of kinds from {', '.join(FAULT_KINDS)}")
-        faults = _names(w, "faults", raw["faults"], FAULT_KINDS)
-        if "fault_time_s" not in raw:
-            raise w.error("fault_time_s", "required for the fault strategy: [earliest, latest] injection time in s")
-        fault_time = _band(w, "fault_time_s", raw["fault_time_s"], positive=True)
-        if fault_time[1] > duration[0] - 1.0:
-            raise w.error("fault_time_s", f"latest fault at {fault_time[1]:g} s leaves less than 1 s of the shortest "
-                                          f"run ({duration[0]:g} s) to detect and freeze")
-        fm = raw.get("fault_magnitudes") or {}
-        if not isinstance(fm, dict):
-            raise w.error("fault_magnitudes", "expected {kind: {field: [min, max]}}")
-        for kind, spec in fm.items():
-            if kind not in faults:
-                raise w.error(f"fault_magnitudes.{kind}", f"'{kind}' is not one of the faults explored ({', '.join(faults)})")
-            if not isinstance(spec, dict):
-                raise w.error(f"fault_magnitudes.{kind}", "expected {field: [min, max]}")
-            for name, band in spec.items():
-                if name not in FAULT_MAGNITUDES[kind]:
-                    raise w.error(f"fault_magnitudes.{kind}.{name}",
-                                  f"a {kind} has no magnitude '{name}' (magnitudes: {', '.join(FAULT_MAGNITUDES[kind])})")
-                lo, hi = _band(w, f"fault_magnitudes.{kind}.{name}", band)
-                if name != "position_mm" and lo < 0:
-                    raise w.error(f"fault_magnitudes.{kind}.{name}", "must not be negative")
-                if name in ("stiffness_N_m", "backlash_mm") and lo <= 0:
-                    raise w.error(f"fault_magnitudes.{kind}.{name}", "must be positive")
-                mags.append((kind, str(name), lo, hi))
-        if "internal_jam" in faults and not any(k == "internal_jam" for k, *_ in mags):
-            raise w.error("fault_magnitudes.internal_jam", "required: friction_factor and/or friction_force_N bands "
-                                                           "(an internal jam is a friction increase of some size)")
+        faults, fault_time, mags = attempt(_fault_block, w, raw, duration, default=((), None, []))
     else:
         for key in ("faults", "fault_time_s", "fault_magnitudes", "max_faults"):
             if key in raw:
-                raise w.error(key, f"only the fault strategy injects faults (strategy is '{strategy}')")
+                problems.append(w.error(key, f"only the fault strategy injects faults (strategy is '{strategy}')"))
     max_faults = raw.get("max_faults", 1)
     if isinstance(max_faults, bool) or not isinstance(max_faults, int) or not 1 <= max_faults <= 3:
-        raise w.error("max_faults", "expected an integer from 1 to 3")
-    settle = _num(w, "settle_s", raw.get("settle_s", 0.5), positive=True)
+        problems.append(w.error("max_faults", "expected an integer from 1 to 3"))
+    settle = attempt(_num, w, "settle_s", raw.get("settle_s", 0.5), True)
     if "settle_s" in raw and strategy != "hold":
-        raise w.error("settle_s", "only the hold strategy has a settling time before its drift window")
+        problems.append(w.error("settle_s", "only the hold strategy has a settling time before its drift window"))
     ex = raw.get("examples") or {}
-    if not isinstance(ex, dict):
-        raise w.error("examples", "expected {ci: N, deep: N}")
     examples = []
+    if not isinstance(ex, dict):
+        problems.append(w.error("examples", "expected {ci: N, deep: N}"))
+        ex = {}
     for k, v in ex.items():
         if k not in PROFILE_NAMES:
-            raise w.error(f"examples.{k}", f"unknown profile (profiles: {', '.join(PROFILE_NAMES)})")
-        if isinstance(v, bool) or not isinstance(v, int) or v < 1:
-            raise w.error(f"examples.{k}", "expected a positive integer")
-        examples.append((str(k), int(v)))
+            problems.append(w.error(f"examples.{k}", f"unknown profile (profiles: {', '.join(PROFILE_NAMES)})"))
+        elif isinstance(v, bool) or not isinstance(v, int) or v < 1:
+            problems.append(w.error(f"examples.{k}", "expected a positive integer"))
+        else:
+            examples.append((str(k), int(v)))
     crit = raw.get("criteria") or []
     if not isinstance(crit, list) or not all(isinstance(c, str) and c for c in crit):
-        raise w.error("criteria", "expected a list of metric names of this requirement's criteria")
+        problems.append(w.error("criteria", "expected a list of metric names of this requirement's criteria"))
     config = raw.get("config", "full")
     if not isinstance(config, str) or not config.strip():
-        raise w.error("config", "expected a configuration name (full, baseline) or a file")
+        problems.append(w.error("config", "expected a configuration name (full, baseline) or a file"))
+    done()
     return Domain(requirement=requirement, path=str(path), line=top, strategy=strategy, config=config,
                   duration_s=duration, load_N=load, load_rate_N_s=rate, min_abs_load_N=min_abs, load_shapes=load_shapes, speed_mm_s=speed,
                   accel_mm_s2=accel, command_shapes=command_shapes, tolerances=tolerances, faults=faults,
                   fault_time_s=fault_time, fault_magnitudes=tuple(mags), max_faults=max_faults, settle_s=settle,
                   examples=tuple(examples), criteria=tuple(crit), lines=lines)
+
+
+def _fault_block(w: _Where, raw: dict, duration) -> tuple:
+    """The fault strategy's kinds, injection window and magnitudes (checked in order: each needs the last)."""
+    if "faults" not in raw:
+        raise w.error("faults", f"required for the fault strategy: a list of kinds from {', '.join(FAULT_KINDS)}")
+    faults = _names(w, "faults", raw["faults"], FAULT_KINDS)
+    if "fault_time_s" not in raw:
+        raise w.error("fault_time_s", "required for the fault strategy: [earliest, latest] injection time in s")
+    fault_time = _band(w, "fault_time_s", raw["fault_time_s"], positive=True)
+    if duration is not None and fault_time[1] > duration[0] - 1.0:
+        raise w.error("fault_time_s", f"latest fault at {fault_time[1]:g} s leaves less than 1 s of the shortest "
+                                      f"run ({duration[0]:g} s) to detect and freeze")
+    fm = raw.get("fault_magnitudes") or {}
+    if not isinstance(fm, dict):
+        raise w.error("fault_magnitudes", "expected {kind: {field: [min, max]}}")
+    mags = []
+    for kind, spec in fm.items():
+        if kind not in faults:
+            raise w.error(f"fault_magnitudes.{kind}", f"'{kind}' is not one of the faults explored ({', '.join(faults)})")
+        if not isinstance(spec, dict):
+            raise w.error(f"fault_magnitudes.{kind}", "expected {field: [min, max]}")
+        for name, band in spec.items():
+            if name not in FAULT_MAGNITUDES[kind]:
+                raise w.error(f"fault_magnitudes.{kind}.{name}",
+                              f"a {kind} has no magnitude '{name}' (magnitudes: {', '.join(FAULT_MAGNITUDES[kind])})")
+            lo, hi = _band(w, f"fault_magnitudes.{kind}.{name}", band)
+            if name != "position_mm" and lo < 0:
+                raise w.error(f"fault_magnitudes.{kind}.{name}", "must not be negative")
+            if name in ("stiffness_N_m", "backlash_mm") and lo <= 0:
+                raise w.error(f"fault_magnitudes.{kind}.{name}", "must be positive")
+            mags.append((kind, str(name), lo, hi))
+    if "internal_jam" in faults and not any(k == "internal_jam" for k, *_ in mags):
+        raise w.error("fault_magnitudes.internal_jam", "required: friction_factor and/or friction_force_N bands "
+                                                       "(an internal jam is a friction increase of some size)")
+    return faults, fault_time, mags
 
 
 def domain_of(req) -> Domain | None:
