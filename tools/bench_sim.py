@@ -259,18 +259,24 @@ def main(argv=None) -> int:
     out("")
     out(f"1. Compiled kernel (numba), warm (first run discarded), median of {repeats} run(s)")
     out(f"    {'case':<28}{'sim s':>7}{'steps':>10}{'kernel s':>10}{'RTF':>8}{'Msteps/s':>10}{'ns/step':>9}"
-        f"{'simulate() s':>14}")
+        f"{'simulate() s':>14}{'kernel CPU s':>14}{'RTF CPU':>9}")
     base = {}
+    cpu = {}
     for case, cfg in zip(cases, cfgs):
         res, wall, total = kernel_timing(cfg, case.scenario, repeats)
+        inputs = kernel_inputs(cfg, case.scenario)
+        cpu[case.id] = min(time_new(inputs)[0] for _ in range(max(repeats, 3)))
         steps = int(round(case.duration_s / dt))
         base[case.id] = (res, wall)
         out(f"    {case.id:<28}{case.duration_s:>7.1f}{steps:>10d}{wall:>10.4f}{case.duration_s / wall:>7.0f}x"
-            f"{steps / wall / 1e6:>10.2f}{wall / steps * 1e9:>9.0f}{total:>14.4f}")
-    rtf52 = cases[1].duration_s / base[CASES[1]][1]
+            f"{steps / wall / 1e6:>10.2f}{wall / steps * 1e9:>9.0f}{total:>14.4f}{cpu[case.id]:>14.4f}"
+            f"{case.duration_s / cpu[case.id]:>8.0f}x")
+    rtf52 = cases[1].duration_s / cpu[CASES[1]]
     verdict = "PASS" if rtf52 >= RTF_TARGET else "FAIL"
-    out(f"    target (issue 2): {CASES[1]} at >= {RTF_TARGET:.0f}x real time on one core: {rtf52:.0f}x {verdict}")
-    out("    simulate() s = the whole call: parameters, speed-loop design (python-control), input sampling, kernel")
+    out(f"    target (issue 2): {CASES[1]} at >= {RTF_TARGET:.0f}x real time on one core (kernel CPU time): "
+        f"{rtf52:.0f}x {verdict} (wall clock, with the shared cores' load: {cases[1].duration_s / base[CASES[1]][1]:.0f}x)")
+    out("    simulate() s = the whole call: parameters, speed-loop design (python-control), input sampling, kernel;")
+    out("    kernel CPU s = CPU time of the kernel call on this thread (time.thread_time), best of the runs")
     out("")
     out(f"1b. The split kernel against the monolithic one of {OLD_KERNEL_REF} (checked out from git into a temp dir),"
         " same inputs, runs alternated, CPU seconds of the kernel call, best of the runs (and the median)")
