@@ -142,6 +142,8 @@ class _ParameterFile(BaseModel):
     effects: dict[str, Annotated[bool, Field(strict=True)]] | None = None
     parameters: dict[str, dict[str, _Entry]] | None = None
     solver: dict[str, _Entry] | None = None
+    # bounds of the quantities a diagnosis calibrates, checked by verification.diagnosis.calibration
+    calibration: dict[str, dict[str, dict]] | None = None
 
 
 _FILE_FIELDS = list(_ParameterFile.model_fields)

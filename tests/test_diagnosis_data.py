@@ -144,17 +144,35 @@ def test_blocked_cross_validation_rewards_a_real_effect_and_not_a_noise_fit():
     blocks = D.block_ids(n, 1, 0.001)
     effect = np.where((np.arange(n) % 1000) < 200, 1.0, 0.0)
     noise = rng.normal(size=n)
-    e0 = effect + noise
-    grid = [e0 - a * effect for a in (0.5, 1.0, 1.5)]
-    assert D.cv_gain(e0, None, grid, [None] * 3, blocks) > 0.1
-    spurious = rng.normal(size=n)
-    e0 = noise
-    grid = [e0 - a * spurious * 0.05 for a in (0.5, 1.0)]
-    assert D.cv_gain(e0, None, grid, [None] * 2, blocks) <= 0.002
+    base = np.sum(D.linear_cv(effect + noise, np.zeros((n, 0)), blocks))
+    # the model with the effect's direction as a free parameter, at its fit: the residual is the noise
+    fitted = np.sum(D.linear_cv(noise, -effect[:, None], blocks))
+    assert 1 - fitted / base > 0.1
+    # a free parameter along a direction the data do not contain gains nothing held out
+    spurious = rng.normal(size=(n, 3))
+    e = noise - spurious @ np.linalg.lstsq(spurious, noise, rcond=None)[0]
+    assert 1 - np.sum(D.linear_cv(e, spurious, blocks)) / np.sum(D.linear_cv(noise, np.zeros((n, 0)), blocks)) <= 0.002
+
+
+def test_block_sandwich_widens_intervals_when_the_residual_is_correlated_in_time():
+    rng = np.random.default_rng(4)
+    n = 20000
+    x = np.linspace(-1, 1, n)
+    J = -np.column_stack([np.ones(n), x])
+    seg = np.arange(n) // 250
+    white = rng.normal(size=n)
+    naive, sand = D.block_sandwich(J, white, seg)
+    assert sand[0, 0] == pytest.approx(naive[0, 0], rel=0.35)   # white: the sandwich agrees with the naive one
+    slow = np.convolve(rng.normal(size=n + 999), np.ones(1000) / np.sqrt(1000), mode="valid")  # 1 s correlation
+    naive, sand = D.block_sandwich(J, slow, seg)
+    assert sand[0, 0] > 5 * naive[0, 0]
 
 
 def test_interval_containing_no_effect_or_a_bound_estimate_is_rejected():
-    c = next(c for c in candidates(resolve("baseline")) if c.id == "noback_rotary_backlash")
+    from thsa_verify.verification.diagnosis.calibration import declared
+
+    base = resolve("baseline")
+    c = next(c for c in candidates(base) if c.id == "noback_rotary_backlash")
     specs = list(c.params)
     away, excl, _ = D.parameter_checks(c, specs, [4.0], {"clearance_deg": [3.5, 4.5]})
     assert away and excl
@@ -162,6 +180,14 @@ def test_interval_containing_no_effect_or_a_bound_estimate_is_rejected():
     assert not excl and "no-effect" in reasons[0]
     away, excl, _ = D.parameter_checks(c, specs, [19.99], {"clearance_deg": [19.5, 20.4]})
     assert not away
+    # a viscous friction the calibration also covers is a discovery only above the calibration's range
+    v = next(c for c in candidates(base, calibration=declared(base)) if c.id == "motor_viscous_friction")
+    top = v.calibrated_up_to
+    assert top == pytest.approx(5e-4) and all(g > top for g in v.params[0].grid)
+    _a, excl, reasons = D.parameter_checks(v, list(v.params), [6e-4], {"f_v_Nms_rad": [4e-4, 8e-4]})
+    assert not excl and "calibration" in reasons[0]
+    _a, excl, _ = D.parameter_checks(v, list(v.params), [1.2e-3], {"f_v_Nms_rad": [1.0e-3, 1.4e-3]})
+    assert excl
 
 
 def test_signature_matches_only_when_the_removed_error_lies_in_the_expected_windows():
@@ -190,13 +216,27 @@ def test_diagnosis_report_is_self_contained_and_escapes_what_it_shows():
     disc = {"signature": sig, "signature_extended": sig, "whiteness": white, "whiteness_extended": white,
             "concentration": {"peak_window_s": [0.5, 0.6], "peak_share": 0.4, "window_s": 0.1},
             "noise": {"motor_current_A": {"marginal_sigma": 0.05, "white_sigma": 0.05, "ar": [0.1]}}}
-    entry = {"channels": {"motor_current_A": {"fit_pct": 90.0, "nrmse": 0.1, "max_error": 1.0}},
-             "heldout_rmse": {"motor_current_A": 0.1}, "heldout_error": 2.0, "indexes": {}}
+    entry = {"channels": {"motor_current_A": {"fit_pct": 90.0, "nrmse": 0.1, "max_error": 1.0, "fit_flag": None},
+                          "lvdt_secondary_mm": {"fit_pct": None, "nrmse": 4e4, "max_error": 1.0,
+                                                "fit_flag": "the channel varies by 1e-05 (std) against an error of 0.4 RMS"}},
+             "heldout_noise_units": {"motor_current_A": 1.1}, "heldout_error": 2.0, "indexes": {}}
     result = {"causes": [{"effect": "<script>alert(1)</script>", "parameters": {"x": 1.0}, "intervals": {"x": [0.9, 1.1]},
                           "evidence": {"physics": "a & b", "delta_bic": 50.0, "null_threshold": 1.0, "cv_gain": 0.5,
                                        "signature": {"share_in_expected": 0.9, "expected_windows": ["steady"], "enrichment": 2.0},
                                        "ambiguous_with": [], "kind": "physical effect"}}],
-              "candidates": [], "gain": {"baseline": entry, "extended": {**entry, "heldout_reduction_pct": 50.0}, "measured": {"indexes": {}}}}
+              "headline": "Cause: <b>x</b>", "dropped": [{"effect": "gear_backlash", "step": 1, "why": "dropped at the final re-test"}],
+              "unexplained": {"noise_units": 3.0, "limit": 1.5, "windows": ["load_reversal"], "channel": "motor_current_A",
+                              "peak_time_s": [1.0, 1.1]},
+              "calibration": [{"key": "gearbox.eta", "file_value": 0.625, "value": 0.7, "interval": [0.69, 0.71], "unit": "-",
+                               "bounds": [0.5, 0.85], "reason": "efficiency", "at_bound": False},
+                              {"key": "sensor.current_drift", "file_value": 0.0, "value": [0.01, -0.02], "interval": None,
+                               "unit": "A", "bounds": [-0.3, 0.3], "reason": "drift", "at_bound": False}],
+              "candidates": [{"effect": "gear_backlash", "step": 1, "with": [], "delta_bic": 10.0, "null_threshold": 2.0,
+                              "cv_gain": 0.1, "parameters": {"backlash_deg": 1.0}, "accepted": False, "suspect": True,
+                              "gain_by_window": {"steady": 5.0, "speed_reversal": 1.0}, "expected_windows": ["speed_reversal"],
+                              "failed": ["SUSPECT: signature"]}],
+              "gain": {"baseline": entry, "calibrated": entry, "extended": {**entry, "heldout_reduction_pct": 50.0},
+                       "measured": {"indexes": {}}}}
     keys = ("I_mo_A", "I_ma_A", "E_vmax_pct", "E_vmean_pct", "t_bf_l_s", "t_bf_u_s", "t_fb_l_s", "t_fb_u_s")
     for e in (entry, result["gain"]["extended"], result["gain"]["measured"]):
         e["indexes"] = {k: None for k in keys}
@@ -204,5 +244,11 @@ def test_diagnosis_report_is_self_contained_and_escapes_what_it_shows():
                             {"data": "rig.csv", "base": "baseline", "duration_s": 2.0, "rate_hz": 1000.0, "seed": 0,
                              "wall_s": 1.0, "jobs": 1, "when": "today"})
     assert "<script>alert" not in html and "&lt;script&gt;alert(1)&lt;/script&gt;" in html
-    assert "a &amp; b" in html
+    assert "a &amp; b" in html and "Cause: &lt;b&gt;x&lt;/b&gt;" in html
     assert html.count("<svg") == 4 and "src=" not in html and "<link" not in html
+    assert "not meaningful" in html and "-4" not in html.split("lvdt_secondary_mm: fit %")[1].split("</tr>")[0]
+    assert "AR(1): 0.1" in html and "AR )" not in html           # the noise model line names its order
+    assert "Unexplained discrepancy: 3 noise units" in html and "load_reversal" in html
+    assert "verify run --config" in html and "verify diff" in html
+    assert "0.625" in html and "[0.69, 0.71]" in html                # calibrated beside the file value
+    assert "suspect" in html and "<b>speed_reversal 1</b>" in html   # gain per window, own windows marked

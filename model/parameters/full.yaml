@@ -95,3 +95,25 @@ parameters:
 solver:
   dt:     {value: 2.0e-5, unit: s, source: "fixed step; resolves the ball and pawl contact transients (see tools/bench_sim.py for step convergence)"}
   log_dt: {value: 1.0e-3, unit: s, source: "output sampling period of the time series"}
+# Calibration of `verify diagnose`: the continuous quantities in which every test rig differs from this
+# model (efficiency, loop tuning, damping, delays, sensor scaling). The diagnosis fits them first, within
+# these physical bounds, and fits every structural effect jointly with them. Units as written; `reason`
+# says why the bounds are what they are. `parameters` keys act on the model, `replay` on the replayed
+# inputs, `sensor` on the measured outputs (linear, solved in closed form within the bounds).
+calibration:
+  parameters:
+    gearbox.eta:      {lo: 0.50, hi: 0.85, unit: "-", reason: "gear efficiency: the file value is itself calibrated (independent implementations needed ~0.7); spur/planetary stages of a THSA lie within 0.5-0.85"}
+    motor.f_v:        {lo: 0.0, hi: 5.0e-4, unit: N*m*s/rad, reason: "viscous losses reflected to the motor shaft (bearings, seals, screw lubrication): Table 2's 3e-4 with its uncertainty; the model has no separate screw viscous term, so the screw's viscous loss is lumped here (its current signature is the same, proportional to speed)"}
+    control.omega_c:  {lo: 70.0, hi: 170.0, unit: rad/s, reason: "speed-loop crossover (the PI gain): assumed 115 rad/s, a real MCE's tuning within -40/+50 %"}
+    control.pm_target: {lo: 40.0, hi: 80.0, unit: deg, reason: "speed-loop design phase margin, which sets the PI's integral time at a given crossover"}
+    load_path.d_ds:   {lo: 8.0e3, hi: 2.0e5, unit: N*s/m, reason: "disk-spring stack damping (interleaf friction): assumed 4e4, known to a factor 5 either way"}
+  replay:
+    delay_command:    {lo: 0.0, hi: 0.008, unit: s, reason: "time by which the rig's realised speed command lags the recorded one (acquisition and EMCU latency, up to 8 ms)"}
+    delay_load:       {lo: 0.0, hi: 0.008, unit: s, reason: "time by which the applied load lags the recorded load-cell signal (load-cell filter, up to 8 ms)"}
+  sensor:
+    current_gain:     {lo: 0.85, hi: 1.15, unit: "-", reason: "current-sensor scale: +-15 % covers shunt and Hall sensor tolerances"}
+    current_offset:   {lo: -0.5, hi: 0.5, unit: A, reason: "current-sensor offset: 0.5 A is 3 % of I_max"}
+    current_drift:    {lo: -0.3, hi: 0.3, unit: A, reason: "slow drift of the current sensor over the record (thermal): each of a linear and a quadratic term in time, over the record"}
+    speed_gain:       {lo: 0.85, hi: 1.15, unit: "-", reason: "trim-speed sensor scale (LVDT/encoder differentiation and scaling)"}
+    speed_offset:     {lo: -0.3, hi: 0.3, unit: mm/s, reason: "trim-speed sensor offset"}
+    speed_drift:      {lo: -0.3, hi: 0.3, unit: mm/s, reason: "slow drift of the trim-speed sensor over the record: linear and quadratic term"}

@@ -83,12 +83,14 @@ def run(args) -> int:
         write_extended_config(d, args.data, out_dir / "extended-config.yaml")
         meta = {"data": str(args.data), "base": d.base.name, "duration_s": measured.duration_s,
                 "rate_hz": 1.0 / measured.dt, "seed": args.seed, "wall_s": d.timing["wall_s"], "jobs": d.timing["jobs"],
-                "when": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")}
+                "when": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+                "extended_config": str(out_dir / "extended-config.yaml")}
         write_diagnosis(out_dir / "diagnosis.html", result, d.series, d.discrepancy, meta)
     if args.json:
         print(json.dumps(result))
     else:
         print(summary(d, args.data))
         if out_dir is not None:
-            print(f"wrote {out_dir / 'diagnosis.html'} and {out_dir / 'extended-config.yaml'}")
+            print(f"wrote {out_dir / 'diagnosis.html'} and {out_dir / 'extended-config.yaml'}; the suite on the extended "
+                  f"model: verify run --config {out_dir / 'extended-config.yaml'} --out DIR, then verify diff")
     return 0

@@ -54,6 +54,9 @@ def register(sub) -> None:
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output directory (default: the project's reports folder, build/reports/)")
     p.add_argument("--only", nargs="+", default=None, metavar="ID", help="verify only these requirements (and their children)")
     p.add_argument("--jobs", type=int, default=None, metavar="N", help="parallel processes (default: the core count)")
+    p.add_argument("--config", default=None, metavar="FILE",
+                   help="run every case on this model configuration (name or YAML file, e.g. the extended-config.yaml "
+                        "of `verify diagnose --out`) instead of each case's own; compare with `verify diff`")
     p.add_argument("--no-explore", action="store_true",
                    help="skip the ci exploration profile of requirements with an 'exploration:' block")
     p.add_argument("--campaigns", action="store_true",
@@ -195,6 +198,14 @@ def cmd_run(args) -> int:
         raise InputError("must be at least 1", field="--campaign-samples")
     if args.campaign_specs is not None and not args.campaign_specs.is_dir():
         raise InputError("not a directory", path=str(args.campaign_specs), field="--campaign-specs")
+    config = getattr(args, "config", None)
+    if config is not None:
+        from thsa_verify.model.params import ConfigError, load_config
+
+        try:
+            load_config(config)
+        except ConfigError as exc:
+            raise InputError(str(exc), field="--config") from None
     if args.out is None:
         from thsa_verify.verification import project
 
@@ -221,7 +232,7 @@ def cmd_run(args) -> int:
         def mutation(ids, outcomes):  # issue 11: the kill matrix of the selected requirements, reusing the shipped runs
             return run_mutation(checked, catalogue, only=ids, jobs=args.jobs, nominal=outcomes, progress=show)["requirements"]
     ev = run_requirements(checked, jobs=args.jobs, only=args.only, progress=show, explore=explore, campaigns=campaigns,
-                          mutation=mutation)
+                          mutation=mutation, config=config)
     if tty:
         print()
     results = write_artifacts(args.out, ev, checked)

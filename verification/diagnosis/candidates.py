@@ -3,9 +3,8 @@
 Each physical candidate is one effect of ``model.params.EFFECTS`` with its 1-2 parameters, their
 physical bounds (``EFFECT_BOUNDS``), the value meaning "no effect", a profile grid used to start
 the fits and to build null distributions, and the residual windows where its signature should
-show. The nuisance candidate ``current_sensor`` (gain and offset of the current measurement) acts
-on the output only and is fitted in closed form, so a calibration error is not mislabelled as
-physics (a gain error looks like load-dependent friction).
+show. Sensor gain, offset and drift are not candidates: they are calibration (calibration.py),
+fitted with every candidate, so a calibration error is not mislabelled as physics.
 """
 from __future__ import annotations
 
@@ -18,7 +17,6 @@ from thsa_verify.model.effects import BY_ID, REGISTRY
 from thsa_verify.model.params import EFFECT_BOUNDS, EFFECTS, Config
 from thsa_verify.model import units
 
-SENSOR = "current_sensor"
 
 
 @dataclass(frozen=True)
@@ -42,36 +40,34 @@ class Candidate:
     params: tuple[ParamSpec, ...]
     signature: tuple[str, ...]   # residual window classes (residuals.WINDOW_CLASSES) where it should act
     physics: str                 # one line for the report
-    sensor: bool = False
+    calibrated_up_to: float | None = None  # the calibration covers this effect's parameter up to here
+    calibration_key: str | None = None     # ... under this calibration key (dropped from joint fits)
 
     @property
     def n_params(self) -> int:
-        return 2 if self.sensor else len(self.params)
+        return len(self.params)
 
     def grid_points(self) -> list[dict[str, dict[str, float]]]:
-        """Profile grid as assignments {effect: {param: value}} (the sensor candidate has none)."""
-        if self.sensor:
-            return []
+        """Profile grid as assignments {effect: {param: value}}."""
         combos = itertools.product(*[p.grid for p in self.params])
         return [{self.id: {p.name: float(v) for p, v in zip(self.params, combo)}} for combo in combos]
 
 
 # Grids, signatures and physics lines of the model's effects come from the effect registry
-# (model/effects.py: an effect with ``diagnose=None`` cannot show in the records and is no candidate);
-# the sensor nuisance is diagnosis' own.
+# (model/effects.py: an effect with ``diagnose=None`` cannot show in the records and is no candidate).
 GRIDS = {p.name: p.grid for e in REGISTRY if e.diagnose is not None for p in e.parameters}
-SIGNATURES = {e.id: e.diagnose for e in REGISTRY if e.diagnose is not None}
-SIGNATURES[SENSOR] = ("steady", "aiding_high_load", "opposing_high_load")
+SIGNATURES = {e.id: tuple(e.diagnose) for e in REGISTRY if e.diagnose is not None}
+# Coulomb friction proportional to the load also shows where it flips with the sliding direction (speed
+# reversals under load), which an efficiency error, fitted by the calibration, does not do at that instant.
+if "screw_nut_friction" in SIGNATURES and "speed_reversal" not in SIGNATURES["screw_nut_friction"]:
+    SIGNATURES["screw_nut_friction"] = SIGNATURES["screw_nut_friction"] + ("speed_reversal",)
 PHYSICS = {e.id: e.doc for e in REGISTRY if e.diagnose is not None}
-PHYSICS[SENSOR] = "current-sensor calibration (gain and offset of the measured current), not physics"
 # Pairs an engineer could mistake for one another: told apart by the data or reported as ambiguous.
 CONFUSABLE = [
     {"noback_rotary_backlash", "gear_backlash"},
     {"noback_rotary_backlash", "load_path_backlash"},
     {"gear_backlash", "load_path_backlash"},
     {"noback_stribeck", "motor_viscous_friction"},
-    {"screw_nut_friction", SENSOR},
-    {"motor_viscous_friction", SENSOR},
 ]
 
 
@@ -83,19 +79,26 @@ def neutral(effect: str, name: str, base: Config) -> float | None:
     return p.off
 
 
-def candidates(base: Config, only: list[str] | None = None) -> list[Candidate]:
+def candidates(base: Config, only: list[str] | None = None, calibration=None) -> list[Candidate]:
+    """The structural candidates; an effect whose (one) parameter the calibration also fits is a
+    discovery only beyond the calibration's upper bound (its grid starts there)."""
+    cal_hi = {e.key: (e.hi, e.unit) for e in (calibration.fitted if calibration is not None else [])}
     out = []
     for effect, names in EFFECTS.items():
         if effect not in SIGNATURES or (only and effect not in only):
             continue
         specs = []
-        for name, (_pkey, unit) in names.items():
+        up_to = cal_key = None
+        for name, (pkey, unit) in names.items():
             lo, hi = EFFECT_BOUNDS[effect][name]
             grid = tuple(v for v in GRIDS[name] if lo <= v <= hi)
+            if pkey in cal_hi and len(names) == 1:
+                top, cal_unit = cal_hi[pkey]
+                up_to = units.from_si(units.to_si(top, cal_unit), unit)
+                cal_key = pkey
+                grid = tuple(v for v in grid if v > up_to)
             specs.append(ParamSpec(effect, name, unit, lo, hi, neutral(effect, name, base), grid))
-        out.append(Candidate(effect, tuple(specs), SIGNATURES[effect], PHYSICS[effect]))
-    if not only or SENSOR in only:
-        out.append(Candidate(SENSOR, (), SIGNATURES[SENSOR], PHYSICS[SENSOR], sensor=True))
+        out.append(Candidate(effect, tuple(specs), SIGNATURES[effect], PHYSICS[effect], up_to, cal_key))
     return out
 
 

@@ -32,6 +32,7 @@ BOUND_MARGIN = 0.01          # of the parameter range
 Z95 = 1.959964
 SIGNATURE_MIN_SHARE = 0.33
 SIGNATURE_MIN_ENRICHMENT = 1.0
+CV_MIN = 0.005               # held-out SSR must fall by at least 0.5 %
 
 
 @dataclass
@@ -97,63 +98,52 @@ def block_ids(n_time: int, n_channels: int, dt: float, folds: int = N_FOLDS) -> 
     return np.tile(b, n_channels)
 
 
-def _block_sums(e: np.ndarray, B: np.ndarray | None, blocks: np.ndarray, folds: int):
-    s = np.array([float(e[blocks == j] @ e[blocks == j]) for j in range(folds)])
-    if B is None:
-        return s, None, None
-    G = np.array([B[blocks == j].T @ B[blocks == j] for j in range(folds)])
-    h = np.array([B[blocks == j].T @ e[blocks == j] for j in range(folds)])
-    return s, G, h
-
-
-def _heldout(s, G, h, j):
-    """Held-out SSR on block j after fitting the sensor coefficients on the other blocks."""
-    if G is None:
-        return float(s[j]), float(np.sum(s) - s[j])
-    Gt, ht = G.sum(0) - G[j], h.sum(0) - h[j]
-    beta = np.linalg.solve(Gt + 1e-12 * np.eye(2), ht)
-    train = float(np.sum(s) - s[j] - ht @ beta)
-    held = float(s[j] - 2 * beta @ h[j] + beta @ G[j] @ beta)
-    return held, train
-
-
-def cv_gain(e0: np.ndarray, B0, ek: list[np.ndarray], Bk: list, blocks: np.ndarray, folds: int = N_FOLDS) -> float:
-    """1 - held-out SSR of the candidate (grid point chosen on the training blocks) / that of the current model."""
-    s0 = _block_sums(e0, B0, blocks, folds)
-    sk = [_block_sums(e, B, blocks, folds) for e, B in zip(ek, Bk)]
-    held0 = held_c = 0.0
+def linear_cv(e: np.ndarray, J: np.ndarray, blocks: np.ndarray, folds: int = N_FOLDS) -> np.ndarray:
+    """Held-out SSR of each fold, the model refitted without it by one Gauss-Newton step from the
+    full-record optimum (residual ``e``, Jacobian ``J`` of the whitened residual there)."""
+    out = np.zeros(folds)
     for j in range(folds):
-        h0, t0 = _heldout(*s0, j)
-        best_train, best_held = t0, h0
-        for s in sk:
-            h, t = _heldout(*s, j)
-            if t < best_train:
-                best_train, best_held = t, h
-        held0 += h0
-        held_c += best_held
-    return 1.0 - held_c / held0 if held0 > 0 else 0.0
-
-
-def base_heldout(e0: np.ndarray, B0, blocks: np.ndarray, folds: int = N_FOLDS) -> list[float]:
-    """Held-out SSR of the current model on each fold (its sensor coefficients refitted without it)."""
-    s0 = _block_sums(e0, B0, blocks, folds)
-    return [_heldout(*s0, j)[0] for j in range(folds)]
-
-
-def intervals(specs: list[ParamSpec], theta: list[float], cov: np.ndarray) -> dict[str, list[float]]:
-    out = {}
-    for j, p in enumerate(specs):
-        sd = math.sqrt(cov[j, j]) if np.isfinite(cov[j, j]) and cov[j, j] >= 0 else math.inf
-        out[p.name] = [theta[j] - Z95 * sd, theta[j] + Z95 * sd]
+        ho = blocks == j
+        r = e[ho] + J[ho] @ gn_step(J[~ho], e[~ho]) if J.shape[1] else e[ho]
+        out[j] = float(r @ r)
     return out
 
 
-def sensor_intervals(beta: list[float], cov: np.ndarray) -> dict[str, list[float]]:
-    k = cov.shape[0]
-    sg = math.sqrt(max(cov[k - 2, k - 2], 0.0))
-    so = math.sqrt(max(cov[k - 1, k - 1], 0.0))
-    g, o = 1.0 + beta[0], beta[1]
-    return {"gain": [g - Z95 * sg, g + Z95 * sg], "offset_A": [o - Z95 * so, o + Z95 * so]}
+LM_DAMPING = 0.05
+
+
+def gn_step(J: np.ndarray, e: np.ndarray) -> np.ndarray:
+    """Damped Gauss-Newton (Levenberg-Marquardt) step minimising |e + J d|: poorly determined parameter
+    directions (near-collinear calibration terms) are not allowed to swing the held-out prediction."""
+    A = J.T @ J
+    A = A + LM_DAMPING * np.diag(np.diag(A)) + 1e-12 * np.eye(A.shape[0])
+    return np.linalg.solve(A, -J.T @ e)
+
+
+def block_sandwich(J: np.ndarray, e: np.ndarray, seg_ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(naive covariance s^2 (J'J)^-1, time-block sandwich (J'J)^-1 (sum_b J_b' e_b e_b' J_b) (J'J)^-1).
+
+    The sandwich over time blocks is what a block bootstrap converges to: it holds when the noise is
+    coloured and the model not exactly right (the residual then correlates within a block)."""
+    k = J.shape[1]
+    A = J.T @ J
+    try:
+        Ai = np.linalg.inv(A + 1e-12 * np.trace(A) / max(k, 1) * np.eye(k))
+    except np.linalg.LinAlgError:
+        return np.full((k, k), np.inf), np.full((k, k), np.inf)
+    s2 = float(e @ e) / max(len(e) - k, 1)
+    g = J * e[:, None]
+    S = np.zeros((k, k))
+    for b in np.unique(seg_ids):
+        gb = g[seg_ids == b].sum(axis=0)
+        S += np.outer(gb, gb)
+    return s2 * Ai, Ai @ S @ Ai
+
+
+def segment_ids(n_time: int, n_channels: int, dt: float) -> np.ndarray:
+    """Time segment (SEGMENT_S long) of each stacked sample: the blocks of the sandwich."""
+    seg = max(int(round(SEGMENT_S / dt)), 50)
+    return np.tile(np.arange(n_time) // seg, n_channels)
 
 
 def parameter_checks(cand: Candidate, specs: list[ParamSpec], theta: list[float], ivals: dict) -> tuple[bool, bool, list[str]]:
@@ -161,12 +151,6 @@ def parameter_checks(cand: Candidate, specs: list[ParamSpec], theta: list[float]
     reasons = []
     away = True
     excludes = False
-    if cand.sensor:
-        g, o = ivals["gain"], ivals["offset_A"]
-        excludes = not (g[0] <= 1.0 <= g[1]) or not (o[0] <= 0.0 <= o[1])
-        if not excludes:
-            reasons.append("gain interval contains 1 and offset interval contains 0")
-        return True, excludes, reasons
     for p, v in zip(specs, theta):
         if p.effect != cand.id:
             continue
@@ -175,10 +159,13 @@ def parameter_checks(cand: Candidate, specs: list[ParamSpec], theta: list[float]
             reasons.append(f"{p.name} = {v:.4g} at its bound [{p.lo:g}, {p.hi:g}]")
         lo, hi = ivals[p.name]
         if p.neutral is not None:
-            if not lo <= p.neutral <= hi:
+            # an effect parameter that calibration also covers (a viscous loss) must leave that range
+            nv = cand.calibrated_up_to if cand.calibrated_up_to is not None else p.neutral
+            if lo > nv:
                 excludes = True
             else:
-                reasons.append(f"{p.name} interval [{lo:.4g}, {hi:.4g}] contains the no-effect value {p.neutral:g}")
+                what = "the no-effect value" if cand.calibrated_up_to is None else "the calibration range's top"
+                reasons.append(f"{p.name} interval [{lo:.4g}, {hi:.4g}] contains {what} {nv:g}")
     if not any(p.neutral is not None for p in specs if p.effect == cand.id):
         excludes = True
     return away, excludes, reasons
@@ -194,13 +181,16 @@ def signature_match(improvement: np.ndarray, wins: dict[str, np.ndarray], expect
     share = float(np.sum(improvement[m])) / total if total > 0 else 0.0
     enrich = share / tshare if tshare > 0 else 0.0
     ok = total > 0 and share >= SIGNATURE_MIN_SHARE and enrich >= SIGNATURE_MIN_ENRICHMENT
-    per = {}
+    per, gain_by = {}, {}
     for name, w in wins.items():
         ts = float(np.mean(w))
         sh = float(np.sum(improvement[w])) / total if total > 0 else 0.0
         per[name] = round(sh / ts, 3) if ts > 0 else None
+        gain_by[name] = round(float(np.sum(improvement[w])), 2)
+    outside = float(np.sum(improvement[~m]))
     return {"expected_windows": list(expected), "share_in_expected": round(share, 4), "time_share": round(tshare, 4),
-            "enrichment": round(enrich, 3), "matches": bool(ok), "enrichment_by_window": per}
+            "enrichment": round(enrich, 3), "matches": bool(ok), "enrichment_by_window": per,
+            "gain_by_window": gain_by, "gain_outside_expected": round(outside, 2)}
 
 
 @dataclass
@@ -221,23 +211,35 @@ class Verdict:
     specs: list = field(default_factory=list)
     ambiguous_with: list[str] = field(default_factory=list)
     confirmation: "Verdict | None" = None   # the final re-test against the rest of the model
+    dispersion: float = 1.0                 # residual SSR / N after the fit (1 = at the noise level)
+    dropped_because: str = ""               # why a cause accepted earlier left the final model
+
+    @property
+    def significant(self) -> bool:
+        return self.delta_bic > self.null_threshold and self.delta_bic > 0
 
     @property
     def accepted(self) -> bool:
-        return (self.delta_bic_grid > self.null_threshold and self.delta_bic_grid > 0 and self.cv_gain > 0
-                and self.away_from_bounds and self.excludes_no_effect and self.signature.get("matches", False))
+        return (self.significant and self.cv_gain > CV_MIN and self.away_from_bounds and self.excludes_no_effect
+                and self.signature.get("matches", False))
+
+    @property
+    def suspect(self) -> bool:
+        """Passes the statistics, but its gain lies outside its own signature windows."""
+        return (self.significant and self.cv_gain > CV_MIN and self.away_from_bounds and self.excludes_no_effect
+                and not self.signature.get("matches", False))
 
     def failed_tests(self) -> list[str]:
         out = []
-        if not (self.delta_bic_grid > self.null_threshold and self.delta_bic_grid > 0):
-            out.append(f"BIC gain {self.delta_bic_grid:.1f} under the null threshold {self.null_threshold:.1f}")
-        if not self.cv_gain > 0:
-            out.append(f"held-out blocks not improved (cv gain {self.cv_gain:+.4f})")
+        if not self.significant:
+            out.append(f"BIC gain {self.delta_bic:.1f} (misfit-scaled) under the null threshold {self.null_threshold:.1f}")
+        if not self.cv_gain > CV_MIN:
+            out.append(f"held-out blocks not improved enough (cv gain {self.cv_gain:+.4f}, needs > {CV_MIN:g})")
         if not self.away_from_bounds or not self.excludes_no_effect:
             out.extend(self.reasons)
         if not self.signature.get("matches", False):
-            out.append(f"signature: {self.signature.get('share_in_expected', 0):.0%} of the removed error in "
-                       f"{'/'.join(self.candidate.signature)} windows")
+            out.append(f"{'SUSPECT: ' if self.suspect else ''}signature: {self.signature.get('share_in_expected', 0):.0%} "
+                       f"of the removed error in its own {'/'.join(self.candidate.signature)} windows")
         return out
 
 

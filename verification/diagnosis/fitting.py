@@ -15,16 +15,17 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import least_squares, minimize_scalar
+from scipy.optimize import least_squares, lsq_linear, minimize_scalar
 
 from thsa_verify.model.params import Config
 from thsa_verify.model.scenario import Scenario
 
+from thsa_verify.verification.diagnosis.calibration import SENSOR_CHANNELS, Calibration
 from thsa_verify.verification.diagnosis.candidates import ParamSpec, assignment_from, key, merge
 from thsa_verify.verification.diagnosis.data import Measured
 from thsa_verify.verification.diagnosis.noise import NoiseModel
 from thsa_verify.verification.errors import SimulationDiverged as VerifyDiverged
-from thsa_verify.verification.diagnosis.replay import FIT_CHANNELS, FIT_DT, configure, replay, scenario_for
+from thsa_verify.verification.diagnosis.replay import FIT_CHANNELS, FIT_DT, configure, delays_of, replay, scenario_for
 
 ROBUST_LOSS = "soft_l1"
 F_SCALE = 3.0          # whitened units: residual samples beyond ~3 sigma count less (robust loss)
@@ -37,14 +38,29 @@ DIVERGED_OFFSET = 1e3  # mm/s and A added to the outputs of a diverging candidat
 class Problem:
     """The measured record, its replay scenario and the base configuration; predicts outputs."""
 
-    def __init__(self, measured: Measured, base: Config, dt: float = FIT_DT):
+    def __init__(self, measured: Measured, base: Config, cal: Calibration, dt: float = FIT_DT):
         self.measured = measured
         self.base = base
+        self.cal = cal
         self.dt = dt
         self.scenario: Scenario = scenario_for(measured)
         self.meas = np.vstack([measured[ch] for ch in FIT_CHANNELS])
         self._cache: OrderedDict = OrderedDict()
         self.n_sims = 0
+        t = measured.t
+        x = 2.0 * t / max(float(t[-1]), 1e-9) - 1.0          # Legendre drift terms over the record
+        self.drift_basis = [x, 1.5 * x ** 2 - 0.5]
+        self.sensor_bounds = {}
+        for short, ch in SENSOR_CHANNELS.items():
+            g, o, d = (cal.sensor(short, t_) for t_ in ("gain", "offset", "drift"))
+            cols = []  # (kind, lo, hi): coefficient bounds of (gain - 1), offset, drift terms
+            if g is not None:
+                cols.append(("gain", g.lo - 1.0, g.hi - 1.0))
+            if o is not None:
+                cols.append(("offset", o.lo, o.hi))
+            if d is not None:
+                cols += [("drift1", d.lo, d.hi), ("drift2", d.lo, d.hi)]
+            self.sensor_bounds[ch] = cols
 
     @property
     def n(self) -> int:
@@ -56,7 +72,9 @@ class Problem:
             self._cache.move_to_end(k)
             return self._cache[k]
         try:
-            rep = replay(configure(self.base, assignment), self.measured, self.scenario, self.dt)
+            delays = delays_of(assignment)
+            scen = scenario_for(self.measured, delays) if any(v > 0 for v in delays.values()) else self.scenario
+            rep = replay(configure(self.base, assignment), self.measured, scen, self.dt)
             Y = np.vstack([rep.outputs[ch] for ch in FIT_CHANNELS])
         except VerifyDiverged:
             if not assignment:
@@ -75,29 +93,65 @@ class Problem:
             self._cache.popitem(last=False)
 
 
-def sensor_basis(noise: NoiseModel, Y: np.ndarray) -> np.ndarray:
-    """Whitened columns of the current-sensor nuisance: (gain - 1) * I_model + offset."""
-    zero = np.zeros_like(Y[0])
-    i = FIT_CHANNELS.index("motor_current_A")
-    cols = []
-    for col in (Y[i], np.ones_like(Y[i])):
-        rows = [zero] * len(FIT_CHANNELS)
-        rows[i] = col
-        cols.append(noise.stack(np.vstack(rows)))
-    return np.column_stack(cols)
+def sensor_columns(problem: Problem, ch: str, y_model: np.ndarray) -> list[np.ndarray]:
+    """Raw (unwhitened) columns of the sensor terms of channel ``ch``: (gain - 1) * y, offset, drift."""
+    out = []
+    for kind, _lo, _hi in problem.sensor_bounds.get(ch, []):
+        if kind == "gain":
+            out.append(y_model)
+        elif kind == "offset":
+            out.append(np.ones_like(y_model))
+        else:
+            out.append(problem.drift_basis[int(kind[-1]) - 1])
+    return out
 
 
-def residual(problem: Problem, noise: NoiseModel, assignment: dict, sensor: bool, mask=None, z=None):
-    """Whitened residual (over ``mask`` if given) and the sensor coefficients (gain - 1, offset)."""
+def project(problem: Problem, noise: NoiseModel, Y: np.ndarray, z: np.ndarray, mask=None):
+    """Whitened residual with the sensor terms of each channel fitted within their bounds (bounded
+    linear least squares on the whitened columns; over ``mask`` if given), and their coefficients
+    {channel: {kind: value}}. The model prediction ``Y`` is (n_channels, n)."""
+    n = Y.shape[1]
+    e = z - noise.stack(Y)
+    beta: dict[str, dict[str, float]] = {}
+    for i, ch in enumerate(FIT_CHANNELS):
+        spec = problem.sensor_bounds.get(ch, [])
+        if not spec:
+            continue
+        sl = slice(i * n, (i + 1) * n)
+        B = np.column_stack([noise.whiten(ch, c) for c in sensor_columns(problem, ch, Y[i])])
+        ei = e[sl]
+        m = None if mask is None else mask[sl]
+        Bm, em = (B, ei) if m is None else (B[m], ei[m])
+        lo = np.array([s_[1] for s_ in spec])
+        hi = np.array([s_[2] for s_ in spec])
+        if not np.all(np.isfinite(Bm)) or Bm.shape[0] == 0:
+            continue
+        coef, *_ = np.linalg.lstsq(Bm, em, rcond=None)
+        if np.any(coef < lo) or np.any(coef > hi):
+            coef = lsq_linear(Bm, em, bounds=(lo, hi), method="bvls").x
+        e[sl] = ei - B @ coef
+        beta[ch] = {kind: float(c) for (kind, _l, _h), c in zip(spec, coef)}
+    return e, beta
+
+
+def apply_sensor(problem: Problem, Y: np.ndarray, beta: dict) -> np.ndarray:
+    """Model outputs as the sensors would read them (sensor terms applied)."""
+    Y = np.array(Y, dtype=float, copy=True)
+    for i, ch in enumerate(FIT_CHANNELS):
+        b = beta.get(ch)
+        if not b:
+            continue
+        y = Y[i].copy()
+        for (kind, _l, _h), c in zip(problem.sensor_bounds[ch], sensor_columns(problem, ch, y)):
+            Y[i] = Y[i] + b[kind] * c
+    return Y
+
+
+def residual(problem: Problem, noise: NoiseModel, assignment: dict, mask=None, z=None):
+    """Whitened residual (over ``mask`` if given) and the fitted sensor terms."""
     Y = problem.predict(assignment)
     z = noise.stack(problem.meas) if z is None else z
-    e = z - noise.stack(Y)
-    beta = np.zeros(2)
-    if sensor:
-        B = sensor_basis(noise, Y)
-        Bm, em = (B, e) if mask is None else (B[mask], e[mask])
-        beta, *_ = np.linalg.lstsq(Bm, em, rcond=None)
-        e = e - B @ beta
+    e, beta = project(problem, noise, Y, z, mask)
     return (e if mask is None else e[mask]), beta
 
 
@@ -105,24 +159,24 @@ def residual(problem: Problem, noise: NoiseModel, assignment: dict, sensor: bool
 class Fit:
     theta: list[float]
     ssr: float             # Gaussian sum of squares of the whitened residual (over the fit's mask)
-    beta: list[float]      # sensor (gain - 1, offset) when the model has the sensor nuisance
+    beta: dict             # fitted sensor terms {channel: {kind: value}}
     nfev: int
     assignment: dict
 
 
-def refine(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], fixed: dict, sensor: bool,
+def refine(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], fixed: dict,
            starts: list[list[float]], mask=None, max_nfev: int = 30, profile: bool = True) -> Fit:
     """Bounded robust least squares from each start; the best (lowest Gaussian SSR) fit wins."""
     z = noise.stack(problem.meas)
     if not specs:
-        e, beta = residual(problem, noise, fixed, sensor, mask, z)
-        return Fit([], float(e @ e), list(map(float, beta)), 1, fixed)
+        e, beta = residual(problem, noise, fixed, mask, z)
+        return Fit([], float(e @ e), beta, 1, fixed)
     lo = np.array([p.lo for p in specs])
     hi = np.array([p.hi for p in specs])
     span = hi - lo
 
     def fun(theta):
-        return residual(problem, noise, merge(fixed, assignment_from(specs, theta)), sensor, mask, z)[0]
+        return residual(problem, noise, merge(fixed, assignment_from(specs, theta)), mask, z)[0]
 
     def jac(theta):
         f0 = fun(theta)
@@ -145,27 +199,30 @@ def refine(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], fixed: d
         x0 = np.clip(np.asarray(x0, dtype=float), lo + 1e-9 * span, hi - 1e-9 * span)
         if profile:
             x0 = _profile_pass(robust_cost, x0, specs, lo, hi, span)
-        e, beta = residual(problem, noise, merge(fixed, assignment_from(specs, x0)), sensor, mask, z)
+        e, beta = residual(problem, noise, merge(fixed, assignment_from(specs, x0)), mask, z)
         if best is None or float(e @ e) < best.ssr:  # a start (grid point) may beat the robust optimum in SSR
-            best = Fit([float(v) for v in x0], float(e @ e), list(map(float, beta)), 1,
-                       merge(fixed, assignment_from(specs, x0)))
+            best = Fit([float(v) for v in x0], float(e @ e), beta, 1, merge(fixed, assignment_from(specs, x0)))
+        if max_nfev <= 0:
+            continue
         sol = least_squares(fun, x0, jac=jac, bounds=(lo, hi), loss=ROBUST_LOSS, f_scale=F_SCALE,
                             x_scale=span, max_nfev=max_nfev, xtol=1e-3, ftol=1e-5)
-        e, beta = residual(problem, noise, merge(fixed, assignment_from(specs, sol.x)), sensor, mask, z)
-        fit = Fit([float(v) for v in sol.x], float(e @ e), list(map(float, beta)), int(sol.nfev),
+        e, beta = residual(problem, noise, merge(fixed, assignment_from(specs, sol.x)), mask, z)
+        fit = Fit([float(v) for v in sol.x], float(e @ e), beta, int(sol.nfev),
                   merge(fixed, assignment_from(specs, sol.x)))
-        if best is None or fit.ssr < best.ssr:
+        if fit.ssr < best.ssr:
             best = fit
     return best
 
 
 def _profile_pass(cost, x0: np.ndarray, specs: list[ParamSpec], lo, hi, span) -> np.ndarray:
-    """One bounded Brent line search per parameter between the grid neighbours of its start.
+    """One bounded Brent line search per gridded parameter between the grid neighbours of its start.
 
     Contact effects give narrow valleys (a backlash is often pinned to 1 % of its range) that a
     coarse grid straddles and a Gauss-Newton step from the grid point overshoots."""
     x = np.array(x0, dtype=float)
     for j, p in enumerate(specs):
+        if not p.grid:
+            continue  # calibration parameters: smooth, left to the least-squares steps
         below = [g for g in p.grid if g < x[j] - 1e-12]
         above = [g for g in p.grid if g > x[j] + 1e-12]
         a = max(below[-1] if below else lo[j], lo[j])
@@ -185,48 +242,125 @@ def _profile_pass(cost, x0: np.ndarray, specs: list[ParamSpec], lo, hi, span) ->
     return x
 
 
-def covariance(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], fit: Fit, fixed: dict, sensor: bool):
-    """Jacobian-based covariance of (theta..., [gain - 1, offset]) at the fit, scaled by SSR / (n - k),
-    and the Jacobian itself (d whitened residual / d parameter)."""
+def jacobian(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], fit: Fit, fixed: dict,
+             central: bool = True) -> np.ndarray:
+    """d whitened residual / d parameter at the fit (local step: contact valleys are narrow; the sensor
+    terms re-solved at each point, i.e. the variable-projection Jacobian); central or forward differences."""
     z = noise.stack(problem.meas)
     cols = []
+    f0 = None if central else residual(problem, noise, merge(fixed, fit.assignment), None, z)[0]
     for j, p in enumerate(specs):
-        h = min(CI_STEP * p.span, CI_STEP * abs(fit.theta[j]) + 1e-4 * p.span)  # local: contact valleys are narrow
-        up = list(fit.theta)
-        dn = list(fit.theta)
-        up[j] = min(p.hi, up[j] + h)
-        dn[j] = max(p.lo, dn[j] - h)
-        fu = _fixed_beta_residual(problem, noise, merge(fixed, assignment_from(specs, up)), sensor, fit.beta, z)
-        fd = _fixed_beta_residual(problem, noise, merge(fixed, assignment_from(specs, dn)), sensor, fit.beta, z)
+        h = min(CI_STEP * p.span, CI_STEP * abs(fit.theta[j]) + 1e-3 * p.span)
+        up, dn = list(fit.theta), list(fit.theta)
+        if central:
+            up[j] = min(p.hi, up[j] + h)
+            dn[j] = max(p.lo, dn[j] - h)
+            fu = residual(problem, noise, merge(fixed, assignment_from(specs, up)), None, z)[0]
+            fd = residual(problem, noise, merge(fixed, assignment_from(specs, dn)), None, z)[0]
+        else:
+            up[j] = up[j] + h if up[j] + h <= p.hi else up[j] - h
+            fu = residual(problem, noise, merge(fixed, assignment_from(specs, up)), None, z)[0]
+            fd = f0
         cols.append((fu - fd) / (up[j] - dn[j]))
-    if sensor:
-        B = sensor_basis(noise, problem.predict(fit.assignment))
-        cols.extend([-B[:, 0], -B[:, 1]])
-    J = np.column_stack(cols)
-    k = J.shape[1]
-    s2 = fit.ssr / max(len(z) - k, 1)
-    try:
-        cov = np.linalg.inv(J.T @ J) * s2
-    except np.linalg.LinAlgError:
-        cov = np.full((k, k), np.inf)
-    return cov, J
+    n = len(z)
+    return np.column_stack(cols) if cols else np.zeros((n, 0))
 
 
-def _fixed_beta_residual(problem, noise, assignment, sensor, beta, z):
-    Y = problem.predict(assignment)
-    e = z - noise.stack(Y)
-    if sensor:
-        e = e - sensor_basis(noise, Y) @ np.asarray(beta)
-    return e
+def profile_points(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], fit: Fit, J: np.ndarray,
+                   j: int, values: list[float]) -> list[float]:
+    """Profile SSR of parameter j at ``values``: the other parameters re-fitted by one Gauss-Newton step
+    on the Jacobian at the optimum (the sensor terms exactly), one simulation per value."""
+    z = noise.stack(problem.meas)
+    others = [k for k in range(len(specs)) if k != j]
+    Jo = J[:, others]
+    out = []
+    for v in values:
+        th = list(fit.theta)
+        th[j] = float(v)
+        e = residual(problem, noise, assignment_from(specs, th), None, z)[0]
+        if others:
+            step, *_ = np.linalg.lstsq(Jo, -e, rcond=None)
+            # keep the re-fitted parameters inside their bounds
+            th2 = np.array(th)
+            for k, dk in zip(others, step):
+                th2[k] = float(np.clip(th2[k] + dk, specs[k].lo, specs[k].hi))
+            e2 = residual(problem, noise, assignment_from(specs, list(th2)), None, z)[0]
+            e_lin = e + Jo @ step
+            e = e2 if float(e2 @ e2) < float(e_lin @ e_lin) else e  # one step, honest: never better than linear
+            out.append(min(float(e2 @ e2), float(e @ e)))
+        else:
+            out.append(float(e @ e))
+    return out
+
+
+def _damped(J: np.ndarray, e: np.ndarray, damping: float = 0.05) -> np.ndarray:
+    A = J.T @ J
+    A = A + damping * np.diag(np.diag(A)) + 1e-12 * np.eye(A.shape[0])
+    return np.linalg.solve(A, -J.T @ e)
+
+
+def fit_candidate(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], theta0: list[float], J0: np.ndarray,
+                  own: list[ParamSpec], start: list[float]) -> tuple[Fit, np.ndarray]:
+    """Fit a candidate's own parameters jointly with the current model's (``specs``, at ``theta0``, whose
+    Jacobian there is ``J0``): a Brent line search per own parameter between its grid neighbours, the
+    current parameters re-fitted at every trial by a damped Gauss-Newton step on ``J0`` (one simulation
+    per trial, variable projection); then one full joint Gauss-Newton step on a fresh Jacobian."""
+    z = noise.stack(problem.meas)
+    lo0 = np.array([p.lo for p in specs])
+    hi0 = np.array([p.hi for p in specs])
+    k0 = len(specs)
+
+    def corrected(x_own):
+        th = list(theta0) + list(x_own)
+        e = residual(problem, noise, assignment_from(specs + own, th), None, z)[0]
+        if k0 == 0:
+            return float(e @ e), np.zeros(0)
+        d = _damped(J0, e)
+        r = e + J0 @ d
+        return float(r @ r), d
+
+    x = np.array(start, dtype=float)
+    for _pass in range(2 if len(own) > 1 else 1):
+        for j, p in enumerate(own):
+            below = [g for g in p.grid if g < x[j] - 1e-12]
+            above = [g for g in p.grid if g > x[j] + 1e-12]
+            a = max(below[-1] if below else p.lo, p.lo)
+            b = min(above[0] if above else p.hi, p.hi)
+            if b - a <= 1e-9 * p.span:
+                continue
+
+            def along(v, j=j):
+                xx = x.copy()
+                xx[j] = v
+                return corrected(xx)[0]
+
+            sol = minimize_scalar(along, bounds=(a, b), method="bounded", options={"xatol": 2e-4 * p.span, "maxiter": 12})
+            if sol.fun < along(x[j]):
+                x[j] = float(np.clip(sol.x, p.lo, p.hi))
+    _s, d = corrected(x)
+    cal = np.clip(np.array(theta0, dtype=float) + d, lo0, hi0) if k0 else np.zeros(0)
+    all_specs = list(specs) + list(own)
+    th = list(cal) + list(x)
+    e, beta = residual(problem, noise, assignment_from(all_specs, th), None, z)
+    fit = Fit([float(v) for v in th], float(e @ e), beta, 0, assignment_from(all_specs, th))
+    J = jacobian(problem, noise, all_specs, fit, {}, central=False)
+    # one joint damped Gauss-Newton step, kept if it lowers the SSR
+    lo = np.array([p.lo for p in all_specs])
+    hi = np.array([p.hi for p in all_specs])
+    th2 = np.clip(np.array(th) + _damped(J, e), lo, hi)
+    e2, beta2 = residual(problem, noise, assignment_from(all_specs, list(th2)), None, z)
+    if float(e2 @ e2) < fit.ssr:
+        fit = Fit([float(v) for v in th2], float(e2 @ e2), beta2, 0, assignment_from(all_specs, list(th2)))
+    return fit, J
 
 
 # ---------------------------------------------------------------- worker processes
 _PROBLEM: Problem | None = None
 
 
-def _init_worker(measured: Measured, base: Config, dt: float) -> None:
+def _init_worker(measured: Measured, base: Config, cal: Calibration, dt: float) -> None:
     global _PROBLEM
-    _PROBLEM = Problem(measured, base, dt)
+    _PROBLEM = Problem(measured, base, cal, dt)
     _PROBLEM.predict({})  # compile / load the kernel and cache the base replay
 
 
@@ -235,60 +369,99 @@ def _predict_task(assignment):
 
 
 def _refine_task(args):
-    noise, specs, fixed, sensor, starts, mask, max_nfev, want_cov = args
-    # a fit on a fold's training blocks starts at the full-record optimum: no line search needed
-    fit = refine(_PROBLEM, noise, specs, fixed, sensor, starts, mask, max_nfev, profile=mask is None)
-    cov, J = covariance(_PROBLEM, noise, specs, fit, fixed, sensor) if want_cov else (None, None)
-    return fit, cov, J
+    noise, specs, fixed, starts, mask, max_nfev, want_jac = args
+    fit = refine(_PROBLEM, noise, specs, fixed, starts, mask, max_nfev, profile=mask is None and max_nfev > 0)
+    J = jacobian(_PROBLEM, noise, specs, fit, fixed, central=False) if want_jac else None
+    return fit, J
 
 
-def heldout_ssr(problem: Problem, noise: NoiseModel, specs, sensor: bool, start, train: np.ndarray, max_nfev: int) -> float:
-    """Refit on the training samples (from ``start``), return the SSR on the others."""
-    fit = refine(problem, noise, specs, {}, sensor, [list(start)], train, max_nfev, profile=False)
-    e = _fixed_beta_residual(problem, noise, fit.assignment, sensor, fit.beta, noise.stack(problem.meas))
-    held = e[~train]
-    return float(held @ held)
+def gauss_newton(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], theta: list[float], iters: int) -> tuple[Fit, np.ndarray]:
+    """Levenberg-Marquardt iterations on the Gaussian SSR from ``theta`` (forward-difference Jacobian,
+    damping raised on a rejected step); returns the fit and the Jacobian at it."""
+    z = noise.stack(problem.meas)
+    lo = np.array([p.lo for p in specs])
+    hi = np.array([p.hi for p in specs])
+    th = np.array(theta, dtype=float)
+    e, beta = residual(problem, noise, assignment_from(specs, list(th)), None, z)
+    fit = Fit(list(map(float, th)), float(e @ e), beta, 0, assignment_from(specs, list(th)))
+    J = jacobian(problem, noise, specs, fit, {}, central=False)
+    lam = 0.05
+    for _ in range(iters):
+        if not specs:
+            break
+        cand = np.clip(th + _damped(J, e, lam), lo, hi)
+        e2, beta2 = residual(problem, noise, assignment_from(specs, list(cand)), None, z)
+        if float(e2 @ e2) < fit.ssr * (1 - 1e-6):
+            th, e = cand, e2
+            fit = Fit(list(map(float, th)), float(e @ e), beta2, 0, assignment_from(specs, list(th)))
+            J = jacobian(problem, noise, specs, fit, {}, central=False)
+            lam = max(lam / 3.0, 1e-3)
+        else:
+            lam *= 10.0
+    return fit, J
 
 
-def _cv_task(args):
-    noise, specs, sensor, start, train, max_nfev = args
-    return heldout_ssr(_PROBLEM, noise, specs, sensor, start, train, max_nfev)
+def _gn_task(args):
+    noise, specs, theta, iters = args
+    return gauss_newton(_PROBLEM, noise, specs, theta, iters)
+
+
+def _candidate_task(args):
+    noise, specs, theta0, J0, own, start = args
+    return fit_candidate(_PROBLEM, noise, specs, theta0, J0, own, start)
+
+
+def _jac_task(args):
+    noise, specs, fit = args
+    return jacobian(_PROBLEM, noise, specs, fit, {}, central=False)
+
+
+def _profile_task(args):
+    noise, specs, fit, J, j, values = args
+    return profile_points(_PROBLEM, noise, specs, fit, J, j, values)
 
 
 class Engine:
     """The problem in this process plus a pool of worker processes that each hold a copy."""
 
-    def __init__(self, measured: Measured, base: Config, dt: float = FIT_DT, jobs: int | None = None):
-        self.problem = Problem(measured, base, dt)
+    def __init__(self, measured: Measured, base: Config, cal: Calibration, dt: float = FIT_DT, jobs: int | None = None):
+        self.problem = Problem(measured, base, cal, dt)
         self.problem.predict({})
         self.jobs = max(1, min(jobs or os.cpu_count() or 1, 2 if jobs is None else jobs))
         self._pool = None
         if self.jobs > 1:
             ctx = multiprocessing.get_context("fork")
             self._pool = ProcessPoolExecutor(self.jobs, mp_context=ctx, initializer=_init_worker,
-                                             initargs=(measured, base, dt))
+                                             initargs=(measured, base, cal, dt))
+
+    def _map(self, fn, items, chunksize=1):
+        if self._pool is None:
+            global _PROBLEM
+            _PROBLEM = self.problem
+            return [fn(t) for t in items]
+        return list(self._pool.map(fn, items, chunksize=chunksize))
 
     def predict_many(self, assignments: list[dict]) -> list[np.ndarray]:
-        if self._pool is None:
-            return [self.problem.predict(a) for a in assignments]
-        out = list(self._pool.map(_predict_task, assignments, chunksize=max(1, len(assignments) // (4 * self.jobs))))
-        for a, Y in zip(assignments, out):  # keep them here too: later residuals need no re-run
+        todo = [a for a in assignments if key(a) not in self.problem._cache]
+        out = self._map(_predict_task, todo, max(1, len(todo) // (4 * self.jobs)))
+        for a, Y in zip(todo, out):  # keep them here too: later residuals need no re-run
             self.problem.remember(a, Y)
-        return out
+        return [self.problem.predict(a) for a in assignments]
 
     def refine_many(self, tasks: list[tuple]) -> list[tuple]:
-        if self._pool is None:
-            global _PROBLEM
-            _PROBLEM = self.problem
-            return [_refine_task(t) for t in tasks]
-        return list(self._pool.map(_refine_task, tasks))
+        return self._map(_refine_task, tasks)
 
-    def cv_many(self, tasks: list[tuple]) -> list[float]:
-        if self._pool is None:
-            global _PROBLEM
-            _PROBLEM = self.problem
-            return [_cv_task(t) for t in tasks]
-        return list(self._pool.map(_cv_task, tasks))
+    def gn_many(self, tasks: list[tuple]) -> list[tuple]:
+        return self._map(_gn_task, tasks)
+
+    def candidates_many(self, tasks: list[tuple]) -> list[tuple]:
+        return self._map(_candidate_task, tasks)
+
+    def jacobian_many(self, tasks: list[tuple]) -> list[np.ndarray]:
+        return self._map(_jac_task, tasks)
+
+    def profile_many(self, tasks: list[tuple]) -> list[list[float]]:
+        return self._map(_profile_task, tasks)
 
     def close(self) -> None:
         if self._pool is not None:

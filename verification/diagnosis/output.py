@@ -11,7 +11,7 @@ import yaml
 from thsa_verify.model import units
 from thsa_verify.model.params import EFFECTS, PARAM_DIR
 
-from thsa_verify.verification.diagnosis.candidates import SENSOR
+from thsa_verify.verification.diagnosis.calibration import CAL
 from thsa_verify.verification.diagnosis.pipeline import Diagnosis
 
 
@@ -30,38 +30,58 @@ def _clean(x):
     return x
 
 
+def _check(v) -> dict | None:
+    if v is None:
+        return None
+    return {"delta_bic": v.delta_bic, "null_threshold": v.null_threshold, "cv_gain": v.cv_gain, "accepted": v.accepted,
+            "parameters": v.parameters, "failed": v.failed_tests(),
+            "noise": "AR model of the final residual, slow part included"}
+
+
 def cause_record(v) -> dict:
     return {
         "effect": v.candidate.id,
         "parameters": v.parameters,
         "intervals": v.intervals,
+        "values": "final: the extended model's values after the final re-test (step 3), intervals by profile likelihood",
         "evidence": {
             "physics": v.candidate.physics,
             "step": v.step,
             "delta_bic": v.delta_bic,
             "null_threshold": v.null_threshold,
             "cv_gain": v.cv_gain,
+            "dispersion": v.dispersion,
             "signature": v.signature,
             "away_from_bounds": v.away_from_bounds,
             "interval_excludes_no_effect": v.excludes_no_effect,
             "ambiguous_with": list(v.ambiguous_with),
-            "kind": "sensor calibration" if v.candidate.sensor else "physical effect",
-            "confirmation": None if v.confirmation is None else {
-                "delta_bic": v.confirmation.delta_bic, "null_threshold": v.confirmation.null_threshold,
-                "cv_gain": v.confirmation.cv_gain, "accepted": v.confirmation.accepted,
-                "noise": "AR model of the final residual, slow part included"},
+            "kind": "physical effect",
+            "confirmation": _check(v.confirmation),
         },
     }
 
 
+def _with(v) -> list[str]:
+    return [e for e in v.fit[0].assignment if e not in (v.candidate.id, CAL)] if v.step > 1 else []
+
+
 def as_json(d: Diagnosis) -> dict:
+    dropped = [{"effect": v.candidate.id, "step": v.step, "why": v.dropped_because}
+               for v in d.verdicts if v.dropped_because]
     out = {
+        "headline": d.verdict["headline"],
+        "unexplained": d.verdict["unexplained"],
         "causes": [cause_record(v) for v in d.causes],
+        "dropped": dropped,
+        "calibration": d.cal_table,
         "candidates": [{"effect": v.candidate.id, "delta_bic": v.delta_bic, "null_threshold": v.null_threshold,
-                        "cv_gain": v.cv_gain, "accepted": v.accepted, "step": v.step,
-                        "with": [e for e in v.fit[0].assignment if e != v.candidate.id] if v.step > 1 else [],
-                        "parameters": v.parameters, "failed": v.failed_tests()} for v in d.verdicts],
-        "gain": d.gain,
+                        "cv_gain": v.cv_gain, "accepted": v.accepted, "suspect": v.suspect, "step": v.step,
+                        "with": _with(v), "parameters": v.parameters, "dispersion": v.dispersion,
+                        "gain_by_window": v.signature.get("gain_by_window", {}),
+                        "gain_outside_expected": v.signature.get("gain_outside_expected"),
+                        "expected_windows": list(v.candidate.signature),
+                        "failed": v.failed_tests()} for v in d.verdicts],
+        "gain": {k: {kk: vv for kk, vv in g.items()} for k, g in d.gain.items()},
     }
     return _clean(out)
 
@@ -71,7 +91,17 @@ def _fmt(v, nd=4) -> str:
         return "-"
     if isinstance(v, float):
         return f"{v:.{nd}g}"
+    if isinstance(v, list):
+        return "[" + ", ".join(_fmt(x, nd) for x in v) + "]"
     return str(v)
+
+
+def _fit_line(e: dict) -> str:
+    if e.get("fit_pct") is None and e.get("agreement_pct") is not None:
+        return f"agreement {_fmt(e.get('agreement_pct'))} %"
+    if e.get("fit_flag"):
+        return f"fit % not meaningful ({e['fit_flag']})   RMSE {_fmt(e['rmse'])}"
+    return f"fit {e['fit_pct']:7.2f} %   NRMSE {e['nrmse']:.4f}   max error {e['max_error']:.4g} at {_fmt(e['t_max_error_s'])} s"
 
 
 def summary(d: Diagnosis, data_path: str) -> str:
@@ -79,47 +109,53 @@ def summary(d: Diagnosis, data_path: str) -> str:
     g = d.gain
     L.append(f"diagnosis of {data_path}  [{d.measured.duration_s:g} s at {1.0 / d.measured.dt:g} Hz, "
              f"base model '{d.base.name}']")
+    L.append(d.verdict["headline"])
     nz = d.discrepancy["noise"]
-    L.append("  noise: " + ", ".join(f"{ch} {v['marginal_sigma']:.3g}" for ch, v in nz.items()))
-    L.append("discrepancy of the base model:")
+    L.append("  noise: " + ", ".join(f"{ch} {v['marginal_sigma']:.3g}" + (f" (AR({len(v['ar'])}))" if v["ar"] else " (white)")
+                                     for ch, v in nz.items()))
+    L.append("discrepancy of the file's model:")
     for ch, e in g["baseline"]["channels"].items():
-        if e["fit_pct"] is None:
-            L.append(f"  {ch:<22} agreement {_fmt(e.get('agreement_pct'))} %")
-        else:
-            L.append(f"  {ch:<22} fit {e['fit_pct']:7.2f} %   NRMSE {e['nrmse']:.4f}   max error {e['max_error']:.4g}"
-                     f" at {_fmt(e['t_max_error_s'])} s")
-    conc = d.discrepancy["concentration"]
-    L.append(f"  residual concentrates in {conc['peak_window_s'][0]:g}-{conc['peak_window_s'][1]:g} s "
-             f"({conc['peak_share']:.0%} of its energy in {conc['window_s']:g} s)")
-    L.append("candidates (step 1 alone, 2 paired with the best, 3 final re-test; BIC gain vs null threshold, cv gain):")
+        L.append(f"  {ch:<22} {_fit_line(e)}")
+    L.append(f"calibration (declared in {d.calibration.source}; value [95 % interval] vs the file's value):")
+    for r in d.cal_table:
+        flag = "  AT BOUND" if r.get("at_bound") else ""
+        iv = f" [{_fmt(r['interval'][0])}, {_fmt(r['interval'][1])}]" if r.get("interval") else ""
+        L.append(f"  {r['key']:<24} {_fmt(r['value'])}{iv} {r['unit']}   file {_fmt(r['file_value'])}{flag}"
+                 + (f"  ({r['note']})" if r.get("note") else ""))
+    L.append("candidates, each fitted jointly with the calibration (step 1 alone, 2 paired with the best, "
+             "3 final re-test); misfit-scaled BIC gain vs null threshold, cv gain, gain share in its own windows:")
     for v in d.verdicts:
-        verdict = "ACCEPTED" if v.accepted else "rejected: " + "; ".join(v.failed_tests()[:2])
-        L.append(f"  {v.step} {v.candidate.id:<24} {v.delta_bic:12.1f} vs {v.null_threshold:9.1f}  "
-                 f"cv {v.cv_gain:+.3f}  {verdict}")
-    if not d.causes:
-        L.append("result: no significant discrepancy (no candidate passes every test)")
-    else:
-        L.append("named causes:")
+        verdict = "ACCEPTED" if v.accepted else ("SUSPECT: " if v.suspect else "rejected: ") + "; ".join(v.failed_tests()[:2])
+        own = v.signature.get("share_in_expected", 0.0)
+        L.append(f"  {v.step} {v.candidate.id:<24} {v.delta_bic:10.1f} vs {v.null_threshold:7.1f}  "
+                 f"cv {v.cv_gain:+.3f}  own windows {own:4.0%}  {verdict}")
+    if d.causes:
+        L.append("named causes (final values: the extended model after the step-3 re-test; profile-likelihood intervals):")
         for v in d.causes:
             pars = ", ".join(f"{k} = {_fmt(val)} [{_fmt(v.intervals[k][0])}, {_fmt(v.intervals[k][1])}]"
                              for k, val in v.parameters.items())
             amb = f"  AMBIGUOUS with {', '.join(v.ambiguous_with)}" if v.ambiguous_with else ""
             L.append(f"  {v.candidate.id}: {pars}{amb}")
             L.append(f"    {v.candidate.physics}")
-    L.append("gain (baseline -> extended; measured):")
+    for v in d.verdicts:
+        if v.dropped_because:
+            L.append(f"  {v.candidate.id} (accepted at step {v.step}) {v.dropped_because}")
+    L.append("gain (file model -> calibrated -> extended):")
     for ch in g["baseline"]["channels"]:
-        b, x = g["baseline"]["channels"][ch], g["extended"]["channels"][ch]
-        what = "fit_pct" if b["fit_pct"] is not None else "agreement_pct"
-        L.append(f"  {ch:<22} {what.split('_')[0]:<9} {_fmt(b.get(what))} % -> {_fmt(x.get(what))} %")
-    L.append(f"  held-out error (noise units) {g['baseline']['heldout_error']:.3f} -> {g['extended']['heldout_error']:.3f} "
-             f"({g['extended']['heldout_reduction_pct']:+.1f} % reduction)")
+        b, c, x = (g[k]["channels"][ch] for k in ("baseline", "calibrated", "extended"))
+        what = "fit_pct" if b.get("fit_pct") is not None or b.get("fit_flag") else "agreement_pct"
+        vals = [("n/a" if e.get("fit_flag") else _fmt(e.get(what))) for e in (b, c, x)]
+        L.append(f"  {ch:<22} {what.split('_')[0]:<9} {vals[0]} % -> {vals[1]} % -> {vals[2]} %")
+    L.append(f"  held-out error (noise units) {g['baseline']['heldout_error']:.3f} -> {g['calibrated']['heldout_error']:.3f} "
+             f"-> {g['extended']['heldout_error']:.3f}")
     keys = ("I_mo_A", "I_ma_A", "E_vmax_pct", "E_vmean_pct", "t_bf_l_s", "t_fb_l_s")
-    L.append(f"  {'index':<12} {'baseline':>10} {'extended':>10} {'measured':>10}")
+    L.append(f"  {'index':<12} {'file':>10} {'extended':>10} {'measured':>10}")
     for k in keys:
         L.append(f"  {k:<12} {_fmt(g['baseline']['indexes'].get(k)):>10} {_fmt(g['extended']['indexes'].get(k)):>10} "
                  f"{_fmt(g['measured']['indexes'].get(k)):>10}")
     t = d.timing
-    L.append(f"({t['wall_s']:.1f} s, {t['jobs']} processes)")
+    L.append(f"({t['wall_s']:.1f} s: calibration {t['calibration_s']:.1f} s, candidates {t['selection_s']:.1f} s; "
+             f"{t['jobs']} processes)")
     return "\n".join(L)
 
 
@@ -138,6 +174,20 @@ def extended_config(d: Diagnosis, data_path: str) -> dict:
     named = {}
     for v in d.causes:
         named.setdefault(v.candidate.id, v)
+    for key, value in d.extended.values(CAL).items():
+        if key.startswith(("replay.", "sensor.")):
+            continue
+        group, sym = key.split(".", 1)
+        row = next((r for r in d.cal_table if r["key"] == key), {})
+        iv = row.get("interval")
+        ci = f"; 95 % interval [{iv[0]:.4g}, {iv[1]:.4g}]" if iv else ""
+        params.setdefault(group, {})[sym] = {
+            "value": float(f"{value:.6g}"), "unit": d.base.params[key].unit,
+            "source": f"calibrated: {{against: {Path(data_path).name}, method: verify diagnose bounded robust multi-start fit}}{ci}",
+        }
+        for effect, names in EFFECTS.items():
+            if any(pk == key for pk, _u in names.values()) and not d.base.effects.get(effect, False):
+                effects[effect] = True  # a calibrated loss of an effect the base had off
     for effect, values in d.extended.assign.items():
         if effect not in EFFECTS:
             continue
@@ -156,10 +206,10 @@ def extended_config(d: Diagnosis, data_path: str) -> dict:
             }
     desc = ("Extended by diagnosis: " + ", ".join(effects)) if effects else \
         "Diagnosis found no significant discrepancy: identical to the base configuration"
-    sensor = next((v for v in d.causes if v.candidate.id == SENSOR), None)
-    if sensor is not None:
-        desc += (f"; current-sensor calibration gain {sensor.parameters['gain']:.4f}, offset "
-                 f"{sensor.parameters['offset_A']:.4f} A (a measurement correction, not part of the model)")
+    sens = [r for r in d.cal_table if r["group"] in ("sensor", "replay") and r.get("value") is not None]
+    if sens:
+        desc += "; measurement corrections (not part of the model): " + ", ".join(
+            f"{r['key']} {_fmt(r['value'])} {r['unit']}" for r in sens)
     out = {"name": f"extended-{Path(data_path).stem}", "inherits": _inherits(d.base), "description": desc,
            "source_note": f"fitted by verify diagnose from {data_path} against base model '{d.base.name}'"}
     overrides = {k: p for k, p in d.base.params.items() if p.source.startswith("override")}

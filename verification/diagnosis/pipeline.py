@@ -1,19 +1,25 @@
-"""Measured data -> replay -> residuals -> candidate fits -> decision -> gain table.
+"""Measured data -> calibrate -> explain -> localise -> say what stays unexplained.
 
 ``diagnose(measured, base)`` is the whole of ``verify diagnose`` except the reading and writing:
 
-1. replay the record's inputs through ``base``; noise level from the residual's high-frequency
-   content; every candidate's profile grid simulated in parallel; the AR noise model taken from
-   the residual of the best grid point found;
-2. step 1: every candidate alone (grid statistics, null distribution, blocked cross-validation,
-   bounded robust refit with Jacobian intervals, signature);
-3. step 2: the best accepted candidate plus each of the next best ones (pairs), fitted jointly,
-   tested against replicates of the fitted single-effect model;
-4. causes: the accepted ones; alternatives that the data do not tell apart are listed as ambiguous;
-   step 3 re-tests each member of the final model against the others with the noise model of the
-   final residual taken whole (slow noise included) and drops what no longer passes;
-5. gain: baseline vs extended vs measured (fit %, NRMSE, held-out error on time blocks refitted
-   without them, the paper's indexes).
+0. replay the record's inputs through ``base`` (the file's model, as it is);
+1. calibrate: the declared calibration parameters (calibration.py: efficiency, viscous losses,
+   speed-loop tuning, disk-spring damping, input delays; sensor gain, offset and drift solved in
+   closed form within bounds) are fitted first, bounded, robust (soft-L1), from several starts; the
+   noise model (AR, above a high-pass) comes from the calibrated residual;
+2. explain, step 1: every structural candidate alone, fitted jointly with all the calibration
+   parameters (grid profile with the calibration held, then a joint robust refit); tests: a
+   misfit-scaled BIC gain against its null distribution, linearised blocked cross-validation,
+   parameters away from bounds with an interval excluding "no effect", and its signature: the
+   gain must lie in its own windows (a candidate whose gain lies elsewhere is SUSPECT);
+3. step 2: the best accepted candidate with each of the next ones (pairs), jointly;
+4. step 3: each member of the final model re-tested against the others with the noise model of the
+   final residual taken whole (slow noise included); a member that fails is dropped, and says why;
+5. intervals of the final causes: profile likelihood, the threshold scaled by the time-block
+   sandwich (what a block bootstrap converges to); calibration intervals from that sandwich;
+6. gain and verdict: held-out error (noise units) of the file model, the calibrated model and the
+   extended one; "unexplained discrepancy" when the extended model's held-out error stays above
+   the null-calibrated noise level, "no significant discrepancy" only when the file model's does not.
 """
 from __future__ import annotations
 
@@ -27,185 +33,204 @@ from thsa_verify.model.params import Config
 
 from thsa_verify.verification.diagnosis import decision as D
 from thsa_verify.verification.diagnosis import residuals as R
-from thsa_verify.verification.diagnosis.candidates import SENSOR, Candidate, candidates, grid_neighbours, merge
+from thsa_verify.verification.diagnosis.calibration import CAL, Calibration, declared
+from thsa_verify.verification.diagnosis.candidates import Candidate, ParamSpec, assignment_from, candidates, merge
 from thsa_verify.verification.diagnosis.data import Measured
-from thsa_verify.verification.diagnosis.fitting import Engine, Fit, residual, sensor_basis
+from thsa_verify.verification.diagnosis.fitting import Engine, Fit, apply_sensor, project, residual
 from thsa_verify.verification.diagnosis.noise import NoiseModel, coloured_model, white_model
-from thsa_verify.verification.diagnosis.replay import FIT_CHANNELS, FIT_DT, REPORT_CHANNELS, configure, replay
+from thsa_verify.verification.diagnosis.replay import FIT_CHANNELS, FIT_DT, REPORT_CHANNELS, configure, delays_of, replay, scenario_for
+from thsa_verify.verification.errors import InputError, SimulationDiverged
 
-PAIR_CANDIDATES = 6
-REFINE_NFEV = 20
-FOLD_NFEV = 8
+PAIR_CANDIDATES = 3
+CAL_STARTS = 2          # calibration multi-start: the file values and a spread point of the box (one per core)
+CAL_NFEV = 10
+JOINT_NFEV = 2         # Levenberg-Marquardt iterations of the current model at the start of each step
+CONFIRM_NFEV = 2
+FINAL_LM = 8
+FINE_DT = 2e-5          # s: the solver's own step (model/parameters/full.yaml solver.dt)
+# Intervals are widened by this multiple of the parameter shift a finer replay step gives: the step is
+# one numerical choice, contact regularisation another of the same order (a rig is not our numerics).
+NUMERICAL_ALLOWANCE = 2.0
+# Held-out error (whitened RMS, noise units) above which a discrepancy is significant. Null records
+# (tools/diagnose_null_sweep.py: our model and the test rig, calibrated, nothing hidden) stay at
+# 1.0-1.25 with AR-coloured noise and slow drift; 1.5 leaves a margin.
+NOISE_LEVEL_LIMIT = 1.5
+PROFILE_STEPS = 12
 
 
 @dataclass
 class ModelState:
-    """A fitted model: effect assignment, its free parameters and the sensor nuisance."""
+    """A fitted model: free parameters (calibration first, then the members' effect parameters)."""
 
-    assign: dict = field(default_factory=dict)
     specs: list = field(default_factory=list)
     theta: list = field(default_factory=list)
-    sensor: bool = False
-    beta: list = field(default_factory=lambda: [0.0, 0.0])
-    members: list = field(default_factory=list)  # candidate ids
+    beta: dict = field(default_factory=dict)
+    members: list = field(default_factory=list)  # structural candidate ids
+    ssr: float = math.inf
+    J: np.ndarray | None = None
+
+    @property
+    def assign(self) -> dict:
+        return assignment_from(self.specs, self.theta)
+
+    def values(self, group: str) -> dict:
+        return {p.name: float(v) for p, v in zip(self.specs, self.theta) if p.effect == group}
 
 
 @dataclass
 class Diagnosis:
     measured: Measured
     base: Config
+    calibration: Calibration
     noise: NoiseModel
-    verdicts: list                # every Verdict of every step
-    causes: list                  # accepted Verdicts, in order (ambiguous alternatives flagged)
+    verdicts: list
+    causes: list
     extended: ModelState
+    calibrated: ModelState
     gain: dict
     discrepancy: dict
     series: dict
     timing: dict
+    verdict: dict                 # headline, unexplained
+    cal_table: list
 
 
 def _rng(seed: int, step: int) -> np.random.Generator:
     return np.random.default_rng(np.random.SeedSequence([int(seed) & 0xFFFFFFFF, step, 7]))
 
 
-def _candidate_points(c: Candidate, current: ModelState) -> list[dict]:
-    if c.sensor:
-        return [dict(current.assign)]
-    return [merge(current.assign, g) for g in c.grid_points()]
-
-
-def _whitened_parts(eng: Engine, noise: NoiseModel, assignment: dict, sensor: bool):
-    Y = eng.problem.predict(assignment)
-    m = noise.stack(Y)
-    B = sensor_basis(noise, Y) if sensor else None
-    return m, B
-
-
-def _projected(e: np.ndarray, B):
-    if B is None:
-        return e, np.zeros(2)
-    beta, *_ = np.linalg.lstsq(B, e, rcond=None)
-    return e - B @ beta, beta
-
-
 def _per_time(e: np.ndarray, n: int) -> np.ndarray:
     return np.sum(e.reshape(len(FIT_CHANNELS), n) ** 2, axis=0)
 
 
+def check_excitation(measured: Measured) -> None:
+    """A record in which neither the command nor the load moves cannot tell any effect apart."""
+    v, f = measured["speed_cmd_mm_s"], measured["load_force_N"]
+    if float(np.ptp(v)) < 0.5 and float(np.ptp(f)) < 500.0:
+        raise InputError(f"the record does not excite the actuator: speed command spans {np.ptp(v):.3g} mm/s and load "
+                         f"{np.ptp(f):.3g} N (at least 0.5 mm/s or 500 N needed); a standstill record can only show "
+                         f"sensor offsets (motor_current_A mean {float(np.mean(measured['motor_current_A'])):.3g} A)",
+                         path=measured.path, field="speed_cmd_mm_s")
+
+
+def _spread_starts(cal: Calibration, k: int) -> list[list[float]]:
+    """The file values, then points spread over the box (fixed fractions: deterministic)."""
+    fr = [(0.25, 0.75), (0.75, 0.25), (0.5, 0.5)]
+    starts = [cal.start()]
+    for s in range(k - 1):
+        a, b = fr[s % len(fr)]
+        starts.append([e.lo + (a if j % 2 == 0 else b) * (e.hi - e.lo) for j, e in enumerate(cal.fitted)])
+    return starts
+
+
+def calibrate(eng: Engine, noise: NoiseModel, cal: Calibration) -> ModelState:
+    specs = cal.specs()
+    if not specs:
+        e, beta = residual(eng.problem, noise, {})
+        return ModelState([], [], beta, [], float(e @ e), np.zeros((e.size, 0)))
+    tasks = [(noise, specs, {}, [s], None, CAL_NFEV, False) for s in _spread_starts(cal, CAL_STARTS)]
+    fits = [f for f, _J in eng.refine_many(tasks)]
+    best = min(fits, key=lambda f: f.ssr)
+    return ModelState(specs, list(best.theta), best.beta, [], best.ssr)
+
+
+def polish(eng: Engine, noise: NoiseModel, state: ModelState, iters: int) -> ModelState:
+    """Levenberg-Marquardt iterations on the Gaussian SSR (after the robust fits) and the Jacobian."""
+    (fit, J), = eng.gn_many([(noise, state.specs, state.theta, iters)])
+    return ModelState(list(state.specs), list(fit.theta), fit.beta, list(state.members), fit.ssr, J)
+
+
+def _joint_specs(state: ModelState, c: Candidate):
+    """The state's parameters less the calibration entry the candidate takes over (and their columns of
+    the state's Jacobian)."""
+    keep = [j for j, p in enumerate(state.specs) if not (p.effect == CAL and p.name == c.calibration_key)]
+    J = state.J[:, keep] if state.J is not None else None
+    return [state.specs[j] for j in keep], [state.theta[j] for j in keep], J
+
+
 def evaluate_step(eng: Engine, noise: NoiseModel, current: ModelState, cands: list[Candidate], step: int,
-                  seed: int, wins: dict, n_rep: int) -> list[D.Verdict]:
+                  seed: int, wins: dict, n_rep: int, nfev: int = JOINT_NFEV) -> list[D.Verdict]:
     P = eng.problem
     n = P.n
     N = n * len(FIT_CHANNELS)
     z = noise.stack(P.meas)
     blocks = D.block_ids(n, len(FIT_CHANNELS), P.measured.dt)
-    m0, B0 = _whitened_parts(eng, noise, current.assign, current.sensor)
-    e0_raw = z - m0
-    e0, beta0 = _projected(e0_raw, B0)
+    seg = D.segment_ids(n, len(FIT_CHANNELS), P.measured.dt)
+    # the reference: the current model refitted a little further (with this noise model), and its
+    # Jacobian; every candidate starts from it and re-fits it (linearised) at each of its own trials
+    current = polish(eng, noise, current, nfev)
+    J0 = current.J
+    e0, _b0 = residual(P, noise, current.assign, None, z)
     ssr0 = float(e0 @ e0)
-    m0hat = z - e0
-    Q0 = D.orthonormal(B0) if B0 is not None else None
-    points = {c.id: _candidate_points(c, current) for c in cands}
-    eng.predict_many([a for c in cands for a in points[c.id] if not c.sensor])
-    pending = []
+    points = {c.id: [merge(current.assign, g) for g in c.grid_points()] for c in cands}
+    eng.predict_many([a for c in cands for a in points[c.id]])
+    grids, tasks = [], []
     for c in cands:
-        sensor = current.sensor or c.sensor
-        d, Q, ssr, e_raw, Bs = [], [] if sensor else None, [], [], []
+        specs, theta0, Jc = _joint_specs(current, c)
+        ssr, d = [], []
         for a in points[c.id]:
-            m, B = _whitened_parts(eng, noise, a, sensor)
-            e, _ = _projected(z - m, B)
-            ssr.append(float(e @ e))
-            d.append(m - m0hat)
-            e_raw.append(z - m)
-            Bs.append(B)
-            if sensor:
-                Q.append(D.orthonormal(B))
-        gs = D.GridStats(np.array(d), Q, Q0, np.array(ssr), ssr0)
-        dbic_grid = max(ssr0 - float(np.min(gs.ssr)), 0.0) - c.n_params * math.log(N)
-        cv = D.cv_gain(e0_raw, B0, e_raw, Bs, blocks)
-        specs = list(current.specs) + list(c.params)
-        if c.params:
-            own = grid_neighbours(points[c.id], gs.ssr, list(c.params), ssr0=ssr0)
-            starts = [list(current.theta) + s for s in own]
-        else:
-            starts = [list(current.theta)]
-        pending.append([c, sensor, specs, starts, gs, None, dbic_grid, cv])
-        del d, e_raw, Bs, Q
-    nulls = D.null_statistics([p[4] for p in pending], [p[0].n_params for p in pending], N, _rng(seed, step), n_rep)
-    for p, null in zip(pending, nulls):
-        p[5] = D.threshold(null, len(cands))
-        p[4].d = None  # the grid's predictions are no longer needed
-    # Refine only what can still be accepted (the grid's BIC test decides): elsewhere the best grid
-    # point is reported as it is, with the grid's cross-validation.
-    todo = [i for i, (c, _s, _sp, _st, _g, thr, dbic_grid, cv) in enumerate(pending)
-            if dbic_grid > max(thr, 0.0)]
-    tasks = [(noise, pending[i][2], {}, pending[i][1], pending[i][3], None, REFINE_NFEV, True) for i in todo]
-    refined = dict(zip(todo, eng.refine_many(tasks)))
-    # Blocked cross-validation of the refined fits: refit on the other folds from the full-record
-    # optimum, error on the held-out fold (the grid's per-fold choice is erratic in narrow valleys).
-    cv_tasks = [(noise, pending[i][2], pending[i][1], refined[i][0].theta, blocks != j, FOLD_NFEV)
-                for i in todo for j in range(D.N_FOLDS)]
-    held = eng.cv_many(cv_tasks) if cv_tasks else []
-    held0 = sum(D.base_heldout(e0_raw, B0, blocks))
-    cv_refined = {i: (1.0 - sum(held[k * D.N_FOLDS:(k + 1) * D.N_FOLDS]) / held0 if held0 > 0 else 0.0)
-                  for k, i in enumerate(todo)}
+            e, _ = residual(P, noise, a, None, z)
+            r = e + Jc @ D.gn_step(Jc, e) if Jc.shape[1] else e   # the current parameters re-fitted (linear)
+            ssr.append(float(r @ r))
+            d.append(e0 - e)          # change of the model's (sensor-corrected) whitened prediction
+        ssr = np.array(ssr) if ssr else np.array([ssr0])
+        grids.append(D.GridStats(np.array(d) if d else np.zeros((1, N)), None, None, ssr, ssr0))
+        k = int(np.argmin(ssr))
+        own = [points[c.id][k][c.id][p.name] for p in c.params] if points[c.id] else [0.5 * (p.lo + p.hi) for p in c.params]
+        tasks.append((noise, specs, theta0, Jc, list(c.params), own))
+    # the reference gets the same final joint step as every candidate (none of its own parameters)
+    fits = eng.candidates_many(tasks + [(noise, current.specs, current.theta, J0, [], [])])
+    ref_fit, ref_J = fits.pop()
+    e0, _b0 = residual(P, noise, ref_fit.assignment, None, z)
+    ssr0 = float(e0 @ e0)
+    held0 = float(np.sum(D.linear_cv(e0, ref_J, blocks)))
+    for gs in grids:
+        gs.ssr0 = ssr0
+    nulls = D.null_statistics(grids, [c.n_params for c in cands], N, _rng(seed, step), n_rep)
     verdicts = []
-    for i, (c, sensor, specs, starts, gs, thr, dbic_grid, cv) in enumerate(pending):
-        if i in refined:
-            fit, cov, _J = refined[i]
-            cv = cv_refined[i]
-        else:
-            k = int(np.argmin(gs.ssr))
-            a = points[c.id][k]
-            e, beta = residual(P, noise, a, sensor, None, z)
-            theta = [a[p.effect][p.name] for p in specs]
-            fit = Fit(theta, float(e @ e), list(map(float, beta)), 0, a)
-            kk = len(specs) + (2 if sensor else 0)
-            cov = np.full((kk, kk), np.inf)
-        # unrefined (no gain on the grid): the grid's verdict stands, the current model being one of its points
-        dbic = ssr0 - fit.ssr - c.n_params * math.log(N) if i in refined else dbic_grid
-        e_fit, _ = residual(P, noise, fit.assignment, sensor, None, z)
+    for c, gs, null, task, (fit, J) in zip(cands, grids, nulls, tasks, fits):
+        specs = list(task[1]) + list(c.params)
+        thr = D.threshold(null, len(cands))
+        e_fit, _ = residual(P, noise, fit.assignment, None, z)
+        ssr_k = float(e_fit @ e_fit)
+        disp = max(1.0, ssr_k / N)   # misfit left after the fit (1 = noise level): scales the evidence
+        dbic = (ssr0 - ssr_k) / disp - c.n_params * math.log(N)
+        dbic_grid = (ssr0 - float(np.min(gs.ssr))) / disp - c.n_params * math.log(N)
+        heldk = float(np.sum(D.linear_cv(e_fit, J, blocks)))
+        cv = 1.0 - heldk / held0 if held0 > 0 else 0.0
         improvement = _per_time(e0, n) - _per_time(e_fit, n)
         sig = D.signature_match(improvement, wins, c.signature)
         own_idx = [j for j, p in enumerate(specs) if p.effect == c.id]
-        if c.sensor:
-            ivals = D.sensor_intervals(fit.beta, cov)
-            params = {"gain": round(1.0 + fit.beta[0], 6), "offset_A": round(fit.beta[1], 6)}
-        else:
-            all_iv = D.intervals(specs, fit.theta, cov)
-            ivals = {specs[j].name: all_iv[specs[j].name] for j in own_idx}
-            params = {specs[j].name: float(fit.theta[j]) for j in own_idx}
+        naive, sand = D.block_sandwich(J, e_fit, seg)
+        ivals = {}
+        for j in own_idx:
+            sd = math.sqrt(max(sand[j, j], naive[j, j], 0.0)) if np.isfinite(sand[j, j]) else math.inf
+            ivals[specs[j].name] = [fit.theta[j] - D.Z95 * sd, fit.theta[j] + D.Z95 * sd]
+        params = {specs[j].name: float(fit.theta[j]) for j in own_idx}
         away, excl, reasons = D.parameter_checks(c, specs, fit.theta, ivals)
         v = D.Verdict(candidate=c, step=step, delta_bic=float(dbic), delta_bic_grid=float(dbic_grid),
                       null_threshold=float(thr), cv_gain=float(cv), parameters=params, intervals=ivals,
                       away_from_bounds=away, excludes_no_effect=excl, signature=sig, reasons=reasons,
-                      fit=(fit, cov, sensor), specs=specs)
+                      fit=(fit, J), specs=specs, dispersion=round(disp, 4))
         verdicts.append(v)
     return verdicts
 
 
 def _state_from(v: D.Verdict, members: list[str]) -> ModelState:
-    fit, _cov, sensor = v.fit
-    return ModelState(assign=dict(fit.assignment), specs=list(v.specs), theta=list(fit.theta), sensor=sensor,
-                      beta=list(fit.beta), members=members)
+    fit, J = v.fit
+    return ModelState(list(v.specs), list(fit.theta), fit.beta, members, fit.ssr, J)
 
 
-def select(eng: Engine, noise: NoiseModel, cands: list[Candidate], seed: int, wins: dict, n_rep: int):
-    v1 = evaluate_step(eng, noise, ModelState(), cands, 1, seed, wins, n_rep)
+def select(eng, noise, cands, state0, seed, wins, n_rep):
+    v1 = evaluate_step(eng, noise, state0, cands, 1, seed, wins, n_rep)
     verdicts = list(v1)
     acc = sorted([v for v in v1 if v.accepted], key=lambda v: -v.delta_bic)
     if not acc:
-        return verdicts, [], ModelState(), noise
+        return verdicts, [], state0
     best = acc[0]
     state = _state_from(best, [best.candidate.id])
     causes = [best]
-    # The refined best fit leaves less systematic error than the grid point the noise was first taken
-    # from: its residual gives the noise model of the pair step and of the gain table.
-    noise = coloured_model(eng.problem.meas - _state_outputs(eng, state), eng.problem.meas, eng.problem.measured.dt)
-    # Pairs: the best one with each other candidate that gained on its grid alone, accepted alone or
-    # not (a second effect can fail alone while the first one's error dominates the residual; and its
-    # rank alone says little: a candidate that mimics the first one ranks high and adds nothing).
-    ranked = sorted([v for v in v1 if v is not best and v.delta_bic_grid > 0], key=lambda v: -v.delta_bic_grid)
+    ranked = sorted([v for v in v1 if v is not best and v.delta_bic > 0], key=lambda v: -v.delta_bic)
     rest = [v.candidate for v in ranked[:PAIR_CANDIDATES]]
     second = []
     if rest:
@@ -214,172 +239,274 @@ def select(eng: Engine, noise: NoiseModel, cands: list[Candidate], seed: int, wi
         second = sorted([v for v in v2 if v.accepted], key=lambda v: -v.delta_bic)
     if second:
         top = second[0]
-        fit, _cov, _s = top.fit
-        # the first cause's parameters as refitted jointly with the second
-        own = [j for j, p in enumerate(top.specs) if p.effect == best.candidate.id]
-        if own:
-            best.parameters = {top.specs[j].name: float(fit.theta[j]) for j in own}
-            all_iv = D.intervals(top.specs, fit.theta, top.fit[1])
-            best.intervals = {top.specs[j].name: all_iv[top.specs[j].name] for j in own}
-        elif best.candidate.sensor:
-            best.parameters = {"gain": round(1.0 + fit.beta[0], 6), "offset_A": round(fit.beta[1], 6)}
-            best.intervals = D.sensor_intervals(fit.beta, top.fit[1])
         causes.append(top)
         state = _state_from(top, [best.candidate.id, top.candidate.id])
-        for other in second[1:]:
-            if not D.told_apart(top, other):
-                top.ambiguous_with.append(other.candidate.id)
-                other.ambiguous_with.append(top.candidate.id)
-                causes.append(other)
-    else:
-        for other in acc[1:]:
-            if not D.told_apart(best, other):
-                best.ambiguous_with.append(other.candidate.id)
-                other.ambiguous_with.append(best.candidate.id)
-                causes.append(other)
-    return verdicts, causes, state, noise
+    for other in acc[1:]:
+        if other.candidate.id in state.members:
+            continue
+        if not D.told_apart(best, other):
+            best.ambiguous_with.append(other.candidate.id)
+            other.ambiguous_with.append(best.candidate.id)
+            causes.append(other)
+    return verdicts, causes, state
 
 
 def _without(state: ModelState, effect: str) -> ModelState:
-    """The model less one member, the others at their fitted values."""
-    if effect == SENSOR:
-        return ModelState(dict(state.assign), list(state.specs), list(state.theta), False, [0.0, 0.0],
-                          [m for m in state.members if m != effect])
     keep = [j for j, p in enumerate(state.specs) if p.effect != effect]
-    return ModelState({e: v for e, v in state.assign.items() if e != effect}, [state.specs[j] for j in keep],
-                      [state.theta[j] for j in keep], state.sensor, list(state.beta),
-                      [m for m in state.members if m != effect])
+    return ModelState([state.specs[j] for j in keep], [state.theta[j] for j in keep], dict(state.beta),
+                      [m for m in state.members if m != effect], math.inf, None)
 
 
-def confirm(eng: Engine, cands: list[Candidate], causes: list, state: ModelState, seed: int, wins: dict, n_rep: int):
-    """Re-test each member of the final model against the others, with the noise model of the final
-    residual taken whole (no high-pass): if the model is right that residual is the noise, slow part
-    included, so the tests are honest; a member that no longer passes is dropped."""
-    noise = coloured_model(eng.problem.meas - _state_outputs(eng, state), eng.problem.meas,
-                           eng.problem.measured.dt, high_pass_first=False)
+def confirm(eng, cands, causes, state, seed, wins, n_rep):
+    """Re-test each member against the others with the noise model of the final residual taken whole."""
+    P = eng.problem
+    Y = apply_sensor(P, P.predict(state.assign), state.beta)
+    noise = coloured_model(P.meas - Y, P.meas, P.measured.dt, high_pass_first=False)
     by_id = {c.id: c for c in cands}
     checks = []
     for member in list(state.members):
         rest = _without(state, member)
-        v = evaluate_step(eng, noise, rest, [by_id[member]], 3, seed, wins, n_rep)[0]
+        v = evaluate_step(eng, noise, rest, [by_id[member]], 3, seed, wins, n_rep, CONFIRM_NFEV)[0]
         checks.append(v)
         for c in causes:
             if c.candidate.id == member:
                 c.confirmation = v
         if not v.accepted:
+            for c in causes:
+                if c.candidate.id == member:
+                    c.dropped_because = ("dropped at the final re-test (noise model of the final residual, slow part "
+                                         "included): " + "; ".join(v.failed_tests()))
             state = rest
+        else:
+            state = _state_from(v, state.members)
     kept = set(state.members)
-    causes = [c for c in causes if c.candidate.id in kept or
-              (c.ambiguous_with and any(a in kept for a in c.ambiguous_with))]
-    for c in causes:
-        c.ambiguous_with = [a for a in c.ambiguous_with if a in kept or any(x.candidate.id == a for x in causes)]
+    causes = [c for c in causes if c.candidate.id in kept or (c.ambiguous_with and any(a in kept for a in c.ambiguous_with))]
     return checks, causes, state, noise
 
 
-def _state_outputs(eng: Engine, state: ModelState) -> np.ndarray:
-    Y = eng.problem.predict(state.assign).copy()
-    if state.sensor:
-        i = FIT_CHANNELS.index("motor_current_A")
-        Y[i] = Y[i] * (1.0 + state.beta[0]) + state.beta[1]
-    return Y
-
-
-def _prediction(eng: Engine, state: ModelState, channels) -> tuple[dict, object]:
+def profile_interval(eng: Engine, noise: NoiseModel, state: ModelState, j: int) -> list[float]:
+    """95 % profile-likelihood interval of parameter j: SSR rise <= chi2_1(0.95) s^2 kappa, where s^2 is
+    the residual dispersion and kappa the time-block sandwich's variance inflation (>= 1)."""
     P = eng.problem
-    rep = replay(configure(P.base, state.assign), P.measured, P.scenario, P.dt, channels=channels)
-    out = dict(rep.outputs)
-    if state.sensor:
-        out["motor_current_A"] = out["motor_current_A"] * (1.0 + state.beta[0]) + state.beta[1]
-    return out, rep.result
+    z = noise.stack(P.meas)
+    e, _ = residual(P, noise, state.assign, None, z)
+    N, k = e.size, len(state.specs)
+    s2 = max(float(e @ e) / max(N - k, 1), 1.0)
+    seg = D.segment_ids(P.n, len(FIT_CHANNELS), P.measured.dt)
+    naive, sand = D.block_sandwich(state.J, e, seg)
+    kappa = max(1.0, float(sand[j, j] / naive[j, j])) if naive[j, j] > 0 and np.isfinite(sand[j, j]) else 1.0
+    limit = D.Z95 ** 2 * s2 * kappa
+    p = state.specs[j]
+    x0 = state.theta[j]
+    sd = math.sqrt(max(sand[j, j], naive[j, j])) if np.isfinite(sand[j, j]) else 0.1 * p.span
+    sd = min(max(sd, 1e-4 * p.span), 0.5 * p.span)
+    fit = Fit(list(state.theta), float(e @ e), state.beta, 0, state.assign)
+    ends = []
+    for sign in (-1.0, 1.0):
+        edge = p.lo if sign < 0 else p.hi
+        vals = [x0 + sign * sd * f for f in (0.5, 1.0, 1.5, 2.0, 3.0, 4.5, 7.0)]
+        vals = [v for v in vals if (v > p.lo if sign < 0 else v < p.hi)] + [edge]
+        ends.append((sign, edge, vals))
+    tasks = [(noise, state.specs, fit, state.J, j, vals) for _s, _e, vals in ends]
+    prof = eng.profile_many(tasks)
+    out = []
+    for (sign, edge, vals), ssrs in zip(ends, prof):
+        lim = edge
+        prev_v, prev_d = x0, 0.0
+        for v, s in zip(vals, ssrs):
+            d = s - float(e @ e)
+            if d > limit:  # linear interpolation of the crossing
+                frac = (limit - prev_d) / (d - prev_d) if d > prev_d else 1.0
+                lim = prev_v + frac * (v - prev_v)
+                break
+            prev_v, prev_d = v, max(d, 0.0)
+        out.append(lim)
+    return [min(out), max(out)]
+
+
+def numerical_shift(eng: Engine, noise: NoiseModel, state: ModelState) -> np.ndarray:
+    """How far the fitted parameters move when the replay's step is refined (FIT_DT -> FINE_DT): one
+    simulation at the fine step, the shift from a damped Gauss-Newton step on the fit's Jacobian."""
+    P = eng.problem
+    z = noise.stack(P.meas)
+    e, _ = residual(P, noise, state.assign, None, z)
+    delays = delays_of(state.assign)
+    try:
+        rep = replay(configure(P.base, state.assign), P.measured, scenario_for(P.measured, delays), FINE_DT)
+    except SimulationDiverged:  # a finer step that diverges gives no allowance figure; the profile interval stands
+        return np.zeros(len(state.specs))
+    Yf = np.vstack([rep.outputs[ch] for ch in FIT_CHANNELS])
+    ef, _ = project(P, noise, Yf, z)
+    return D.gn_step(state.J, ef) - D.gn_step(state.J, e)
 
 
 def _heldout(eng: Engine, noise: NoiseModel, state: ModelState | None) -> dict:
-    """Held-out error over time blocks; the extended model is refitted without each block."""
+    """Held-out error over time blocks (refitted without each block, linearised), in noise units:
+    whitened RMS, 1 = the noise level; per channel and overall."""
     P = eng.problem
     n = P.n
-    folds = D.N_FOLDS
-    tb = D.block_ids(n, 1, P.measured.dt)
-    preds = []
-    if state is None or (not state.specs and not state.sensor):
-        Y = P.predict(state.assign if state else {})
-        preds = [Y] * folds
+    z = noise.stack(P.meas)
+    blocks = D.block_ids(n, len(FIT_CHANNELS), P.measured.dt)
+    if state is None:  # the file's model as it is: no calibration, no sensor terms
+        e = z - noise.stack(P.predict({}))
+        J = np.zeros((e.size, 0))
     else:
-        stacked = D.block_ids(n, len(FIT_CHANNELS), P.measured.dt)
-        tasks = [(noise, state.specs, {}, state.sensor, [list(state.theta)], stacked != j, FOLD_NFEV, False)
-                 for j in range(folds)]
-        fits = eng.refine_many(tasks)
-        for fit, _cov, _J in fits:
-            Y = P.predict(fit.assignment).copy()
-            if state.sensor:
-                i = FIT_CHANNELS.index("motor_current_A")
-                Y[i] = Y[i] * (1.0 + fit.beta[0]) + fit.beta[1]
-            preds.append(Y)
-    err = np.zeros_like(P.meas)
-    for j in range(folds):
-        m = tb == j
-        err[:, m] = P.meas[:, m] - preds[j][:, m]
-    rmse = {ch: float(np.sqrt(np.mean(err[i] ** 2))) for i, ch in enumerate(FIT_CHANNELS)}
-    norm = math.sqrt(np.mean([(rmse[ch] / noise.marginal_sigma(ch)) ** 2 for ch in FIT_CHANNELS]))
-    return {"heldout_rmse": {ch: round(v, 6) for ch, v in rmse.items()}, "heldout_error": round(norm, 4)}
+        e, _ = residual(P, noise, state.assign, None, z)
+        J = state.J if state.J is not None else np.zeros((e.size, 0))
+    r = np.zeros_like(e)
+    for j in range(D.N_FOLDS):
+        ho = blocks == j
+        if J.shape[1]:
+            r[ho] = e[ho] + J[ho] @ D.gn_step(J[~ho], e[~ho])
+        else:
+            r[ho] = e[ho]
+    per = {ch: float(np.sqrt(np.mean(r[i * n:(i + 1) * n] ** 2))) for i, ch in enumerate(FIT_CHANNELS)}
+    return {"heldout_noise_units": {ch: round(v, 4) for ch, v in per.items()},
+            "heldout_error": round(float(np.sqrt(np.mean(r ** 2))), 4), "_r": r}
 
 
-def _gain_entry(meas: Measured, pred: dict, result, noise, held: dict, amplitude: float) -> dict:
+def _prediction(eng: Engine, state: ModelState | None, channels) -> tuple[dict, object]:
+    P = eng.problem
+    assign = state.assign if state is not None else {}
+    delays = delays_of(assign)
+    rep = replay(configure(P.base, assign), P.measured, scenario_for(P.measured, delays), P.dt, channels=channels)
+    out = dict(rep.outputs)
+    if state is not None:
+        Y = np.vstack([out[ch] for ch in FIT_CHANNELS])
+        Y = apply_sensor(P, Y, state.beta)
+        for i, ch in enumerate(FIT_CHANNELS):
+            out[ch] = Y[i]
+    return out, rep.result
+
+
+def _gain_entry(meas: Measured, pred: dict, result, held: dict, amplitude: float) -> dict:
     chans = {}
     for ch in FIT_CHANNELS + REPORT_CHANNELS:
         if meas.has(ch) and ch in pred:
             chans[ch] = R.channel_errors(meas[ch], pred[ch], meas.t, ch in R.BINARY_CHANNELS)
-    return {"channels": chans, **held, "indexes": R.indexes(result, amplitude)}
+    h = {k: v for k, v in held.items() if not k.startswith("_")}
+    return {"channels": chans, **h, "indexes": R.indexes(result, amplitude)}
+
+
+def _where(r: np.ndarray, n: int, wins: dict, measured: Measured) -> dict:
+    """Where a held-out residual concentrates: window classes (enrichment), channels, time."""
+    energy = _per_time(r, n)
+    sig = R.signature(energy, wins)
+    ranked = sorted([(v["enrichment"] or 0.0, k) for k, v in sig.items() if v["time_share"] > 0], reverse=True)
+    top = [k for enr, k in ranked if enr > 1.2][:2] or [ranked[0][1]] if ranked else []
+    per_ch = {ch: float(np.sqrt(np.mean(r[i * n:(i + 1) * n] ** 2))) for i, ch in enumerate(FIT_CHANNELS)}
+    ch_top = max(per_ch, key=per_ch.get)
+    conc = _concentration_energy(measured, energy)
+    return {"windows": top, "enrichment": {k: sig[k]["enrichment"] for k in top}, "channel": ch_top,
+            "channel_noise_units": {ch: round(v, 3) for ch, v in per_ch.items()}, "peak_time_s": conc["peak_window_s"],
+            "peak_share": conc["peak_share"]}
+
+
+def _calibration_table(cal: Calibration, state: ModelState, eng: Engine, noise: NoiseModel) -> list[dict]:
+    P = eng.problem
+    z = noise.stack(P.meas)
+    e, beta = residual(P, noise, state.assign, None, z)
+    seg = D.segment_ids(P.n, len(FIT_CHANNELS), P.measured.dt)
+    sand = naive = None
+    if state.J is not None and state.J.shape[1]:
+        naive, sand = D.block_sandwich(state.J, e, seg)
+    rows = []
+    for e_ in cal.entries:
+        row = {"key": e_.key, "group": e_.group, "unit": e_.unit, "file_value": e_.file_value, "bounds": [e_.lo, e_.hi],
+               "reason": e_.reason}
+        if e_.group in ("parameters", "replay"):
+            j = next((k for k, p in enumerate(state.specs) if p.effect == CAL and p.name == e_.key), None)
+            if j is None:
+                row.update(value=None, interval=None, note="taken over by a named effect")
+            else:
+                v = state.theta[j]
+                sd = math.sqrt(max(sand[j, j], naive[j, j])) if sand is not None and np.isfinite(sand[j, j]) else math.inf
+                row.update(value=v, interval=[max(e_.lo, v - D.Z95 * sd), min(e_.hi, v + D.Z95 * sd)],
+                           at_bound=bool(min(v - e_.lo, e_.hi - v) < D.BOUND_MARGIN * (e_.hi - e_.lo)))
+        else:
+            short, _, term = e_.key.split(".", 1)[1].partition("_")
+            ch = {"current": "motor_current_A", "speed": "trim_speed_mm_s"}[short]
+            b = beta.get(ch, {})
+            if term == "gain":
+                v = 1.0 + b.get("gain", 0.0)
+            elif term == "offset":
+                v = b.get("offset", 0.0)
+            else:
+                v = [b.get("drift1", 0.0), b.get("drift2", 0.0)]
+            lo_hi = (e_.lo, e_.hi)
+            at = (any(min(abs(x - lo_hi[0]), abs(lo_hi[1] - x)) < 1e-6 * (lo_hi[1] - lo_hi[0]) for x in v)
+                  if isinstance(v, list) else min(abs(v - lo_hi[0]), abs(lo_hi[1] - v)) < 1e-6 * (lo_hi[1] - lo_hi[0]))
+            row.update(value=v, interval=None, at_bound=bool(at))
+        rows.append(row)
+    return rows
 
 
 def diagnose(measured: Measured, base: Config, effects: list[str] | None = None, seed: int = 0,
              jobs: int | None = None, dt: float = FIT_DT, n_rep: int = D.N_REPLICATES) -> Diagnosis:
     t_start = time.perf_counter()
-    cands = candidates(base, effects)
+    check_excitation(measured)
+    cal = declared(base)
+    cands = candidates(base, effects, cal)
     wins = R.windows(measured)
     amp = max(float(np.max(np.abs(measured["speed_cmd_mm_s"]))), 1e-9)
-    with Engine(measured, base, dt, jobs) as eng:
+    with Engine(measured, base, cal, dt, jobs) as eng:
         P = eng.problem
-        Y0 = P.predict({})
-        white = white_model(P.meas - Y0, P.meas)
-        # Noise model: from the residual of the best grid point of any candidate (white weights to choose it).
-        all_pts = [a for c in cands for a in c.grid_points()]
-        eng.predict_many(all_pts)
-        t_grid = time.perf_counter()
-        z = white.stack(P.meas)
-        best_res, best_ssr = P.meas - Y0, math.inf
-        for a in [{}] + all_pts:
-            for sensor in ((False, True) if (not a and any(c.sensor for c in cands)) else (False,)):
-                e, _beta = residual(P, white, a, sensor, None, z)
-                s = float(e @ e)
-                if s < best_ssr:
-                    Y = P.predict(a).copy()
-                    if sensor:
-                        i = FIT_CHANNELS.index("motor_current_A")
-                        Y[i] += _beta[0] * Y[i] + _beta[1]
-                    best_ssr, best_res = s, P.meas - Y
-        noise = coloured_model(best_res, P.meas, measured.dt)
-        verdicts, causes, state, noise = select(eng, noise, cands, seed, wins, n_rep)
+        n = P.n
+        white = white_model(P.meas - P.predict({}), P.meas)
+        state = calibrate(eng, white, cal)
+        Yc = apply_sensor(P, P.predict(state.assign), state.beta)
+        noise = coloured_model(P.meas - Yc, P.meas, measured.dt)
+        state0 = polish(eng, noise, state, 4)
+        t_cal = time.perf_counter()
+        verdicts, causes, final = select(eng, noise, cands, state0, seed, wins, n_rep)
+        final_noise = noise
         if causes:
-            checks, causes, state, noise = confirm(eng, cands, causes, state, seed, wins, n_rep)
+            # the selected model refined jointly (calibration and effects) before its final re-test:
+            # the calibration was first fitted without the effect and the selection moved it by single steps
+            # from two starts: the selection's values, and the robust calibration (before the Gaussian polish,
+            # which a structural error can pull into a compensating basin, e.g. efficiency against sensor gain)
+            alt = [state.theta[[q.name for q in state.specs].index(p.name)] if p.effect == CAL and p.name in
+                   [q.name for q in state.specs] else v for p, v in zip(final.specs, final.theta)]
+            runs = eng.gn_many([(noise, final.specs, final.theta, FINAL_LM), (noise, final.specs, alt, FINAL_LM)])
+            fit, J = min(runs, key=lambda r: r[0].ssr)
+            final = ModelState(list(final.specs), list(fit.theta), fit.beta, list(final.members), fit.ssr, J)
+            checks, causes, final, final_noise = confirm(eng, cands, causes, final, seed, wins, n_rep)
             verdicts.extend(checks)
+            if final.J is None:
+                final = polish(eng, noise, final, 0)
+        # final values and profile intervals of the named causes, widened by the numerical allowance
+        shift = numerical_shift(eng, noise, final) if causes else None
+        for c in causes:
+            if c.candidate.id in final.members:
+                idx = [j for j, p in enumerate(final.specs) if p.effect == c.candidate.id]
+                c.parameters = {final.specs[j].name: float(final.theta[j]) for j in idx}
+                c.intervals = {}
+                for j in idx:
+                    lo, hi = profile_interval(eng, noise, final, j)
+                    a = NUMERICAL_ALLOWANCE * abs(float(shift[j]))
+                    p = final.specs[j]
+                    c.intervals[p.name] = [max(p.lo, lo - a), min(p.hi, hi + a)]
         t_sel = time.perf_counter()
         all_ch = FIT_CHANNELS + REPORT_CHANNELS
-        base_pred, base_res = _prediction(eng, ModelState(), all_ch)
-        ext_pred, ext_res = _prediction(eng, state, all_ch)
+        base_pred, base_res = _prediction(eng, None, all_ch)
+        cal_pred, cal_res = _prediction(eng, state0, all_ch)
+        ext_pred, ext_res = _prediction(eng, final, all_ch)
         held_base = _heldout(eng, noise, None)
-        held_ext = _heldout(eng, noise, state) if causes else held_base
+        held_cal = _heldout(eng, noise, state0)
+        held_ext = _heldout(eng, noise, final) if causes else held_cal
+        cal_table = _calibration_table(cal, final if causes else state0, eng, noise)
         n_sims = P.n_sims
-    has_ratchets = measured.has("ratchet_lower_blocked") and measured.has("ratchet_upper_blocked")
     gain = {
-        "baseline": _gain_entry(measured, base_pred, base_res, noise, held_base, amp),
-        "extended": _gain_entry(measured, ext_pred, ext_res, noise, held_ext, amp),
-        "measured": {"indexes": R.indexes(R.RecordView(measured), amp, has_ratchets)},
+        "baseline": _gain_entry(measured, base_pred, base_res, held_base, amp),
+        "calibrated": _gain_entry(measured, cal_pred, cal_res, held_cal, amp),
+        "extended": _gain_entry(measured, ext_pred, ext_res, held_ext, amp),
+        "measured": {"indexes": R.indexes(R.RecordView(measured), amp,
+                                          measured.has("ratchet_lower_blocked") and measured.has("ratchet_upper_blocked"))},
     }
     b, x = gain["baseline"]["heldout_error"], gain["extended"]["heldout_error"]
     gain["extended"]["heldout_reduction_pct"] = round(100.0 * (1.0 - x / b), 2) if b > 0 else 0.0
-    gain["extended"]["effects"] = {e: dict(v) for e, v in state.assign.items()}
-    if state.sensor:
-        gain["extended"]["current_sensor"] = {"gain": round(1 + state.beta[0], 6), "offset_A": round(state.beta[1], 6)}
+    gain["extended"]["effects"] = {e: dict(v) for e, v in final.assign.items() if e != CAL}
+    verdict = _verdict(gain, causes, held_base, held_ext, n, wins, measured)
     res_base = {ch: measured[ch] - base_pred[ch] for ch in FIT_CHANNELS}
     res_ext = {ch: measured[ch] - ext_pred[ch] for ch in FIT_CHANNELS}
     dec = max(1, int(round(0.002 / measured.dt)))
@@ -393,19 +520,51 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
         "noise": noise.as_dict(),
     }
     series = {"t": measured.t, "measured": {ch: measured[ch] for ch in FIT_CHANNELS + ("speed_cmd_mm_s", "load_force_N")},
-              "baseline": base_pred, "extended": ext_pred}
-    timing = {"wall_s": round(time.perf_counter() - t_start, 3), "grid_s": round(t_grid - t_start, 3),
-              "selection_s": round(t_sel - t_grid, 3), "simulations": n_sims, "jobs": eng.jobs}
-    return Diagnosis(measured, base, noise, verdicts, causes, state, gain, discrepancy, series, timing)
+              "baseline": base_pred, "calibrated": cal_pred, "extended": ext_pred}
+    timing = {"wall_s": round(time.perf_counter() - t_start, 3), "calibration_s": round(t_cal - t_start, 3),
+              "selection_s": round(t_sel - t_cal, 3), "simulations": n_sims, "jobs": eng.jobs}
+    return Diagnosis(measured, base, cal, noise, verdicts, causes, final, state0, gain, discrepancy, series, timing,
+                     verdict, cal_table)
 
 
-def _concentration(measured: Measured, res: dict, noise: NoiseModel, n_windows: int = 20) -> dict:
-    """Where in time the residual concentrates: energy share of each of n equal time windows."""
+def _verdict(gain, causes, held_base, held_ext, n, wins, measured) -> dict:
+    base_err = gain["baseline"]["heldout_error"]
+    cal_err = gain["calibrated"]["heldout_error"]
+    ext_err = gain["extended"]["heldout_error"]
+    unexplained = None
+    if ext_err > NOISE_LEVEL_LIMIT:
+        where = _where(held_ext["_r"], n, wins, measured)
+        unexplained = {"noise_units": ext_err, "limit": NOISE_LEVEL_LIMIT, **where}
+    physical = [c.candidate.id for c in causes]
+    if base_err <= NOISE_LEVEL_LIMIT and not physical:
+        head = f"No significant discrepancy: the file's model is at the noise level ({base_err:.2f} noise units held out)"
+    else:
+        parts = []
+        if physical:
+            parts.append("Cause: " + ", ".join(physical))
+        elif cal_err <= NOISE_LEVEL_LIMIT:
+            parts.append(f"Calibration explains the discrepancy ({base_err:.2f} -> {cal_err:.2f} noise units): "
+                         "no structural effect needed")
+        if unexplained is not None:
+            where = ", ".join(unexplained["windows"]) or "the whole record"
+            parts.append(f"Unexplained discrepancy: {ext_err:.2f} noise units, concentrated in {where} windows "
+                         f"({unexplained['channel']}; peak {unexplained['peak_time_s'][0]:g}-{unexplained['peak_time_s'][1]:g} s)")
+        head = "; ".join(parts)
+    return {"headline": head, "unexplained": unexplained}
+
+
+def _concentration_energy(measured: Measured, e: np.ndarray, n_windows: int = 20) -> dict:
     n = measured.t.size
-    e = sum((res[ch] / noise.marginal_sigma(ch)) ** 2 for ch in FIT_CHANNELS)
     edges = np.linspace(0, n, n_windows + 1).astype(int)
-    share = [float(np.sum(e[a:b])) / float(np.sum(e)) for a, b in zip(edges[:-1], edges[1:])]
+    tot = float(np.sum(e)) or 1.0
+    share = [float(np.sum(e[a:b])) / tot for a, b in zip(edges[:-1], edges[1:])]
     k = int(np.argmax(share))
     return {"window_s": round(float(measured.t[-1]) / n_windows, 4), "energy_share": [round(s, 4) for s in share],
             "peak_window_s": [round(float(measured.t[edges[k]]), 3), round(float(measured.t[edges[k + 1] - 1]), 3)],
             "peak_share": round(share[k], 4)}
+
+
+def _concentration(measured: Measured, res: dict, noise: NoiseModel, n_windows: int = 20) -> dict:
+    """Where in time the residual concentrates: energy share of each of n equal time windows."""
+    e = sum((res[ch] / noise.marginal_sigma(ch)) ** 2 for ch in FIT_CHANNELS)
+    return _concentration_energy(measured, e, n_windows)

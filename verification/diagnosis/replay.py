@@ -57,20 +57,43 @@ def _points(t: np.ndarray, y: np.ndarray) -> list[list[float]]:
     return np.column_stack([t[idx], y[idx]]).tolist()
 
 
-def scenario_for(measured: Measured) -> Scenario:
+def scenario_for(measured: Measured, delays: dict[str, float] | None = None) -> Scenario:
+    """The record's inputs as a replay scenario; ``delays`` (s): the rig's realised command and load lag
+    the recorded ones by ``delay_command`` and ``delay_load`` (calibration, see calibration.py)."""
     t = measured.t
-    cmd = _points(t, measured["speed_cmd_mm_s"])
-    load = _points(t, measured["load_force_N"])
-    return Scenario(duration_s=float(t[-1]), command={"shape": "points", "points": cmd},
-                    load={"shape": "points", "points": load}, monitors=False)
+    cmd = {"shape": "points", "points": _points(t, measured["speed_cmd_mm_s"])}
+    load = {"shape": "points", "points": _points(t, measured["load_force_N"])}
+    for prof, name in ((cmd, "delay_command"), (load, "delay_load")):
+        d = float((delays or {}).get(name, 0.0))
+        if d > 0.0:
+            prof["delay_s"] = d
+    return Scenario(duration_s=float(t[-1]), command=cmd, load=load, monitors=False)
+
+
+CAL = "calibration"
+
+
+def delays_of(assignment: dict) -> dict[str, float]:
+    """Input delays (s) of an assignment's calibration entry (``replay.delay_*`` keys, in s)."""
+    cal = assignment.get(CAL, {})
+    return {k.split(".", 1)[1]: float(v) for k, v in cal.items() if k.startswith("replay.")}
 
 
 def configure(base: Config, assignment: dict[str, dict[str, float]]) -> Config:
-    """``base`` with each effect of ``assignment`` switched on at its parameters (units of the names)."""
+    """``base`` with the calibrated parameters of ``assignment`` set (file units), then each effect of
+    ``assignment`` switched on at its parameters (units of the names): an effect parameter that is also
+    calibrated takes the effect's value."""
     cfg = base.copy()
+    for key, value in assignment.get(CAL, {}).items():
+        if "." not in key or key.split(".", 1)[0] in ("replay", "sensor"):
+            continue  # input delays act on the replay, sensor terms on the outputs
+        for effect, names in EFFECTS.items():  # a calibrated loss of an effect the base has off
+            if any(pkey == key for pkey, _u in names.values()):
+                cfg.effects[effect] = True
+        cfg.set(key, float(value), origin="diagnosis calibration")
     for effect, values in assignment.items():
         if effect not in EFFECTS:
-            continue  # nuisance (sensor) candidates act on the outputs, not on the model
+            continue  # calibration is applied above
         cfg.effects[effect] = True
         for name, value in values.items():
             pkey, unit = EFFECTS[effect][name]

@@ -24,6 +24,7 @@ LOAD_CROSS_HALF_S = 0.5
 HIGH_LOAD_FRACTION = 0.5
 LOW_SPEED_FRACTION = 0.2
 MAX_LAG_S = 0.2
+MEANINGFUL_NRMSE = 10.0   # beyond this (fit % below -900 %) the fit figure is flagged, not printed
 
 
 BINARY_CHANNELS = ("ratchet_upper_blocked", "ratchet_lower_blocked")
@@ -39,8 +40,13 @@ def channel_errors(meas: np.ndarray, sim: np.ndarray, t: np.ndarray | None = Non
     dev = float(np.linalg.norm(meas - np.mean(meas)))
     nrmse = float(np.linalg.norm(e)) / dev if dev > 0 else None
     k = int(np.argmax(np.abs(e)))
+    flag = None
+    if nrmse is None or nrmse > MEANINGFUL_NRMSE:
+        # the channel barely varies against the error: a fit % relative to its variation means nothing
+        flag = (f"the channel varies by {float(np.std(meas)):.3g} (std) against an error of "
+                f"{float(np.sqrt(np.mean(e ** 2))):.3g} RMS")
     return {"nrmse": None if nrmse is None else round(nrmse, 6),
-            "fit_pct": None if nrmse is None else round(100.0 * (1.0 - nrmse), 3),
+            "fit_pct": None if (nrmse is None or flag) else round(100.0 * (1.0 - nrmse), 3), "fit_flag": flag,
             "rmse": round(float(np.sqrt(np.mean(e ** 2))), 6), "max_error": round(float(abs(e[k])), 6),
             "t_max_error_s": None if t is None else round(float(t[k]), 4)}
 

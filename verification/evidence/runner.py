@@ -150,10 +150,16 @@ def run_one(evidence: Evidence, case) -> CaseOutcome:
     return oc
 
 
-def default_evidence() -> Evidence:
+def default_evidence(config: str | None = None) -> Evidence:
+    """``run_case``; with ``config`` (a configuration name or file, ``verify run --config``) every case runs
+    on that model instead of its own ``config`` (its ``sets`` and ``withs`` still apply)."""
     from thsa_verify.verification.evidence.case_run import run_case  # the only door to the model
 
-    return run_case
+    if config is None:
+        return run_case
+    import functools
+
+    return functools.partial(run_case, config=config)
 
 
 def prepare_simulator(progress: Progress | None = None) -> float:
@@ -382,8 +388,9 @@ def run_requirements(checked: Checked, *, evidence: Evidence | None = None, jobs
                      only: list[str] | None = None, progress: Progress | None = None,
                      explore: Callable[[list, Mapping], Mapping[str, Mapping]] | None = None,
                      campaigns: Callable[[list, Mapping], Mapping[str, list]] | None = None,
-                     mutation: Callable[[list, Mapping], Mapping[str, Mapping]] | None = None) -> Evaluation:
-    """Run the cases linked to the selected requirements and evaluate them.
+                     mutation: Callable[[list, Mapping], Mapping[str, Mapping]] | None = None,
+                     config: str | None = None) -> Evaluation:
+    """Run the cases linked to the selected requirements and evaluate them (on ``config`` if given).
 
     ``explore``, when given, is called with the selected requirements and the cases and returns
     ``{requirement id: {"falsified", "worst_margin", "counterexample", ...}}`` (issue 5's hook).
@@ -394,6 +401,7 @@ def run_requirements(checked: Checked, *, evidence: Evidence | None = None, jobs
     kids = children_of(checked.requirements)
     selected = closure(set(only), kids) if only else {r.id for r in checked.requirements}
     ids = needed_cases(checked, selected)
+    evidence = evidence or default_evidence(config)
     outcomes = run_cases([checked.cases[c] for c in ids], evidence=evidence, jobs=jobs, progress=progress)
     exploration = None
     if explore is not None:

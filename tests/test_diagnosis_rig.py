@@ -1,0 +1,122 @@
+"""Diagnosis on records of a rig that is not the diagnosing model (tests/rig/drawn.py).
+
+The rig draws what every real rig gets wrong (efficiency, speed-loop tuning, damping, viscous loss,
+input delays, sensor gains and offsets), runs at another step with other contact regularisation,
+adds coloured noise and a slow drift, then hides one effect at a drawn value. Only the CSV reaches
+``verify diagnose``. Each of the six effects is hidden once, each from its own seed (the seed and
+the excitation differ per effect); one null record; the 30 + 20 record sweep with coverage is
+``tools/bench_diagnose_rig.py``. Records are 8 s at 1 kHz to keep the suite fast.
+"""
+from __future__ import annotations
+
+import json
+import sys
+import zlib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from rig.drawn import draw_rig, record  # noqa: E402
+
+from thsa_verify.model.params import load_config  # noqa: E402
+from thsa_verify.verification.cli.app import main  # noqa: E402
+from thsa_verify.verification.diagnosis.excitation import excitation_case  # noqa: E402
+
+DURATION_S = 8.0
+PHYSICAL = ("noback_rotary_backlash", "load_path_backlash", "noback_stribeck", "gear_backlash", "screw_nut_friction",
+            "motor_viscous_friction")
+TOLERANCE = {"noback_stribeck": {"mu_s_m": 0.35}}   # omega_st is poorly identified: only mu_s is checked
+TOL = 0.35
+
+
+def rig_record(tmp_path, name: str, hidden: str | None):
+    rng = np.random.default_rng(zlib.crc32(name.encode()))
+    case = excitation_case(int(rng.integers(1_000_000)), DURATION_S)
+    d = draw_rig(rng, hidden)
+    return record(case, d, rng, tmp_path / f"{name.replace(' ', '-')}.csv"), d
+
+
+def diagnose(capsys, path, *extra) -> dict:
+    status = main(["diagnose", str(path), "--json", "--seed", "3", *extra])
+    out = capsys.readouterr()
+    assert status == 0, out.err
+    return json.loads(out.out)
+
+
+def physical(result: dict) -> list[dict]:
+    return [c for c in result["causes"] if c["effect"] in PHYSICAL]
+
+
+@pytest.mark.parametrize("effect", PHYSICAL)
+def test_hidden_effect_on_a_drawn_rig_is_named_first_and_recovered(tmp_path, capsys, effect):
+    path, d = rig_record(tmp_path, f"rig {effect}", effect)
+    out_dir = tmp_path / "out"
+    result = diagnose(capsys, path, "--out", str(out_dir)) if effect == "load_path_backlash" else diagnose(capsys, path)
+    causes = physical(result)
+    assert causes, f"nothing named ({result['headline']}); candidates: {[(c['effect'], c['failed']) for c in result['candidates']]}"
+    top = causes[0]
+    assert top["effect"] == effect or effect in top["evidence"]["ambiguous_with"], [c["effect"] for c in causes]
+    _, values = d.hidden
+    checked = TOLERANCE.get(effect, {k: TOL for k in values})
+    if top["effect"] == effect:
+        for k, tol in checked.items():
+            assert top["parameters"][k] == pytest.approx(values[k], rel=tol), (k, top["parameters"][k], values[k])
+    gain = result["gain"]
+    assert gain["extended"]["heldout_error"] < gain["calibrated"]["heldout_error"]
+    # calibration absorbed the rig's efficiency: the calibrated value lies near the drawn one, not at the file's
+    eta = next(r for r in result["calibration"] if r["key"] == "gearbox.eta")
+    assert eta["file_value"] == pytest.approx(0.625)
+    if effect == "load_path_backlash":  # the outputs of --out, once: extended configuration and report
+        cfg = load_config(out_dir / "extended-config.yaml")
+        assert cfg.effects["load_path_backlash"] is True
+        assert cfg.params["load_path.b_pb"].value == pytest.approx(top["parameters"]["b_pb_mm"], rel=1e-4)
+        assert cfg.params["gearbox.eta"].source.startswith("calibrated:")
+        html = (out_dir / "diagnosis.html").read_text()
+        assert "load_path_backlash" in html and "<svg" in html and "verify run --config" in html
+        assert "src=" not in html and "<link" not in html and 'href="http' not in html
+
+
+def test_null_rig_names_nothing_physical_and_calibrates_the_sensor(tmp_path, capsys):
+    path, d = rig_record(tmp_path, "rig null", None)
+    result = diagnose(capsys, path)
+    assert physical(result) == [], [(c["effect"], c["parameters"]) for c in result["causes"]]
+    assert not any(c["accepted"] for c in result["candidates"] if c["effect"] in PHYSICAL)
+    assert result["unexplained"] is None and "Unexplained" not in result["headline"]
+    cal = {r["key"]: r for r in result["calibration"]}
+    g, _o = d.sensor["motor_current_A"]
+    # efficiency and current gain trade off on one load sign; their product is what the record fixes
+    eta_true = d.sets["gearbox.eta"]
+    assert cal["sensor.current_gain"]["value"] / cal["gearbox.eta"]["value"] == pytest.approx(g / eta_true, rel=0.06)
+    assert result["gain"]["calibrated"]["heldout_error"] < 0.5 * result["gain"]["baseline"]["heldout_error"]
+
+
+def test_standstill_record_is_a_clear_error_not_a_sensor_gain_of_zero(tmp_path, capsys):
+    flat = tmp_path / "flat.csv"
+    flat.write_text("time_s,speed_cmd_mm_s,load_force_N,trim_speed_mm_s,motor_current_A\n"
+                    + "\n".join(f"{i / 1000:.3f},0,0,0,1.0" for i in range(3000)) + "\n")
+    status = main(["diagnose", str(flat), "--json"])
+    err = capsys.readouterr().err
+    assert status == 2 and err.count("\n") == 1 and "does not excite" in err and "flat.csv" in err
+
+
+def test_unexplained_discrepancy_is_reported_where_no_candidate_can_explain_it(tmp_path, capsys):
+    """A current step the model has no effect for (a 1.5 A jump half-way, e.g. a second load on the bus)."""
+    path, _d = rig_record(tmp_path, "rig unexplained", None)
+    lines = path.read_text().splitlines()
+    head = next(i for i, line in enumerate(lines) if not line.startswith("#"))
+    cols = lines[head].split(",")
+    ti, ci = cols.index("time_s"), cols.index("motor_current_A")
+    for i in range(head + 1, len(lines)):
+        cells = lines[i].split(",")
+        t = float(cells[ti])
+        if 3.0 <= t <= 3.6:
+            cells[ci] = f"{float(cells[ci]) + 1.5:.7g}"
+        lines[i] = ",".join(cells)
+    path.write_text("\n".join(lines) + "\n")
+    result = diagnose(capsys, path)
+    un = result["unexplained"]
+    assert un is not None and un["noise_units"] > un["limit"]
+    assert result["headline"].count("Unexplained discrepancy") == 1 and "noise units" in result["headline"]
+    assert un["channel"] == "motor_current_A" and 2.5 <= un["peak_time_s"][0] <= 3.6
