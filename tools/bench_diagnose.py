@@ -46,7 +46,7 @@ def main(argv=None) -> int:
         steps.setdefault(v.step, []).append(v.candidate.id)
     print(f"candidates: step 1 {len(steps.get(1, []))} singles; step 2 pairs with {steps.get(2, [])}")
     print(f"named: {[(v.candidate.id, {k: round(x, 5) for k, x in v.parameters.items()}) for v in d.causes]}")
-    print(f"wall {wall:.1f} s (grid {d.timing['grid_s']:.1f} s, selection {d.timing['selection_s']:.1f} s); "
+    print(f"wall {wall:.1f} s (calibration {d.timing['calibration_s']:.1f} s, selection {d.timing['selection_s']:.1f} s); "
           f"target < {TARGET_S:.0f} s: {'met' if wall < TARGET_S else 'MISSED'}")
     return 0 if wall < TARGET_S else 1
 

@@ -48,8 +48,10 @@ class Candidate:
         return len(self.params)
 
     def grid_points(self) -> list[dict[str, dict[str, float]]]:
-        """Profile grid as assignments {effect: {param: value}}."""
-        combos = itertools.product(*[p.grid for p in self.params])
+        """Profile grid as assignments {effect: {param: value}}: every other grid value of a one-parameter
+        effect (the line search then works between the neighbours of the best)."""
+        grids = [p.grid[::2] if len(self.params) == 1 and len(p.grid) > 8 else p.grid for p in self.params]
+        combos = itertools.product(*grids)
         return [{self.id: {p.name: float(v) for p, v in zip(self.params, combo)}} for combo in combos]
 
 

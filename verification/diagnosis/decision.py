@@ -32,6 +32,7 @@ BOUND_MARGIN = 0.01          # of the parameter range
 Z95 = 1.959964
 SIGNATURE_MIN_SHARE = 0.33
 SIGNATURE_MIN_ENRICHMENT = 1.0
+SIGNATURE_SLACK = 0.15
 CV_MIN = 0.005               # held-out SSR must fall by at least 0.5 %
 
 
@@ -102,21 +103,28 @@ def linear_cv(e: np.ndarray, J: np.ndarray, blocks: np.ndarray, folds: int = N_F
     """Held-out SSR of each fold, the model refitted without it by one Gauss-Newton step from the
     full-record optimum (residual ``e``, Jacobian ``J`` of the whitened residual there)."""
     out = np.zeros(folds)
+    # the step the whole record itself would still take at this linearisation (0 at a converged optimum) is
+    # not what leaving a fold out changes: only the difference of each fold's step to it is applied
+    d_all = gn_step(J, e, CV_DAMPING) if J.shape[1] else None
     for j in range(folds):
         ho = blocks == j
-        r = e[ho] + J[ho] @ gn_step(J[~ho], e[~ho]) if J.shape[1] else e[ho]
+        r = e[ho] + J[ho] @ (gn_step(J[~ho], e[~ho], CV_DAMPING) - d_all) if J.shape[1] else e[ho]
         out[j] = float(r @ r)
     return out
 
 
 LM_DAMPING = 0.05
+# The fold refits are one step heavily damped: a contact parameter's Jacobian is local (narrow valleys) and
+# near-collinear calibration terms would otherwise swing the held-out prediction far beyond what a real
+# refit from the full-record optimum does.
+CV_DAMPING = 1.0
 
 
-def gn_step(J: np.ndarray, e: np.ndarray) -> np.ndarray:
+def gn_step(J: np.ndarray, e: np.ndarray, damping: float = LM_DAMPING) -> np.ndarray:
     """Damped Gauss-Newton (Levenberg-Marquardt) step minimising |e + J d|: poorly determined parameter
     directions (near-collinear calibration terms) are not allowed to swing the held-out prediction."""
     A = J.T @ J
-    A = A + LM_DAMPING * np.diag(np.diag(A)) + 1e-12 * np.eye(A.shape[0])
+    A = A + damping * np.diag(np.diag(A)) + 1e-12 * np.eye(A.shape[0])
     return np.linalg.solve(A, -J.T @ e)
 
 
@@ -180,7 +188,9 @@ def signature_match(improvement: np.ndarray, wins: dict[str, np.ndarray], expect
     tshare = float(np.mean(m))
     share = float(np.sum(improvement[m])) / total if total > 0 else 0.0
     enrich = share / tshare if tshare > 0 else 0.0
-    ok = total > 0 and share >= SIGNATURE_MIN_SHARE and enrich >= SIGNATURE_MIN_ENRICHMENT
+    # at least a third of the gain in its own windows, and no less than their share of time (less 15 points:
+    # windows that cover most of the record, as those of friction do, cannot be enriched much)
+    ok = total > 0 and share >= SIGNATURE_MIN_SHARE and share >= tshare * SIGNATURE_MIN_ENRICHMENT - SIGNATURE_SLACK
     per, gain_by = {}, {}
     for name, w in wins.items():
         ts = float(np.mean(w))

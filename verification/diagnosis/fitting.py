@@ -30,7 +30,8 @@ from thsa_verify.verification.diagnosis.replay import FIT_CHANNELS, FIT_DT, conf
 ROBUST_LOSS = "soft_l1"
 F_SCALE = 3.0          # whitened units: residual samples beyond ~3 sigma count less (robust loss)
 JAC_STEP = 0.005       # forward-difference step, fraction of the parameter's physical range
-CI_STEP = 0.01         # central-difference step for the Jacobian-based intervals
+CI_STEP = 0.01         # difference step of the Jacobians (fraction of value / range)
+SECANT = 0.05          # of a structural parameter's value
 CACHE = 256
 DIVERGED_OFFSET = 1e3  # mm/s and A added to the outputs of a diverging candidate configuration
 
@@ -250,7 +251,10 @@ def jacobian(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], fit: F
     cols = []
     f0 = None if central else residual(problem, noise, merge(fixed, fit.assignment), None, z)[0]
     for j, p in enumerate(specs):
-        h = min(CI_STEP * p.span, CI_STEP * abs(fit.theta[j]) + 1e-3 * p.span)
+        if p.grid:  # a contact effect: a secant over 5 % (kinks make the local slope meaningless elsewhere)
+            h = min(CI_STEP * p.span, SECANT * abs(fit.theta[j]) + 5e-3 * p.span)
+        else:
+            h = min(CI_STEP * p.span, CI_STEP * abs(fit.theta[j]) + 1e-3 * p.span)
         up, dn = list(fit.theta), list(fit.theta)
         if central:
             up[j] = min(p.hi, up[j] + h)
@@ -300,11 +304,13 @@ def _damped(J: np.ndarray, e: np.ndarray, damping: float = 0.05) -> np.ndarray:
 
 
 def fit_candidate(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], theta0: list[float], J0: np.ndarray,
-                  own: list[ParamSpec], start: list[float]) -> tuple[Fit, np.ndarray]:
+                  own: list[ParamSpec], start: list[float], gate: float | None = None) -> tuple[Fit, np.ndarray | None]:
     """Fit a candidate's own parameters jointly with the current model's (``specs``, at ``theta0``, whose
     Jacobian there is ``J0``): a Brent line search per own parameter between its grid neighbours, the
     current parameters re-fitted at every trial by a damped Gauss-Newton step on ``J0`` (one simulation
-    per trial, variable projection); then one full joint Gauss-Newton step on a fresh Jacobian."""
+    per trial, variable projection); then one full joint Gauss-Newton step on a fresh Jacobian. A candidate
+    whose line search leaves the SSR above ``gate`` gains nothing worth the Jacobian: it is returned
+    without one (its verdict is the line search's)."""
     z = noise.stack(problem.meas)
     lo0 = np.array([p.lo for p in specs])
     hi0 = np.array([p.hi for p in specs])
@@ -324,8 +330,9 @@ def fit_candidate(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], t
         for j, p in enumerate(own):
             below = [g for g in p.grid if g < x[j] - 1e-12]
             above = [g for g in p.grid if g > x[j] + 1e-12]
-            a = max(below[-1] if below else p.lo, p.lo)
-            b = min(above[0] if above else p.hi, p.hi)
+            # two full-grid steps either side: the grid the candidate was started from is every other value
+            a = max(below[-2] if len(below) > 1 else p.lo, p.lo)
+            b = min(above[1] if len(above) > 1 else p.hi, p.hi)
             if b - a <= 1e-9 * p.span:
                 continue
 
@@ -337,12 +344,14 @@ def fit_candidate(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], t
             sol = minimize_scalar(along, bounds=(a, b), method="bounded", options={"xatol": 2e-4 * p.span, "maxiter": 12})
             if sol.fun < along(x[j]):
                 x[j] = float(np.clip(sol.x, p.lo, p.hi))
-    _s, d = corrected(x)
+    s_lin, d = corrected(x)
     cal = np.clip(np.array(theta0, dtype=float) + d, lo0, hi0) if k0 else np.zeros(0)
     all_specs = list(specs) + list(own)
     th = list(cal) + list(x)
     e, beta = residual(problem, noise, assignment_from(all_specs, th), None, z)
     fit = Fit([float(v) for v in th], float(e @ e), beta, 0, assignment_from(all_specs, th))
+    if gate is not None and own and s_lin > gate:
+        return Fit(fit.theta, min(fit.ssr, s_lin), beta, 0, fit.assignment), None
     J = jacobian(problem, noise, all_specs, fit, {}, central=False)
     # one joint damped Gauss-Newton step, kept if it lowers the SSR
     lo = np.array([p.lo for p in all_specs])
@@ -407,8 +416,8 @@ def _gn_task(args):
 
 
 def _candidate_task(args):
-    noise, specs, theta0, J0, own, start = args
-    return fit_candidate(_PROBLEM, noise, specs, theta0, J0, own, start)
+    noise, specs, theta0, J0, own, start, gate = args
+    return fit_candidate(_PROBLEM, noise, specs, theta0, J0, own, start, gate)
 
 
 def _jac_task(args):

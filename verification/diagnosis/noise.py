@@ -44,6 +44,12 @@ class NoiseModel:
         w = lfilter(np.concatenate([[1.0], -np.asarray(a, dtype=float)]), [1.0], r) if a else np.asarray(r, float)
         return w / self.sigma[ch]
 
+    def unwhiten(self, ch: str, w: np.ndarray) -> np.ndarray:
+        """Inverse of ``whiten``: a whitened residual back in the channel's unit."""
+        a = self.ar.get(ch, ())
+        r = np.asarray(w, float) * self.sigma[ch]
+        return lfilter([1.0], np.concatenate([[1.0], -np.asarray(a, dtype=float)]), r) if a else r
+
     def stack(self, Y: np.ndarray) -> np.ndarray:
         """(n_channels, n) array in FIT_CHANNELS order -> one whitened vector (channel after channel)."""
         return np.concatenate([self.whiten(ch, Y[i]) for i, ch in enumerate(FIT_CHANNELS)])

@@ -41,12 +41,12 @@ from thsa_verify.verification.diagnosis.noise import NoiseModel, coloured_model,
 from thsa_verify.verification.diagnosis.replay import FIT_CHANNELS, FIT_DT, REPORT_CHANNELS, configure, delays_of, replay, scenario_for
 from thsa_verify.verification.errors import InputError, SimulationDiverged
 
-PAIR_CANDIDATES = 3
+PAIR_CANDIDATES = 2
 CAL_STARTS = 2          # calibration multi-start: the file values and a spread point of the box (one per core)
-CAL_NFEV = 10
+CAL_NFEV = 6
 JOINT_NFEV = 2         # Levenberg-Marquardt iterations of the current model at the start of each step
 CONFIRM_NFEV = 2
-FINAL_LM = 8
+FINAL_LM = 4
 FINE_DT = 2e-5          # s: the solver's own step (model/parameters/full.yaml solver.dt)
 # Intervals are widened by this multiple of the parameter shift a finer replay step gives: the step is
 # one numerical choice, contact regularisation another of the same order (a rig is not our numerics).
@@ -158,7 +158,8 @@ def evaluate_step(eng: Engine, noise: NoiseModel, current: ModelState, cands: li
     seg = D.segment_ids(n, len(FIT_CHANNELS), P.measured.dt)
     # the reference: the current model refitted a little further (with this noise model), and its
     # Jacobian; every candidate starts from it and re-fits it (linearised) at each of its own trials
-    current = polish(eng, noise, current, nfev)
+    if current.J is None:   # (a state just fitted brings its Jacobian; a reduced one gets it here)
+        current = polish(eng, noise, current, nfev)
     J0 = current.J
     e0, _b0 = residual(P, noise, current.assign, None, z)
     ssr0 = float(e0 @ e0)
@@ -177,9 +178,10 @@ def evaluate_step(eng: Engine, noise: NoiseModel, current: ModelState, cands: li
         grids.append(D.GridStats(np.array(d) if d else np.zeros((1, N)), None, None, ssr, ssr0))
         k = int(np.argmin(ssr))
         own = [points[c.id][k][c.id][p.name] for p in c.params] if points[c.id] else [0.5 * (p.lo + p.hi) for p in c.params]
-        tasks.append((noise, specs, theta0, Jc, list(c.params), own))
+        gate = ssr0 - 2.0 * c.n_params * math.log(N)   # not even a BIC gain: no Jacobian, no joint step
+        tasks.append((noise, specs, theta0, Jc, list(c.params), own, gate))
     # the reference gets the same final joint step as every candidate (none of its own parameters)
-    fits = eng.candidates_many(tasks + [(noise, current.specs, current.theta, J0, [], [])])
+    fits = eng.candidates_many(tasks + [(noise, current.specs, current.theta, J0, [], [], None)])
     ref_fit, ref_J = fits.pop()
     e0, _b0 = residual(P, noise, ref_fit.assignment, None, z)
     ssr0 = float(e0 @ e0)
@@ -196,7 +198,11 @@ def evaluate_step(eng: Engine, noise: NoiseModel, current: ModelState, cands: li
         disp = max(1.0, ssr_k / N)   # misfit left after the fit (1 = noise level): scales the evidence
         dbic = (ssr0 - ssr_k) / disp - c.n_params * math.log(N)
         dbic_grid = (ssr0 - float(np.min(gs.ssr))) / disp - c.n_params * math.log(N)
-        heldk = float(np.sum(D.linear_cv(e_fit, J, blocks)))
+        if J is None:  # gated: the line search found no gain (see fitting.fit_candidate)
+            J = np.zeros((N, len(specs)))
+            heldk = held0
+        else:
+            heldk = float(np.sum(D.linear_cv(e_fit, J, blocks)))
         cv = 1.0 - heldk / held0 if held0 > 0 else 0.0
         improvement = _per_time(e0, n) - _per_time(e_fit, n)
         sig = D.signature_match(improvement, wins, c.signature)
@@ -230,7 +236,9 @@ def select(eng, noise, cands, state0, seed, wins, n_rep):
     best = acc[0]
     state = _state_from(best, [best.candidate.id])
     causes = [best]
-    ranked = sorted([v for v in v1 if v is not best and v.delta_bic > 0], key=lambda v: -v.delta_bic)
+    # pairs: the best one with each other candidate that was significant alone (a second effect of a size
+    # that matters shows alone too once the calibration has taken up the rig's own differences)
+    ranked = sorted([v for v in v1 if v is not best and v.significant], key=lambda v: -v.delta_bic)
     rest = [v.candidate for v in ranked[:PAIR_CANDIDATES]]
     second = []
     if rest:
@@ -265,7 +273,7 @@ def confirm(eng, cands, causes, state, seed, wins, n_rep):
     by_id = {c.id: c for c in cands}
     checks = []
     for member in list(state.members):
-        rest = _without(state, member)
+        rest = polish(eng, noise, _without(state, member), CONFIRM_NFEV)
         v = evaluate_step(eng, noise, rest, [by_id[member]], 3, seed, wins, n_rep, CONFIRM_NFEV)[0]
         checks.append(v)
         for c in causes:
@@ -342,7 +350,8 @@ def numerical_shift(eng: Engine, noise: NoiseModel, state: ModelState) -> np.nda
 
 def _heldout(eng: Engine, noise: NoiseModel, state: ModelState | None) -> dict:
     """Held-out error over time blocks (refitted without each block, linearised), in noise units:
-    whitened RMS, 1 = the noise level; per channel and overall."""
+    RMS of the held-out residual over the noise model's standard deviation, 1 = the noise level; per
+    channel and overall."""
     P = eng.problem
     n = P.n
     z = noise.stack(P.meas)
@@ -360,9 +369,13 @@ def _heldout(eng: Engine, noise: NoiseModel, state: ModelState | None) -> dict:
             r[ho] = e[ho] + J[ho] @ D.gn_step(J[~ho], e[~ho])
         else:
             r[ho] = e[ho]
-    per = {ch: float(np.sqrt(np.mean(r[i * n:(i + 1) * n] ** 2))) for i, ch in enumerate(FIT_CHANNELS)}
+    # back in each channel's unit (un-whitened), over the noise's own standard deviation: a slow
+    # discrepancy counts in full here, where whitening would have shrunk it to its edges
+    raw = np.concatenate([noise.unwhiten(ch, r[i * n:(i + 1) * n]) / noise.marginal_sigma(ch)
+                          for i, ch in enumerate(FIT_CHANNELS)])
+    per = {ch: float(np.sqrt(np.mean(raw[i * n:(i + 1) * n] ** 2))) for i, ch in enumerate(FIT_CHANNELS)}
     return {"heldout_noise_units": {ch: round(v, 4) for ch, v in per.items()},
-            "heldout_error": round(float(np.sqrt(np.mean(r ** 2))), 4), "_r": r}
+            "heldout_error": round(float(np.sqrt(np.mean(raw ** 2))), 4), "_r": raw}
 
 
 def _prediction(eng: Engine, state: ModelState | None, channels) -> tuple[dict, object]:

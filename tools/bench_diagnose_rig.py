@@ -1,0 +1,128 @@
+"""Diagnosis on drawn test-rig records: hit rate, false discoveries, interval coverage, wall time (issue 10).
+
+    python tools/bench_diagnose_rig.py                  # 30 effect records (5 per effect) + 20 nulls, 25 s at 1 kHz
+    python tools/bench_diagnose_rig.py --records 12     # a subset: the first 12 of the interleaved order
+    python tools/bench_diagnose_rig.py --jobs 2 --duration 25 --seed 100
+
+Each record comes from tests/rig/drawn.py: our kernel with calibration quantities drawn from their
+ranges (efficiency, loop tuning, damping, viscous loss, input delays, sensor gains and offsets), the
+solver's own step and other contact regularisation, coloured noise and a slow drift, one hidden
+effect at a drawn value (or none). The diagnosis gets only the CSV, against `baseline`.
+
+- hit: the hidden effect is the first physical cause named and its parameter(s) within 35 %
+  (for noback_stribeck, mu_s; omega_st is poorly identified and is not scored);
+- false physical discovery: a null record on which any physical effect is named;
+- coverage: share of the hidden parameters (of records where the effect is named) whose 95 % interval
+  contains the true value;
+- wall time per record (the diagnosis only, not the rig simulation).
+Targets: hit >= 90 %, <= 1 false discovery in 20 nulls, coverage >= 85 %, <= 180 s per 25 s record.
+Records are diagnosed one after another, each with --jobs processes. The machine is shared: wall
+times measured while others work are pessimistic; the load average is printed.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from rig.drawn import HIDDEN_RANGES, draw_rig, record  # noqa: E402
+
+from thsa_verify.model.params import resolve  # noqa: E402
+from thsa_verify.verification.diagnosis.data import read_measured  # noqa: E402
+from thsa_verify.verification.diagnosis.excitation import excitation_case  # noqa: E402
+from thsa_verify.verification.diagnosis.pipeline import diagnose  # noqa: E402
+
+EFFECTS = list(HIDDEN_RANGES)
+SCORED = {"noback_stribeck": ("mu_s_m",)}
+TOL = 0.35
+TARGETS = {"hit": 0.90, "false": 1, "coverage": 0.85, "wall": 180.0}
+
+
+def plan(per_effect: int, nulls: int) -> list[str | None]:
+    """Interleaved: every effect once, then a null, ... so a prefix (--records N) is balanced."""
+    effects = [e for _ in range(per_effect) for e in EFFECTS]
+    out: list[str | None] = []
+    ni = 0
+    for k, e in enumerate(effects):
+        out.append(e)
+        if (k + 1) % len(EFFECTS) == 0:
+            for _ in range(max(1, nulls // max(per_effect, 1))):
+                if ni < nulls:
+                    out.append(None)
+                    ni += 1
+    out.extend([None] * (nulls - ni))
+    return out
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--records", type=int, default=None, help="run only the first N records of the plan")
+    ap.add_argument("--per-effect", type=int, default=5)
+    ap.add_argument("--nulls", type=int, default=20)
+    ap.add_argument("--duration", type=float, default=25.0)
+    ap.add_argument("--jobs", type=int, default=2, help="processes per diagnosis")
+    ap.add_argument("--seed", type=int, default=100)
+    args = ap.parse_args(argv)
+    todo = plan(args.per_effect, args.nulls)
+    if args.records is not None:
+        todo = todo[:args.records]
+    hits = n_eff = false = n_null = covered = n_cov = 0
+    walls = []
+    print(f"{len(todo)} records of {args.duration:g} s at 1 kHz; {args.jobs} processes per diagnosis; "
+          f"load average {os.getloadavg()[0]:.1f}", flush=True)
+    for i, hidden in enumerate(todo):
+        rng = np.random.default_rng(args.seed + i)
+        case = excitation_case(int(rng.integers(1_000_000)), args.duration)
+        d = draw_rig(rng, hidden)
+        with tempfile.TemporaryDirectory() as tmp:
+            m = read_measured(record(case, d, rng, Path(tmp) / "rig.csv"))
+        t0 = time.perf_counter()
+        dg = diagnose(m, resolve("baseline"), seed=i, jobs=args.jobs)
+        wall = time.perf_counter() - t0
+        walls.append(wall)
+        named = [v for v in dg.causes]
+        if hidden is None:
+            n_null += 1
+            false += bool(named)
+            line = f"null: named {[v.candidate.id for v in named] or 'nothing'}"
+        else:
+            n_eff += 1
+            _e, values = d.hidden
+            scored = SCORED.get(hidden, tuple(values))
+            top = named[0] if named else None
+            ok = top is not None and top.candidate.id == hidden and all(
+                abs(top.parameters[k] - values[k]) <= TOL * abs(values[k]) for k in scored)
+            hits += ok
+            mine = next((v for v in named if v.candidate.id == hidden), None)
+            cov = []
+            if mine is not None:
+                for k in scored:
+                    lo, hi = mine.intervals[k]
+                    cov.append(lo <= values[k] <= hi)
+                covered += sum(cov)
+                n_cov += len(cov)
+            got = {k: round(mine.parameters[k], 5) for k in scored} if mine else None
+            ivs = {k: [round(x, 5) for x in mine.intervals[k]] for k in scored} if mine else None
+            line = (f"{hidden} {dict((k, values[k]) for k in scored)}: {'HIT' if ok else 'miss'}; named "
+                    f"{[v.candidate.id for v in named] or 'nothing'}; fitted {got} {ivs}; covers {cov}")
+        print(f"[{i + 1:2d}/{len(todo)}] {wall:6.1f} s  {line}", flush=True)
+    hit_rate = hits / n_eff if n_eff else float("nan")
+    coverage = covered / n_cov if n_cov else float("nan")
+    worst = max(walls) if walls else 0.0
+    print(f"hit rate {hits}/{n_eff} = {hit_rate:.0%} (target >= {TARGETS['hit']:.0%}); false physical discoveries "
+          f"{false}/{n_null} (target <= {TARGETS['false']} in 20); coverage {covered}/{n_cov} = {coverage:.0%} "
+          f"(target >= {TARGETS['coverage']:.0%}); wall per record mean {np.mean(walls):.1f} s, max {worst:.1f} s "
+          f"(target <= {TARGETS['wall']:.0f} s for 25 s); load average {os.getloadavg()[0]:.1f}")
+    ok = ((not n_eff or hit_rate >= TARGETS["hit"]) and false <= TARGETS["false"] * max(n_null, 1) / 20
+          and (not n_cov or coverage >= TARGETS["coverage"]))
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
