@@ -46,13 +46,15 @@ def test_a_switched_off_effect_gives_the_kernel_its_off_value_and_a_switched_on_
 
 
 def test_diagnosis_candidates_are_the_registry_effects_that_can_show_plus_the_sensor():
+    # (sensor gain and offset are calibration now, verification/diagnosis/calibration.py, not a candidate)
     diagnosable = [e.id for e in REGISTRY if e.diagnose is not None]
-    assert candidates.known_ids() == diagnosable + [candidates.SENSOR]
+    assert candidates.known_ids() == diagnosable
     for e in REGISTRY:
         if e.diagnose is None:
             continue
         assert set(e.diagnose) <= set(WINDOW_CLASSES), e.id
-        assert candidates.SIGNATURES[e.id] == e.diagnose and candidates.PHYSICS[e.id] == e.doc
+        # diagnosis may add windows (screw-nut friction: speed reversals), never drop the registry's
+        assert set(e.diagnose) <= set(candidates.SIGNATURES[e.id]) and candidates.PHYSICS[e.id] == e.doc
         for p in e.parameters:
             assert candidates.GRIDS[p.name] == p.grid
 

@@ -401,7 +401,8 @@ def run_requirements(checked: Checked, *, evidence: Evidence | None = None, jobs
     kids = children_of(checked.requirements)
     selected = closure(set(only), kids) if only else {r.id for r in checked.requirements}
     ids = needed_cases(checked, selected)
-    evidence = evidence or default_evidence(config)
+    if evidence is None and config is not None:
+        evidence = default_evidence(config)
     outcomes = run_cases([checked.cases[c] for c in ids], evidence=evidence, jobs=jobs, progress=progress)
     exploration = None
     if explore is not None:
