@@ -30,6 +30,20 @@ criteria:
     op: "<="
     threshold: 1.0
     unit: "%"
+  # Temporal forms (issue 15): the E_vmax bound as an invariance over the tracking samples (the
+  # report gives the time of the worst error), and settling: once the command has been constant for
+  # 0.3 s the error is back within 2 % of the amplitude and stays there while it stays constant.
+  - name: tracking-error-bound
+    pattern: invariance
+    assume: tracking
+    condition: abs(speed_error_pct) <= 40
+  - name: settles-on-constant-command
+    pattern: settling
+    trigger: cruising
+    signal: speed_error_pct
+    band: 2.0
+    within_s: 0.3
+    cases: [track-up-tension, track-down-tension, track-up-compression, track-down-compression]
 verified_by:
   - track-up-tension
   - track-down-tension
@@ -37,7 +51,7 @@ verified_by:
   - track-down-compression
   - paper-5.1-triangular-load
   - paper-5.2-triangular-speed
-reviewed: b074236f7d8bc84f
+reviewed: 27e99a94220adc1b
 exploration:
   strategy: tracking
   duration_s: [6, 10]

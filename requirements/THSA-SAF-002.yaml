@@ -42,6 +42,19 @@ criteria:
     unit: N
     cases:
       - paper-5.3-load-path-failure
+  # Temporal forms (issue 15): detection within the bound and the secondary path carrying the load
+  # from then on; and no detection before the failure (no false alarm of the load path monitor).
+  - name: detect-and-carry
+    pattern: response
+    trigger: rise(fault_active)
+    response: always(load_path_monitor_fired and abs(f_sec) >= 0.9 * abs(load_force_N))
+    within_s: 0.1
+    signals:
+      f_sec: {channel: secondary_path_force_N, unit: N, scale: 29000.0}
+  - name: no-detection-before-failure
+    pattern: precedence
+    trigger: fault_active
+    event: monitor_fired
 verified_by:
   - paper-5.3-load-path-failure
-reviewed: 7c07f076308ef2cf
+reviewed: eaa458ab7a5dda58

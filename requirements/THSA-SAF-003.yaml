@@ -21,10 +21,16 @@ criteria:
     op: "<="
     threshold: 10.0
     unit: um
+  # Temporal form (issue 15): while the drive is off and both brakes are released, over the hold,
+  # the surface never moves more than 10 um from where the hold started.
+  - name: no-back-holds
+    pattern: invariance
+    assume: drive_off and brakes_released and hold_window
+    condition: abs(hold_drift_um) <= 10
 verified_by:
   - hold-tension-limit-load
   - hold-compression-limit-load
-reviewed: 9083ab7ca0aae4e1
+reviewed: af5b741d70fba7dd
 exploration:
   strategy: hold
   duration_s: [3, 5]

@@ -396,6 +396,8 @@ def _checks(raw_reqs: Any, cases: tuple[Case, ...], reqs_dir: Path | None, w: _W
         linked = {c.id for c in cases if c.id in req.verified_by or rid in c.verifies}
         crits = []
         for c in req.criteria:
+            if getattr(c, "compiled", None) is not None:
+                continue  # STL criteria are judged per case by verify run, not per campaign sample
             on = sorted((set(c.cases) & case_ids) if c.cases else linked)
             if on:
                 crits.append((c, tuple(on)))

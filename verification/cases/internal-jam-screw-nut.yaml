@@ -12,4 +12,4 @@ command: {shape: trapezoid, amplitude: -15.0, accel: 30.0, start_s: 1.0}
 load: {shape: constant, value: 15000.0}
 faults:
   - {kind: internal_jam, time_s: 3.0, friction_factor: 0.3, friction_force_N: 20000.0}
-verifies: [THSA-FUN-001, THSA-SAF-005, THSA-SAF-006, THSA-SAF-012]
+verifies: [THSA-FUN-001, THSA-SAF-001, THSA-SAF-005, THSA-SAF-006, THSA-SAF-012]

@@ -12,4 +12,4 @@ command: {shape: trapezoid, amplitude: 15.0, accel: 30.0, start_s: 0.5}
 load: {shape: constant, value: -20000.0}
 faults:
   - {kind: external_jam, time_s: 3.0}
-verifies: [THSA-FUN-001, THSA-SAF-005, THSA-SAF-006, THSA-SAF-011]
+verifies: [THSA-FUN-001, THSA-SAF-001, THSA-SAF-005, THSA-SAF-006, THSA-SAF-011]

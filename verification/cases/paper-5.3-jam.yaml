@@ -12,4 +12,4 @@ command: {shape: trapezoid, amplitude: -15.0, accel: 30.0, start_s: 1.0}
 load: {shape: constant, value: 15000.0}
 faults:
   - {kind: external_jam, time_s: 3.5}
-verifies: [THSA-FUN-001, THSA-SAF-005, THSA-SAF-006, THSA-SAF-011]
+verifies: [THSA-FUN-001, THSA-SAF-001, THSA-SAF-005, THSA-SAF-006, THSA-SAF-011]

@@ -54,6 +54,7 @@ class CaseOutcome:
     series: dict | None = None  # decimated {channel: (t, y)} for the plots
     details: dict = field(default_factory=dict)  # analysis detail (e.g. a magnitude sweep) shown with the evidence
     not_applicable: dict = field(default_factory=dict)  # metric -> why the model under test cannot give it
+    stl: dict = field(default_factory=dict)  # STL monitor records by criterion key (verification/stl)
 
 
 @dataclass
@@ -67,6 +68,7 @@ class CriterionVerdict:
     normalised: float | None = None
     reason: str = ""
     fingerprint: str = ""
+    stl: dict | None = None  # an STL criterion's monitor record: formula, robustness, time of the worst, series
 
 
 @dataclass
@@ -127,6 +129,10 @@ def metric_kind(c: Criterion) -> str:
 
 def judge(c: Criterion, value: Any) -> tuple[str, float | None, float | None, str]:
     """(status, margin in the unit, normalised margin, reason) of one criterion on one value."""
+    if getattr(c, "compiled", None) is not None:  # an STL criterion: the value is its monitor record
+        from thsa_verify.verification.stl.hooks import judge_stl
+
+        return judge_stl(c, value)
     if value is None:
         return FAIL, None, -1.0, f"{c.metric} has no value (the event did not occur)"
     kind = metric_kind(c)
@@ -167,6 +173,10 @@ def _own_verdicts(req: Requirement, outcomes: Mapping[str, CaseOutcome], cases: 
             elif oc.status != "ran":
                 st = ERROR if oc.status == ERROR else NOT_RUN
                 out.append(CriterionVerdict(req.id, c, cid, st, reason=f"case '{cid}': {oc.reason}", fingerprint=fp))
+            elif getattr(c, "compiled", None) is not None:  # STL: judged on the monitor record of the case
+                rec = (oc.stl or {}).get(c.key)
+                status, m, n, why = judge(c, rec)
+                out.append(CriterionVerdict(req.id, c, cid, status, m, m, n, why, fp, rec))
             elif c.metric not in oc.metrics:
                 out.append(CriterionVerdict(req.id, c, cid, ERROR, fingerprint=fp,
                                             reason=f"case '{cid}' does not report metric '{c.metric}' (no evidence computes it)"))

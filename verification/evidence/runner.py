@@ -129,7 +129,8 @@ def outcome_from_run(case, run) -> CaseOutcome:
         noback_modes=sorted([list(m) for m in (getattr(run, "noback_modes", None) or set())]),
         faults=_plain(list(getattr(run, "faults", []) or [])), bands=bands, series=series,
         details=_plain(dict(getattr(run, "details", {}) or {})),
-        not_applicable=_plain(dict(getattr(run, "not_applicable", {}) or {})))
+        not_applicable=_plain(dict(getattr(run, "not_applicable", {}) or {})),
+        stl=_plain(dict(getattr(run, "stl", None) or {})))
 
 
 def run_one(evidence: Evidence, case) -> CaseOutcome:
@@ -284,6 +285,7 @@ def results_dict(ev: Evaluation, checked: Checked, generated_at: str | None = No
                 "metric": c.criterion.metric, "op": c.criterion.op, "threshold": c.criterion.threshold, "unit": c.criterion.unit,
                 "value": _finite(c.value), "margin": _num(c.margin), "normalised_margin": _num(c.normalised),
                 "case": c.case, "status": c.status, "reason": c.reason, "fingerprint": c.fingerprint,
+                **({"stl": _finite(c.stl)} if c.stl is not None else {}),
             } for c in v.criteria],
             "cases": cells,
             "exploration": _finite(v.exploration) if v.exploration is not None else None,
@@ -403,6 +405,9 @@ def run_requirements(checked: Checked, *, evidence: Evidence | None = None, jobs
     ids = needed_cases(checked, selected)
     if evidence is None and config is not None:
         evidence = default_evidence(config)
+    from thsa_verify.verification.stl.hooks import with_monitors  # STL criteria are monitored in the workers
+
+    evidence = with_monitors(evidence or default_evidence(), checked)
     outcomes = run_cases([checked.cases[c] for c in ids], evidence=evidence, jobs=jobs, progress=progress)
     exploration = None
     if explore is not None:

@@ -128,6 +128,16 @@ def score(criteria: Iterable, metrics: Mapping) -> tuple[bool, float, list[str]]
     return failed, (min(margins) if margins else math.inf), reasons
 
 
+def judged_values(criteria, case, run) -> dict:
+    """The run's metrics plus, for STL criteria, their monitor records on the run's trace (by metric)."""
+    from thsa_verify.verification.stl.hooks import monitor_run
+
+    values = dict(run.metrics)
+    records = monitor_run(criteria, case, run)
+    values.update({c.metric: records[c.key] for c in criteria if getattr(c, "key", None) in records})
+    return values
+
+
 def case_raw(body: dict, task: Task, extra: dict | None = None) -> dict:
     """A generated scenario as a case file mapping (``verification/cases.py`` schema)."""
     dom = task.domain
@@ -206,7 +216,7 @@ class Explorer:
             if len(self.invalid_reasons) < 5:
                 self.invalid_reasons.append(str(exc))
             return None
-        failed, margin, reasons = score(self.task.criteria, run.metrics)
+        failed, margin, reasons = score(self.task.criteria, judged_values(self.task.criteria, case, run))
         if self.phase == "shrink":
             self.shrink_examples += 1
             return failed, margin, reasons, run
@@ -417,8 +427,9 @@ def replay_margin(path: str | Path, criteria, sets=()) -> tuple[bool, float, lis
     from thsa_verify.verification.evidence.cases import load_case
     from thsa_verify.verification.evidence.case_run import run_case
 
-    run = run_case(load_case(Path(path)), sets=sets)
-    return score(criteria, run.metrics)
+    case = load_case(Path(path))
+    run = run_case(case, sets=sets)
+    return score(criteria, judged_values(criteria, case, run))
 
 
 # ---------------------------------------------------------------- many requirements

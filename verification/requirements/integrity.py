@@ -183,6 +183,9 @@ def check_all(loaded: LoadResult, cases: Mapping, case_problems: Iterable[Proble
     if not any(p.code == "no-case-loader" for p in problems):
         problems += case_links(unique, cases, ids, loaded.unreadable)
     problems += unverified(unique)
+    from thsa_verify.verification.stl.hooks import horizon_problems  # STL horizons vs case durations
+
+    problems += horizon_problems(unique, cases)
     suspects = suspect_items(unique)
     problems += suspect_problems(unique, suspects)
     problems = sorted(set(problems), key=lambda p: (p.level != "error",) + p.sort_key())

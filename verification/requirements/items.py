@@ -155,9 +155,14 @@ def _string_list(value: Any, key: str, where: dict) -> tuple[tuple[str, ...], li
     return tuple(value), probs
 
 
-def _criterion(raw: Any, index: int, line: int | None, path: str, item: str | None) -> tuple[Criterion | None, list[Problem]]:
+def _criterion(raw: Any, index: int, line: int | None, path: str, item: str | None,
+               node=None) -> tuple[Criterion | None, list[Problem]]:
     fld = f"criteria[{index}]"
     where = {"path": path, "line": line, "item": item}
+    if isinstance(raw, dict) and ("stl" in raw or "pattern" in raw):  # the STL form (verification/stl)
+        from thsa_verify.verification.stl.criterion import parse_stl_criterion
+
+        return parse_stl_criterion(raw, index, line, path, item, node)
     if not isinstance(raw, dict):
         return None, [Problem("error", "schema", "a criterion must be a mapping with metric, op, threshold, unit", field=fld, **where)]
     probs: list[Problem] = []
@@ -261,7 +266,8 @@ def parse_requirement(data: Any, doc: Document | None, path: Path) -> tuple[Requ
     elif raw_criteria:
         for i, raw in enumerate(raw_criteria):
             line = doc.line(("criteria", i)) if doc is not None else lines.get("criteria")
-            c, p = _criterion(raw, i, line, spath, item)
+            key_line = (lambda key, i=i: doc.line(("criteria", i) + tuple(key.split(".")))) if doc is not None else None
+            c, p = _criterion(raw, i, line, spath, item, key_line)
             probs += p
             if c is not None:
                 criteria.append(c)

@@ -1,0 +1,188 @@
+"""STL criteria (issue 15): parsing and checks, patterns, RTAMT monitoring, verdicts, the shipped items."""
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from thsa_verify.model.result import SimResult
+from thsa_verify.verification.cli import app as cli
+from thsa_verify.verification.evidence.evaluate import FAIL, PASS, CaseOutcome, evaluate
+from thsa_verify.verification.requirements.integrity import check
+from thsa_verify.verification.requirements.items import load_requirements
+from thsa_verify.verification.stl.criterion import parse_stl_criterion
+from thsa_verify.verification.stl.hooks import judge_stl
+from thsa_verify.verification.stl.monitor import monitor
+from thsa_verify.verification.stl.patterns import compile_pattern
+
+ROOT = Path(__file__).resolve().parents[1]
+DT = 1e-3
+
+
+def stl(raw, index=0):
+    c, probs = parse_stl_criterion(raw, index, 7, "R.yaml", "R")
+    assert not probs, probs
+    return c
+
+
+def fake(duration=5.0, fault=3.0, brakes=(3.2, 3.2), x=None, detected=None, drive=True, hold=None):
+    """A SimResult with the channels the derived signals read: a fault, the two brakes, a position."""
+    t = np.round(np.arange(int(round(duration / DT)) + 1) * DT, 9)
+    b = np.zeros_like(t) + sum((t >= tb).astype(float) for tb in brakes if tb is not None)
+    ch = {"t": t, "brake_engaged": b, "nut_position_mm": np.zeros_like(t) if x is None else x(t),
+          "frozen": (b >= 2).astype(float), "speed_cmd_mm_s": np.zeros_like(t), "trim_speed_mm_s": np.zeros_like(t)}
+    events = [(float(detected), "detected", 1.0)] if detected is not None else []
+    events += [(tb, f"brake{i + 1}", 1.0) for i, tb in enumerate(brakes) if tb is not None]
+    res = SimResult(t=t, channels=ch, events=events, summary={}, sim_time_s=duration, wall_s=0.0, dt=2e-5,
+                    config_name="fake", config_fingerprint="", faults=[] if fault is None else [{"kind": "external_jam", "time_s": fault}])
+    case = SimpleNamespace(id="fake", raw={"hold_window_s": hold} if hold else {}, amplitude_mm_s=15.0,
+                           scenario=SimpleNamespace(drive=drive), duration_s=duration)
+    return res, case
+
+
+FROZEN = {"pattern": "response", "trigger": "rise(fault_active)", "response": "brakes_both", "within_s": 0.4}
+
+
+# ---------------------------------------------------------------- parsing and checks
+def test_pattern_compiles_to_the_stl_it_reads_as():
+    assert compile_pattern("response", {"trigger": "rise(a)", "response": "b", "within_s": 0.4, "hold_s": 1}) == \
+        "always((rise(a)) implies eventually[0:0.4](always[0:1.0](b)))"
+    assert compile_pattern("precedence", {"trigger": "f", "event": "m"}) == "always((m) implies (once(f)))"
+    assert compile_pattern("absence", {"trigger": "f", "event": "m", "within_s": 2}) == "always((f) implies always[0:2.0](not(m)))"
+    c = stl({"pattern": "settling", "trigger": "cruising", "signal": "speed_error_pct", "band": 2.0, "within_s": 0.3})
+    assert c.compiled.horizon_s == 0.0  # the settling pattern looks back only: never inconclusive at the end
+
+
+@pytest.mark.parametrize("raw, code, field, text", [
+    ({"stl": "always(fault_active implies eventually[0:0.4 brakes_both)"}, "stl-syntax", "criteria[0].stl", "syntax error"),
+    ({"stl": "always(fault_activ implies brakes_both)"}, "unknown-signal", "criteria[0].stl", "did you mean 'fault_active'"),
+    ({"stl": "always(abs(freeze_drift_mm) <= hold_drift_um)"}, "unit-mismatch", "criteria[0].stl", "different units"),
+    ({"stl": "always(abs(d) <= 0.1)", "signals": {"d": {"channel": "freeze_drift_mm", "unit": "um"}}},
+     "unit-mismatch", "criteria[0].signals.d", "'mm'"),
+    ({"stl": "always(d <= 1)", "signals": {"d": "no_such_channel"}}, "unknown-signal", "criteria[0].signals.d", "not a signal"),
+    ({"stl": "always(hold_drift_um >= 0)"}, "stl-scale", "criteria[0].stl", "declare a scale"),
+    ({"pattern": "response", "trigger": "rise(fault_active)", "response": "brakes_both"}, "stl-pattern", "criteria[0].within_s", "needs"),
+    ({"pattern": "respons", "trigger": "a"}, "stl-pattern", "criteria[0].pattern", "did you mean 'response'"),
+])
+def test_bad_criteria_name_the_field_and_the_problem(raw, code, field, text):
+    c, probs = parse_stl_criterion(raw, 0, 7, "R.yaml", "R")
+    assert c is None and len(probs) == 1
+    p = probs[0]
+    assert (p.code, p.field, p.path, p.line) == (code, field, "R.yaml", 7) and text in p.message
+
+
+def test_verify_check_reports_a_bad_formula_with_file_line_field_and_exits_2(tmp_path, capsys):
+    reqs = tmp_path / "requirements"
+    shutil.copytree(ROOT / "requirements", reqs)
+    shutil.copytree(ROOT / "verification" / "cases", tmp_path / "cases")
+    f = reqs / "THSA-SAF-001.yaml"
+    text = f.read_text().replace("eventually[0:0.45](always(", "eventually[0:0.45(always(")
+    f.write_text(text)
+    line = next(i for i, ln in enumerate(text.splitlines(), 1) if ln.strip() == "stl: >-")
+    assert cli.main(["check", "--requirements", str(reqs), "--cases", str(tmp_path / "cases")]) == 2
+    err = capsys.readouterr().err
+    errors = [ln for ln in err.splitlines() if ": error:" in ln]
+    assert len(errors) == 1, err
+    assert f"THSA-SAF-001.yaml:{line}: error: field 'criteria[0].stl': STL syntax error" in errors[0]
+    assert "Traceback" not in err
+
+
+def test_a_horizon_longer_than_a_case_is_flagged_by_check(tmp_path):
+    reqs = tmp_path / "requirements"
+    shutil.copytree(ROOT / "requirements", reqs)
+    f = reqs / "THSA-SAF-001.yaml"
+    f.write_text(f.read_text().replace("eventually[0:0.45](always(", "eventually[0:0.45](always[0:5](", 1))
+    checked = check(reqs)
+    warns = [p for p in checked.problems if p.code == "stl-horizon"]
+    assert warns and all("5.45 s" in p.message for p in warns)
+    flagged = {p.message.split("case '")[1].split("'")[0] for p in warns}
+    assert flagged == {"jam-up-tension", "jam-down-tension", "jam-up-compression", "jam-down-compression"}  # 5 s; the 6 s cases fit
+
+
+# ---------------------------------------------------------------- monitoring
+def test_response_in_time_passes_and_late_fails_with_the_time_and_the_failing_sub_formula():
+    c = stl(FROZEN)
+    res, case = fake(brakes=(3.2, 3.3))
+    ok = monitor(c, res, case)
+    assert ok.status == PASS and ok.robustness == 1.0
+    res, case = fake(brakes=(3.2, 3.5))  # the second brake 0.1 s past the 0.4 s bound
+    bad = monitor(c, res, case)
+    assert bad.status == FAIL and bad.robustness == -1.0 and bad.t_worst == pytest.approx(3.0)
+    assert bad.explanation[-1]["formula"] == "brakes_both" and bad.explanation[-1]["t"] == pytest.approx(3.4)
+    assert "failing sub-formula `brakes_both` at t = 3.4000 s" in bad.reason
+
+
+def test_robustness_is_normalised_by_the_scale_like_a_threshold_margin():
+    c = stl({"stl": "always(rise(fault_active) implies eventually[0:0.4](always(brakes_both and abs(d) <= 0.1)))",
+             "signals": {"d": {"channel": "freeze_drift_mm", "unit": "mm", "scale": 0.1}}})
+    res, case = fake(brakes=(3.2, 3.2), x=lambda t: np.where(t > 3.5, 0.03 * (t - 3.5), 0.0))  # creeps 0.045 mm
+    o = monitor(c, res, case)
+    assert o.status == PASS and o.robustness == pytest.approx((0.1 - 0.045) / 0.1, abs=1e-6)
+    res, case = fake(brakes=(3.2, 3.2), x=lambda t: np.where(t > 3.5, 0.1 * (t - 3.5), 0.0))    # 0.15 mm: too far
+    o = monitor(c, res, case)
+    assert o.status == FAIL and o.robustness == pytest.approx(-0.5, abs=1e-6)
+    assert o.explanation[-1]["formula"] == "abs(d) <= 0.1" and o.explanation[-1]["t"] == pytest.approx(5.0)
+
+
+def test_a_horizon_past_the_trace_end_is_inconclusive_not_a_pass():
+    c = stl({**FROZEN, "hold_s": 1.0})
+    res, case = fake(duration=5.0, fault=4.5, brakes=(4.6, 4.6))  # the 1 s hold cannot be seen to its end
+    o = monitor(c, res, case)
+    assert o.status == "inconclusive" and "runs past the end" in o.reason
+    assert judge_stl(c, o.record())[0] == "inconclusive"
+    res, case = fake(duration=1.0, fault=0.5, brakes=(0.6, 0.6))
+    c = stl({"stl": "always[0:2](brakes_both or not fault_active)"})
+    o = monitor(c, res, case)
+    assert o.status == "inconclusive" and "exceeds" in o.reason
+
+
+def test_precedence_catches_a_monitor_that_fires_before_the_failure():
+    c = stl({"pattern": "precedence", "trigger": "fault_active", "event": "monitor_fired"})
+    assert monitor(c, *fake(detected=3.05)).status == PASS
+    early = monitor(c, *fake(detected=1.25))
+    assert early.status == FAIL and early.t_worst == pytest.approx(1.25)
+
+
+def test_hold_invariance_uses_the_case_hold_window():
+    c = stl({"pattern": "invariance", "assume": "drive_off and brakes_released and hold_window",
+             "condition": "abs(hold_drift_um) <= 10"})
+    creep = lambda t: -0.004 * t  # noqa: E731  4 um/s: 16 um over the 4 s window
+    o = monitor(c, *fake(fault=None, brakes=(None, None), x=creep, drive=False, hold=[1.0, 5.0]))
+    assert o.status == FAIL and o.t_worst == pytest.approx(5.0) and o.robustness == pytest.approx(-0.6, abs=1e-6)
+    assert monitor(c, *fake(fault=None, brakes=(None, None), x=creep, drive=True, hold=[1.0, 5.0])).status == PASS
+
+
+def test_evaluate_turns_a_record_into_a_verdict_with_its_margin(tmp_path):
+    checked = check()
+    req = checked.by_id["THSA-SAF-003"]
+    c = next(c for c in req.criteria if c.metric == "stl:no-back-holds")
+    res, case = fake(fault=None, brakes=(None, None), x=lambda t: -0.004 * t, drive=False, hold=[1.0, 5.0])
+    rec = monitor(c, res, case).record()
+    outcomes = {cid: CaseOutcome(cid, "ran", metrics={"max_hold_drift_um": 16.0}, stl={c.key: rec}) for cid in req.verified_by}
+    v = evaluate(checked, outcomes, only={"THSA-SAF-003"}).by_id["THSA-SAF-003"]
+    stl_vs = [x for x in v.criteria if x.criterion is c]
+    assert [x.status for x in stl_vs] == [FAIL, FAIL] and stl_vs[0].normalised == pytest.approx(-0.6, abs=1e-6)
+    assert stl_vs[0].stl["t_worst"] == pytest.approx(5.0) and "t = 5.0000 s" in stl_vs[0].reason
+    assert v.status == FAIL
+
+
+# ---------------------------------------------------------------- the shipped items on the model
+def test_shipped_stl_criteria_green_on_the_model_and_red_on_a_late_brake():
+    from thsa_verify.verification.evidence.case_run import run_case
+    from thsa_verify.verification.evidence.cases import load_cases
+    from thsa_verify.verification.stl.hooks import monitor_run
+
+    reqs = {r.id: r for r in load_requirements().requirements}
+    for rid in ("THSA-SAF-001", "THSA-SAF-002", "THSA-SAF-003", "THSA-PER-001"):
+        assert any(getattr(c, "compiled", None) for c in reqs[rid].criteria), rid
+    cases = load_cases()
+    crit = next(c for c in reqs["THSA-SAF-001"].criteria if c.metric == "stl:fail-frozen-after-jam")
+    case = cases["jam-up-tension"]
+    good = monitor_run([crit], case, run_case(case))[crit.key]
+    assert good["status"] == PASS and good["robustness"] > 0.9
+    late = monitor_run([crit], case, run_case(case, sets=["brake.t_engage_backup=0.5"]))[crit.key]
+    assert late["status"] == FAIL and late["t_worst"] == pytest.approx(3.0, abs=1e-3)
+    assert "brakes_both" in late["explanation"][-1]["formula"] and late["explanation"][-1]["t"] == pytest.approx(3.45, abs=2e-3)
