@@ -92,6 +92,8 @@ def test_shipped_criteria_name_registered_metrics_with_their_units_and_rationale
     for r in load_requirements().requirements:
         assert "shall" in r.text and len(r.rationale) > 80, r.id
         for c in r.criteria:
+            if getattr(c, "compiled", None) is not None:  # an STL criterion: its signals and units are checked by verification/stl
+                continue
             assert METRICS[c.metric].unit == c.unit, (r.id, c.metric)
 
 

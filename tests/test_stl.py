@@ -186,3 +186,43 @@ def test_shipped_stl_criteria_green_on_the_model_and_red_on_a_late_brake():
     late = monitor_run([crit], case, run_case(case, sets=["brake.t_engage_backup=0.5"]))[crit.key]
     assert late["status"] == FAIL and late["t_worst"] == pytest.approx(3.0, abs=1e-3)
     assert "brakes_both" in late["explanation"][-1]["formula"] and late["explanation"][-1]["t"] == pytest.approx(3.45, abs=2e-3)
+
+
+def test_verify_run_on_a_late_brake_turns_the_stl_verdict_red_with_the_time_in_the_report(tmp_path):
+    import functools
+    import json
+
+    from thsa_verify.verification.evidence.case_run import run_case
+    from thsa_verify.verification.evidence.runner import run_requirements, write_artifacts
+
+    checked = check()
+    late = functools.partial(run_case, sets=("brake.t_engage_backup=0.5",))
+    ev = run_requirements(checked, evidence=late, jobs=1, only=["THSA-SAF-001"])
+    results = write_artifacts(tmp_path, ev, checked, generated_at="fixed")
+    saf1 = next(r for r in results["requirements"] if r["id"] == "THSA-SAF-001")
+    rows = [c for c in saf1["criteria"] if c["metric"] == "stl:fail-frozen-after-jam"]
+    assert len(rows) == 6 and {c["status"] for c in rows} == {FAIL}
+    jam = next(c for c in rows if c["case"] == "jam-up-tension")
+    assert jam["stl"]["t_worst"] == pytest.approx(3.0, abs=1e-3) and jam["normalised_margin"] == -1.0
+    assert len(jam["stl"]["series"]["t"]) <= 300 and min(jam["stl"]["series"]["robustness"]) == -1.0
+    html = (tmp_path / "traceability.html").read_text()
+    assert "Temporal criteria (STL" in html and "worst at t = 3.0000 s" in html and "failing sub-formula" in html
+    assert json.loads((tmp_path / "results.json").read_text())["summary"]["failed"] >= 1
+
+
+def test_exploration_targets_stl_robustness_and_the_shrunk_counterexample_names_the_failing_sub_formula(tmp_path):
+    from thsa_verify.verification.exploration.domain import parse_domain
+    from thsa_verify.verification.exploration.explore import PROFILES, Task, explore_task, replay_margin
+
+    req = check().by_id["THSA-SAF-001"]
+    crit = tuple(c for c in req.criteria if getattr(c, "compiled", None) is not None)
+    dom = parse_domain({"strategy": "fault", "duration_s": 5, "load_N": [-20000, 20000], "speed_mm_s": [10, 15],
+                        "faults": ["external_jam"], "fault_time_s": [1.5, 3.5]}, req.id, "test")
+    task = Task(req.id, req.title, dom, crit, PROFILES["ci"], 4, 0, ("brake.t_engage_backup=0.5",), str(tmp_path),
+                "hypothesis", False)
+    r = explore_task(task)
+    assert r["falsified"] and r["counterexample_margin"] == -1.0
+    why = r["reasons"][0]
+    assert why.startswith("stl:fail-frozen-after-jam: violated at t = ") and "failing sub-formula `brakes_both` at t = " in why
+    failed, margin, reasons = replay_margin(r["counterexample"], crit, sets=("brake.t_engage_backup=0.5",))
+    assert failed and margin == -1.0 and reasons == r["reasons"]

@@ -1,0 +1,169 @@
+"""Falsification benchmark of the STL requirements, in the ARCH-COMP protocol.
+
+For each planted mutant (a model override that breaks, or nearly breaks, one mission requirement)
+and the STL criteria of that requirement: ``--trials`` independent trials (default 10) with a fixed
+budget of simulations each; a trial falsifies when one simulated scenario has negative robustness.
+Reported per mutant and sampler: the falsification rate, the mean and median number of simulations
+to the first falsification (over the falsified trials), and the median worst robustness. The
+Hypothesis search (robustness fed to ``hypothesis.target()``, the ci profile's settings, one seed
+per trial) runs side by side with uniform random sampling of the same domain and the same budget
+(``verify explore``'s two samplers, reused through tools/bench_explore.py's task machinery). A
+``nominal`` row per requirement (no mutation) is the false-alarm check: it must stay at 0.
+
+Scenario domains: a requirement's own ``exploration:`` block where it has one (SAF-003, PER-001);
+SAF-001 and SAF-002 have none, so the benchmark declares fault domains for them below. Only the
+STL criteria not restricted to named cases are judged.
+
+    python tools/bench_falsify.py                      # 10 trials x budget 30 (about 15 min on 2 cores)
+    python tools/bench_falsify.py --trials 3 --budget 20 --mutants late-brake,early-monitor
+    python tools/bench_falsify.py --json
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import replace
+
+from thsa_verify.verification.exploration.domain import domain_of, parse_domain
+from thsa_verify.verification.exploration.explore import PROFILES, Task, explore_task
+from thsa_verify.verification.requirements.items import load_requirements
+
+# Domains for the requirements that declare none: faults during a steady trim, as THSA-SAF-011's.
+BENCH_DOMAINS = {
+    "THSA-SAF-001": {"strategy": "fault", "duration_s": 5, "load_N": [-20000, 20000], "speed_mm_s": [10, 15],
+                     "faults": ["external_jam"], "fault_time_s": [1.5, 3.5]},
+    "THSA-SAF-002": {"strategy": "fault", "duration_s": 5, "load_N": [-29000, 29000], "min_abs_load_N": 5000,
+                     "speed_mm_s": [5, 15], "faults": ["load_path_failure"], "fault_time_s": [1.5, 3.5],
+                     "fault_magnitudes": {"load_path_failure": {"backlash_mm": [5, 10]}}},
+}
+
+# (name, requirement, model overrides, what the mutation breaks)
+MUTANTS = [
+    ("nominal", "THSA-SAF-001", (), "shipped model (false-alarm check)"),
+    ("late-brake", "THSA-SAF-001", ("brake.t_engage_backup=0.5",), "backup POB engages 0.5 s after the command"),
+    ("late-brake-subtle", "THSA-SAF-001", ("brake.t_engage_backup=0.3",),
+     "backup POB engages 0.3 s late: fail-frozen too late only where detection is slow"),
+    ("jam-threshold-x3", "THSA-SAF-001", ("monitor.jam_speed_threshold=30", "monitor.jam_angle_threshold=6"),
+     "jam monitor speed and angle thresholds x3: detection slower, late at low speed or light load"),
+    ("nominal", "THSA-SAF-002", (), "shipped model (false-alarm check)"),
+    ("early-monitor", "THSA-SAF-002", ("monitor.lvdt_threshold=0.5",),
+     "LVDT threshold below the nominal deflection: the load path monitor fires before any failure"),
+    ("early-monitor-subtle", "THSA-SAF-002", ("monitor.lvdt_threshold=1.3",),
+     "LVDT threshold just above the light-load deflection: fires early only under heavy load"),
+    ("nominal", "THSA-SAF-003", (), "shipped model (false-alarm check)"),
+    ("weak-noback", "THSA-SAF-003", ("noback.mu_s=0.0005", "noback.mu_c=0.0004"),
+     "no-back stick friction far below the screw-lead torque: back-driven at any load"),
+    ("weak-noback-subtle", "THSA-SAF-003", ("noback.mu_s=0.0021", "noback.mu_c=0.00168"),
+     "no-back friction just above the limit: drifts only with a low tolerance draw under heavy load"),
+    ("nominal", "THSA-PER-001", (), "shipped model (false-alarm check)"),
+    ("slow-speed-loop-subtle", "THSA-PER-001", ("control.omega_c=22",),
+     "speed-loop crossover 22 rad/s: tracking error near 40 % only in the aiding quadrants at speed"),
+]
+SAMPLERS = ("hypothesis", "uniform")
+
+
+def stl_criteria(req) -> tuple:
+    return tuple(c for c in req.criteria if getattr(c, "compiled", None) is not None and not c.cases)
+
+
+def base_task(req, sets, budget) -> Task:
+    dom = domain_of(req)
+    if dom is None:
+        dom = parse_domain(BENCH_DOMAINS[req.id], req.id, f"tools/bench_falsify.py:BENCH_DOMAINS[{req.id}]")
+    crit = stl_criteria(req)
+    if not crit:
+        raise SystemExit(f"{req.id} has no STL criterion that applies to generated scenarios")
+    return Task(req.id, req.title, dom, crit, PROFILES["ci"], budget, 0, tuple(sets), None, "hypothesis", False)
+
+
+def _trial(item):
+    key, sampler, trial, task = item
+    return key, sampler, trial, explore_task(task)
+
+
+def run(trials: int, budget: int, jobs: int, only=None) -> list[dict]:
+    reqs = {r.id: r for r in load_requirements().requirements}
+    mutants = [m for m in MUTANTS if not only or m[0] in only or f"{m[0]}@{m[1]}" in only]
+    items = []
+    for name, rid, sets, _why in mutants:
+        base = base_task(reqs[rid], sets, budget)
+        for s in range(trials):
+            for sampler in SAMPLERS:
+                items.append(((name, rid), sampler, s, replace(base, seed=2000 + s, sampler=sampler)))
+    results: dict[tuple, list] = {}
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
+        for key, sampler, _s, r in pool.map(_trial, items):
+            results.setdefault((key, sampler), []).append(r)
+    rows = []
+    for name, rid, sets, why in mutants:
+        for sampler in SAMPLERS:
+            rs = results[((name, rid), sampler)]
+            hits = [r for r in rs if r["falsified"]]
+            sims = [r["examples_to_falsify"] for r in hits]
+            worst = [r["worst_margin"] for r in rs if r["worst_margin"] is not None]
+            rows.append({
+                "mutant": name, "requirement": rid, "sets": list(sets), "why": why, "sampler": sampler,
+                "trials": len(rs), "falsified": len(hits), "rate": len(hits) / len(rs),
+                "mean_sims_to_falsify": round(statistics.mean(sims), 2) if sims else None,
+                "median_sims_to_falsify": statistics.median(sims) if sims else None,
+                "median_worst_robustness": statistics.median(worst) if worst else None,
+                "example_reason": hits[0]["reasons"][0] if hits and hits[0]["reasons"] else "",
+                "median_wall_s": statistics.median([r["wall_s"] for r in rs]),
+            })
+    return rows
+
+
+def table(rows, trials, budget, wall) -> str:
+    out = [f"STL falsification, ARCH-COMP protocol: {trials} trials x budget {budget} simulations per mutant and sampler "
+           f"({wall:.0f} s)", "",
+           "| mutant | requirement | Hypothesis-guided: rate | mean / median sims | uniform random: rate | mean / median sims |",
+           "|---|---|---|---|---|---|"]
+    by = {(r["mutant"], r["requirement"], r["sampler"]): r for r in rows}
+    seen = []
+    for r in rows:
+        k = (r["mutant"], r["requirement"])
+        if k in seen:
+            continue
+        seen.append(k)
+        cells = []
+        for sampler in SAMPLERS:
+            x = by[k + (sampler,)]
+            sims = "-" if x["mean_sims_to_falsify"] is None else f"{x['mean_sims_to_falsify']:g} / {x['median_sims_to_falsify']:g}"
+            cells += [f"{x['falsified']}/{x['trials']}", sims]
+        out.append(f"| {k[0]} | {k[1]} | " + " | ".join(cells) + " |")
+    return "\n".join(out)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--trials", type=int, default=10)
+    ap.add_argument("--budget", type=int, default=30, help="simulations per trial (both samplers)")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--mutants", default=None, metavar="NAME,...", help="only these mutants (NAME or NAME@REQUIREMENT)")
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args(argv)
+    only = set(args.mutants.split(",")) if args.mutants else None
+    if only:
+        known = {m[0] for m in MUTANTS} | {f"{m[0]}@{m[1]}" for m in MUTANTS}
+        if only - known:
+            ap.error(f"unknown mutant(s): {', '.join(sorted(only - known))}; mutants: {', '.join(sorted(known))}")
+    t0 = time.perf_counter()
+    rows = run(args.trials, args.budget, args.jobs, only)
+    wall = time.perf_counter() - t0
+    if args.json:
+        print(json.dumps({"trials": args.trials, "budget": args.budget, "wall_s": round(wall, 1), "rows": rows}, indent=2))
+    else:
+        print(table(rows, args.trials, args.budget, wall))
+        for r in rows:
+            if r["example_reason"] and r["sampler"] == "hypothesis":
+                print(f"\n{r['mutant']} / {r['requirement']}: {r['example_reason'][:400]}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
