@@ -46,10 +46,12 @@ class MutantEvidence:
         return run_case(case, sets=sets, withs=withs)
 
 
-def _task(mutant: Mutant | None, case) -> tuple[str, CaseOutcome]:
+def _task(mutant: Mutant | None, case, monitors=None) -> tuple[str, CaseOutcome]:
     from thsa_verify.verification.evidence.runner import run_one
+    from thsa_verify.verification.stl.hooks import MonitoredEvidence  # STL criteria are monitored on each trace
 
-    oc = run_one(MutantEvidence(mutant), case)
+    evidence = MutantEvidence(mutant)
+    oc = run_one(MonitoredEvidence(evidence, monitors) if monitors else evidence, case)
     oc.series = None  # the plots are not needed, and they are the heavy part of the pickle
     return (NOMINAL if mutant is None else mutant.id), oc
 
@@ -62,6 +64,9 @@ def _cost(case) -> tuple:
 def run_outcomes(checked: Checked, mutants: list[Mutant], case_ids: list[str], *, nominal: Mapping | None = None,
                  jobs: int | None = None, progress: Callable[[str], None] | None = None) -> dict[str, dict[str, CaseOutcome]]:
     """{mutant id (and 'nominal'): {case id: outcome}}; ``nominal`` outcomes are reused when given."""
+    from thsa_verify.verification.stl.hooks import monitors_of
+
+    monitors = monitors_of(checked)
     cases = sorted((checked.cases[c] for c in case_ids), key=_cost)
     pairs = [(m, c) for c in cases for m in ([None] if nominal is None else []) + list(mutants)]
     out: dict[str, dict[str, CaseOutcome]] = {m.id: {} for m in mutants}
@@ -78,10 +83,10 @@ def run_outcomes(checked: Checked, mutants: list[Mutant], case_ids: list[str], *
 
     if jobs == 1 or len(pairs) <= 1:
         for i, (m, c) in enumerate(pairs, 1):
-            note(*_task(m, c), i)
+            note(*_task(m, c, monitors), i)
     else:
         with ProcessPoolExecutor(max_workers=min(jobs, len(pairs))) as pool:
-            futures = [pool.submit(_task, m, c) for m, c in pairs]
+            futures = [pool.submit(_task, m, c, monitors) for m, c in pairs]
             for i, fut in enumerate(as_completed(futures), 1):
                 note(*fut.result(), i)
     return {k: dict(sorted(v.items())) for k, v in out.items()}

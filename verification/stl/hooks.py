@@ -43,8 +43,8 @@ class MonitoredEvidence:
         return run
 
 
-def with_monitors(evidence: Callable, checked) -> Callable:
-    """The evidence function with the STL monitors of every case attached (unchanged when there are none)."""
+def monitors_of(checked) -> dict[str, tuple]:
+    """{case id: the STL criteria judged on it} over every requirement of ``checked``."""
     monitors: dict[str, list] = {}
     for r in checked.requirements:
         for c in r.criteria:
@@ -52,9 +52,13 @@ def with_monitors(evidence: Callable, checked) -> Callable:
                 for cid in (c.cases or r.verified_by):
                     if c not in monitors.setdefault(cid, []):
                         monitors[cid].append(c)
-    if not monitors:
-        return evidence
-    return MonitoredEvidence(evidence, {k: tuple(v) for k, v in monitors.items()})
+    return {k: tuple(v) for k, v in monitors.items()}
+
+
+def with_monitors(evidence: Callable, checked) -> Callable:
+    """The evidence function with the STL monitors of every case attached (unchanged when there are none)."""
+    monitors = monitors_of(checked)
+    return MonitoredEvidence(evidence, monitors) if monitors else evidence
 
 
 def stl_record(c: StlCriterion, outcome) -> dict | None:
