@@ -43,8 +43,8 @@ def test_a_bad_catalogue_is_one_clear_error_naming_file_line_and_field(tmp_path)
     assert f"{f}:2" in str(exc.value) and "change.scael" in str(exc.value)
 
 
-def _outcome(cid, **metrics):
-    return CaseOutcome(cid, "ran", metrics=metrics)
+def _outcome(cid, stl=None, **metrics):
+    return CaseOutcome(cid, "ran", metrics=metrics, stl=dict(stl or {}))
 
 
 def test_kills_gaps_and_constant_metrics_on_fake_outcomes():
@@ -52,8 +52,11 @@ def test_kills_gaps_and_constant_metrics_on_fake_outcomes():
     cases = ["paper-5.3-load-path-failure"] + [c for c in checked.by_id["THSA-SAF-006"].verified_by if c != "paper-5.3-load-path-failure"]
     good = {"detected": True, "monitor": "load_path", "detection_time_s": 0.05, "frozen": True, "post_freeze_drift_mm": 0.01,
             "secondary_path_peak_force_N": 30000.0}
-    nominal = {c: _outcome(c, brake_engage_skew_s=0.0, **good) for c in cases}
-    late = {c: _outcome(c, brake_engage_skew_s=0.05, **good) for c in cases}
+    # SAF-002's STL criteria (issue 15) are judged on monitor records: passing ones on every outcome
+    stl = {c.key: {"status": "pass", "robustness": 1.0} for c in checked.by_id["THSA-SAF-002"].criteria
+           if getattr(c, "compiled", None) is not None}
+    nominal = {c: _outcome(c, stl, brake_engage_skew_s=0.0, **good) for c in cases}
+    late = {c: _outcome(c, stl, brake_engage_skew_s=0.05, **good) for c in cases}
     m_late, m_none = Mutant("late", "t", "f"), Mutant("none", "t", "f")
     res = kill_matrix(checked, [m_late, m_none], {NOMINAL: nominal, "late": late, "none": dict(nominal)},
                       only={"THSA-SAF-006", "THSA-SAF-002"})

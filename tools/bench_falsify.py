@@ -42,28 +42,46 @@ BENCH_DOMAINS = {
                      "fault_magnitudes": {"load_path_failure": {"backlash_mm": [5, 10]}}},
 }
 
-# (name, requirement, model overrides, what the mutation breaks)
+# (name, requirement, model overrides, what the mutation breaks); overrides None: the mutant of that id in
+# verify mutate's catalogue (verification/mutation/catalogue.yaml), resolved against the domain's configuration.
 MUTANTS = [
     ("nominal", "THSA-SAF-001", (), "shipped model (false-alarm check)"),
     ("late-brake", "THSA-SAF-001", ("brake.t_engage_backup=0.5",), "backup POB engages 0.5 s after the command"),
     ("late-brake-subtle", "THSA-SAF-001", ("brake.t_engage_backup=0.3",),
      "backup POB engages 0.3 s late: fail-frozen too late only where detection is slow"),
-    ("jam-threshold-x3", "THSA-SAF-001", ("monitor.jam_speed_threshold=30", "monitor.jam_angle_threshold=6"),
+    ("jam-speed-threshold-x3", "THSA-SAF-001", None, "catalogue: jam monitor speed threshold 3 x nominal"),
+    ("jam-thresholds-x3", "THSA-SAF-001", ("monitor.jam_speed_threshold=30", "monitor.jam_angle_threshold=6"),
      "jam monitor speed and angle thresholds x3: detection slower, late at low speed or light load"),
     ("nominal", "THSA-SAF-002", (), "shipped model (false-alarm check)"),
     ("early-monitor", "THSA-SAF-002", ("monitor.lvdt_threshold=0.5",),
      "LVDT threshold below the nominal deflection: the load path monitor fires before any failure"),
     ("early-monitor-subtle", "THSA-SAF-002", ("monitor.lvdt_threshold=1.3",),
      "LVDT threshold just above the light-load deflection: fires early only under heavy load"),
+    ("lvdt-persistence-x10", "THSA-SAF-002", None, "catalogue: load path monitor persistence 10 x nominal"),
     ("nominal", "THSA-SAF-003", (), "shipped model (false-alarm check)"),
     ("weak-noback", "THSA-SAF-003", ("noback.mu_s=0.0005", "noback.mu_c=0.0004"),
      "no-back stick friction far below the screw-lead torque: back-driven at any load"),
     ("weak-noback-subtle", "THSA-SAF-003", ("noback.mu_s=0.0021", "noback.mu_c=0.00168"),
      "no-back friction just above the limit: drifts only with a low tolerance draw under heavy load"),
     ("nominal", "THSA-PER-001", (), "shipped model (false-alarm check)"),
+    ("speed-gain-third", "THSA-PER-001", None, "catalogue: speed-loop gain a third of the design"),
     ("slow-speed-loop-subtle", "THSA-PER-001", ("control.omega_c=22",),
      "speed-loop crossover 22 rad/s: tracking error near 40 % only in the aiding quadrants at speed"),
 ]
+
+
+def resolved_sets(name: str, sets, config: str) -> tuple[str, ...]:
+    """The overrides of a mutant; a catalogue mutant's scale/add changes become absolute --set values."""
+    if sets is not None:
+        return tuple(sets)
+    from thsa_verify.model.params import resolve
+    from thsa_verify.verification.mutation.catalogue import load_catalogue
+
+    m = {m.id: m for m in load_catalogue()}[name]
+    s, withs = m.overrides(resolve(config))
+    if withs:
+        raise SystemExit(f"catalogue mutant {name} needs configuration variants ({withs}); exploration tasks take --set only")
+    return tuple(s)
 SAMPLERS = ("hypothesis", "uniform")
 
 
@@ -90,8 +108,11 @@ def run(trials: int, budget: int, jobs: int, only=None) -> list[dict]:
     reqs = {r.id: r for r in load_requirements().requirements}
     mutants = [m for m in MUTANTS if not only or m[0] in only or f"{m[0]}@{m[1]}" in only]
     items = []
+    resolved = {}
     for name, rid, sets, _why in mutants:
-        base = base_task(reqs[rid], sets, budget)
+        base = base_task(reqs[rid], (), budget)
+        resolved[(name, rid)] = sets = resolved_sets(name, sets, base.domain.config)
+        base = replace(base, sets=sets)
         for s in range(trials):
             for sampler in SAMPLERS:
                 items.append(((name, rid), sampler, s, replace(base, seed=2000 + s, sampler=sampler)))
@@ -107,7 +128,7 @@ def run(trials: int, budget: int, jobs: int, only=None) -> list[dict]:
             sims = [r["examples_to_falsify"] for r in hits]
             worst = [r["worst_margin"] for r in rs if r["worst_margin"] is not None]
             rows.append({
-                "mutant": name, "requirement": rid, "sets": list(sets), "why": why, "sampler": sampler,
+                "mutant": name, "requirement": rid, "sets": list(resolved[(name, rid)]), "why": why, "sampler": sampler,
                 "trials": len(rs), "falsified": len(hits), "rate": len(hits) / len(rs),
                 "mean_sims_to_falsify": round(statistics.mean(sims), 2) if sims else None,
                 "median_sims_to_falsify": statistics.median(sims) if sims else None,
