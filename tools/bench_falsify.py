@@ -14,7 +14,7 @@ Scenario domains: a requirement's own ``exploration:`` block where it has one (S
 SAF-001 and SAF-002 have none, so the benchmark declares fault domains for them below. Only the
 STL criteria not restricted to named cases are judged.
 
-    python tools/bench_falsify.py                      # 10 trials x budget 30 (about 15 min on 2 cores)
+    python tools/bench_falsify.py                      # 10 trials x budget 30 (5 trials took 21 min on 1 busy core)
     python tools/bench_falsify.py --trials 3 --budget 20 --mutants late-brake,early-monitor
     python tools/bench_falsify.py --json
 """
