@@ -226,3 +226,14 @@ def test_exploration_targets_stl_robustness_and_the_shrunk_counterexample_names_
     assert why.startswith("stl:fail-frozen-after-jam: violated at t = ") and "failing sub-formula `brakes_both` at t = " in why
     failed, margin, reasons = replay_margin(r["counterexample"], crit, sets=("brake.t_engage_backup=0.5",))
     assert failed and margin == -1.0 and reasons == r["reasons"]
+
+
+def test_a_model_that_does_not_log_a_needed_channel_gives_not_applicable_not_a_crash():
+    from thsa_verify.verification.stl.hooks import monitor_run
+
+    c = stl(FROZEN)
+    res, case = fake()
+    del res.channels["brake_engaged"]
+    rec = monitor_run([c], case, SimpleNamespace(result=res))[c.key]
+    assert rec["status"] == "not-applicable" and "brake_engaged" in rec["reason"]
+    assert judge_stl(c, rec)[0] == "not-applicable"

@@ -17,7 +17,7 @@ from thsa_verify.verification.requirements.items import Problem
 from thsa_verify.verification.stl.criterion import StlCriterion, is_stl_criterion
 from thsa_verify.verification.stl.monitor import FAIL, INCONCLUSIVE, PASS, monitor
 
-NOT_RUN, INCONCLUSIVE_STATUS, ERROR = "not-run", "inconclusive", "error"  # verification.evidence.evaluate's statuses
+NOT_RUN, INCONCLUSIVE_STATUS, ERROR, NOT_APPLICABLE = "not-run", "inconclusive", "error", "not-applicable"  # evaluate's statuses
 
 
 def monitor_run(criteria, case, run) -> dict[str, dict]:
@@ -25,7 +25,16 @@ def monitor_run(criteria, case, run) -> dict[str, dict]:
     result = getattr(run, "result", None)
     if result is None:
         return {}
-    return {c.key: monitor(c, result, case).record() for c in criteria if is_stl_criterion(c)}
+    out = {}
+    for c in criteria:
+        if not is_stl_criterion(c):
+            continue
+        try:
+            out[c.key] = monitor(c, result, case).record()
+        except KeyError as exc:  # a model under test that does not log a channel the formula's signals read
+            out[c.key] = {"name": c.name, "formula": c.stl, "status": NOT_APPLICABLE, "robustness": None,
+                          "reason": f"the model under test does not log channel {exc} that the formula's signals need"}
+    return out
 
 
 @dataclass
@@ -78,6 +87,8 @@ def judge_stl(c: StlCriterion, record: Any) -> tuple[str, float | None, float | 
         return FAIL, rho, rho, f"{c.metric}: {record.get('reason')}"
     if status == PASS:
         return PASS, rho, rho, ""
+    if status == NOT_APPLICABLE:
+        return NOT_APPLICABLE, None, None, f"{c.metric} not applicable: {record.get('reason')}"
     return ERROR, None, None, f"{c.metric}: unknown monitor status {status!r}"
 
 
