@@ -125,6 +125,10 @@ def monitors(p, ctl, t, th_m, w_m, th_s, w_s, x_s, x_n, events, summary):
             summary.x_detect = x_n
             summary.monitor = mon
             ctl.t_cmd_brake = t
+            # The detecting (primary) channel drops its own POB at once; the backup channel drops its POB
+            # when the detection reaches it over the cross-channel data link, at the next CCDL frame.
+            ccdl = p.control.ccdl_period
+            ctl.t_cmd_brake2 = (math.floor(t / ccdl + 1e-9) + 1.0) * ccdl if ccdl > 0.0 else t
             _event(events, summary, t, E_DETECTED, mon)
 
 
@@ -136,7 +140,7 @@ def brake_engagement(p, ctl, t, events, summary):
             ctl.b1 = True
             summary.brake1_time = t
             _event(events, summary, t, E_BRAKE1, 1.0)
-        if (not ctl.b2) and t >= ctl.t_cmd_brake + p.brake.t_engage_backup:
+        if (not ctl.b2) and ctl.t_cmd_brake2 >= 0.0 and t >= ctl.t_cmd_brake2 + p.brake.t_engage_backup - 1e-12:
             ctl.b2 = True
             summary.brake2_time = t
             _event(events, summary, t, E_BRAKE2, 1.0)
@@ -444,6 +448,7 @@ def run_chunk(p, state, ctl, fx, active, memo, resume, cmd, load, faults, step0,
         ctl.v_cmd = cmd[0]; ctl.F_L = load[0]; ctl.v_f = cmd[0]; ctl.v_r = cmd[0]
         ctl.wf_rvdt = w_s; ctl.wf_mot = w_m / i_g
         ctl.t_cmd_brake = -1.0
+        ctl.t_cmd_brake2 = -1.0
         ctl.b1 = p.run.brakes_initial > 0.5; ctl.b2 = ctl.b1
         fx.k_stop = p.ths.k_stop
         active[:] = False
@@ -533,6 +538,7 @@ def run_chunk(p, state, ctl, fx, active, memo, resume, cmd, load, faults, step0,
                 row.frozen = 1.0 if ctl.frozen else 0.0
                 row.speed_discrepancy_rpm = abs(ctl.wf_rvdt - ctl.wf_mot) * 60.0 / (2.0 * math.pi)
                 row.screw_axial_mm = x_s * 1e3
+                row.speed_ref_mm_s = ctl.v_f * 1e3   # the shaped reference the speed loop follows
                 i_log += 1
             # Divergence guards: an error naming the state, never a verdict.
             code = diverged(w_m, x_n, x_n0, cur, w_s, x_s, w_l, w_u)
@@ -545,6 +551,11 @@ def run_chunk(p, state, ctl, fx, active, memo, resume, cmd, load, faults, step0,
         if step == step_end:
             break
         run_wide_figures(summary, ctl, cur, T_em, T_tl, phidot, dt, F_tb, F_rn, F_lp, st_br, w_m, x_n)
+        # Torque of the ball contacts on the screw (eq. 3 projection of the normal force): the thread load
+        # of the ball screw, whose thrust goes into the load path. It differs from the limiter output by the
+        # screw's inertia (it adds when the nut stops at once), the screw-nut friction and the no-back drag.
+        if abs(F_bs * p.derived.a_th) > summary.peak_T_bs:
+            summary.peak_T_bs = abs(F_bs * p.derived.a_th)
 
         # ------------------------------------------------------------ velocity update, body by body
         c_lp = load_path_damping(p, lp_contact, N_u, N_l)

@@ -335,7 +335,7 @@ class Reference:
                         "secondary_path_force_N": -F_tb + F_rn, "brake_engaged": 2.0 if self.lim_br > 0.0 else 0.0,
                         "screw_torque_Nm": T_tl, "noback_axial_mm": x_rel * 1e3, "noback_upper_normal_N": N_u,
                         "noback_lower_normal_N": N_l, "frozen": 0.0, "speed_discrepancy_rpm": abs(wf_rvdt - wf_mot) * rpm,
-                        "screw_axial_mm": x_s * 1e3})
+                        "screw_axial_mm": x_s * 1e3, "speed_ref_mm_s": v_use * 1e3})
 
         return [w_s, dw_s, w_m / i_g - w_s - phidot, dw_m, phidot, dp_u, dw_u, dp_l, dw_l, v_s, dv_s, v_g, dv_g,
                 v_b - vds, vdn - v_b, dv_b, dv_n, dcur, dF_du, dF_dl, dF_ru, dF_rl, dF_br, dv_r, dv_f,

@@ -33,7 +33,7 @@ _BASE_PARAMETERS: dict[str, tuple[str, ...]] = {
     "load_path": ("k_ds", "d_ds", "d_pb", "k_p_u", "k_p_l", "b_rn", "b_tb", "m_st", "m_ug", "k_att", "d_att",
                   "k_sec", "d_sec"),
     "ths": ("m_hs", "k_stop", "d_stop"),
-    "control": ("omega_i", "tau_cmd", "a_cmd", "dt_ctrl"),
+    "control": ("omega_i", "tau_cmd", "a_cmd", "dt_ctrl", "ccdl_period"),
     "monitor": ("jam_speed_threshold", "jam_time_threshold", "jam_angle_threshold", "lvdt_threshold",
                 "lvdt_time_threshold", "speed_filter_tau"),
 }
@@ -127,6 +127,7 @@ CONTROLLER: dict[str, tuple[type, str]] = {
     "detected": (np.bool_, "a monitor has declared a failure"),
     "frozen": (np.bool_, "the drive is frozen (inverter off)"),
     "t_cmd_brake": (np.float64, "time the brakes were commanded (s), -1 if not"),
+    "t_cmd_brake2": (np.float64, "time the backup channel commands its POB: the next CCDL frame after the detection (s), -1 if not"),
     "b1": (np.bool_, "primary POB engaged"),
     "b2": (np.bool_, "backup POB engaged"),
 }
@@ -187,6 +188,7 @@ CHANNELS: dict[str, str] = {
     "frozen": "1 once a monitor has frozen the drive",
     "speed_discrepancy_rpm": "filtered |RVDT speed - motor speed / i| the jam monitor reads",
     "screw_axial_mm": "screw axial position",
+    "speed_ref_mm_s": "shaped speed reference the speed loop follows (after the acceleration limit and filter)",
 }
 CHANNEL_DTYPE = _group_dtype(CHANNELS)
 
@@ -214,6 +216,7 @@ SUMMARY: dict[str, str] = {
     "frozen": "1 if the drive ended frozen with both brakes engaged",
     "steps": "steps integrated",
     "x_detect": "nut position at detection (m)",
+    "peak_T_bs": "largest |torque of the ball contacts on the screw| (N*m): the thread load downstream of the limiter",
 }
 SUMMARY_DTYPE = _group_dtype(SUMMARY)
 

@@ -16,7 +16,12 @@ rationale: >-
   The EMCU shapes the command to at most 26 mm/s^2 (control.a_cmd, calibrated to the Table 3 row
   without load-path compliance): sustained command slopes beyond it are not followed by design and
   are outside this requirement (exploration found a 30 mm/s^2 triangle reaching 46 %); the paper's
-  30 mm/s^2 ramps of section 5.1 stay in the evidence because they are short.
+  30 mm/s^2 ramps of section 5.1 stay in the evidence because they are short. E_vmax (the FCC's view,
+  command vs trim speed) is split in every case into the shaper's lag (E_shaper_max_pct, by design)
+  and the drive's own tracking of the shaped reference (E_drive_max_pct, judged separately): the
+  quadrant cases command 26 mm/s^2 ramps, within the stated scope, so their error is the drive's and
+  differs between aiding and opposing loads (7.9 % and 4.9 % on the shipped model), where their former
+  30 mm/s^2 ramps gave 13.38 % in all four, the shaper's lag alone.
 type: performance
 level: system
 method: test
@@ -29,6 +34,10 @@ criteria:
   - metric: E_vmean_pct
     op: "<="
     threshold: 1.0
+    unit: "%"
+  - metric: E_drive_max_pct
+    op: "<="
+    threshold: 40.0
     unit: "%"
   # Temporal forms (issue 15): the E_vmax bound as an invariance over the tracking samples (the
   # report gives the time of the worst error), and settling: once the command has been constant for
@@ -51,7 +60,16 @@ verified_by:
   - track-down-compression
   - paper-5.1-triangular-load
   - paper-5.2-triangular-speed
-reviewed: 27e99a94220adc1b
+scope_decision:
+  - counterexample: verification/cases/found/found-thsa-per-001-bd72c47a.yaml
+    old: "... under the paper's triangular load and triangular speed profiles up to 29 kN."
+    new: "... under the paper's triangular load and triangular speed profiles up to 29 kN, for commands within 15 mm/s and the EMCU trim-acceleration limit of 26 mm/s^2."
+    reason: >-
+      Exploration found sustained command slopes beyond the EMCU's 26 mm/s^2 shaping (a 30 mm/s^2 triangle
+      reaching 46 %); the shaper does not follow them by design, so they were taken out of scope (commit 66e3fa3).
+      The quadrant cases then still commanded 30 mm/s^2 ramps, outside the new scope: issue 11 moved them to 26 mm/s^2.
+depends_on: [control.a_cmd, control.omega_c, control.speed_gain_scale]
+reviewed: 41e4201b0d56b14b
 exploration:
   strategy: tracking
   duration_s: [6, 10]

@@ -2,12 +2,16 @@ id: THSA-SAF-006
 title: Both power-off brakes engage together
 text: >-
   When either channel commands the power-off brakes, the primary and the backup POB shall both
-  engage within 1 ms of each other.
+  engage within 1 ms of each other, with both brakes' engagement-time tolerances.
 rationale: >-
   One POB alone holds the torque-summed drive but leaves the other motor free to be back-driven
   through the summing gear; the fail-frozen and load-path-failure responses assume both brakes. 1 ms
   is an order of magnitude below the mechanical engagement time of a POB (tens of ms), so the two
-  brakes act as one.
+  brakes act as one. The channel that detects drops its own POB at once; the other channel drops its
+  POB when the detection reaches it over the cross-channel data link, at the next CCDL frame
+  (control.ccdl_period, 0.5 ms), so the simulated skew depends on when the detection falls in the frame
+  (0.2-0.5 ms on the shipped cases). The worst case adds each brake's engagement-time spread
+  (brake.t_engage_tol, +/-0.2 ms each).
 type: safety
 level: subsystem
 method: test
@@ -16,7 +20,7 @@ parents:
   - THSA-SAF-001
   - THSA-SAF-002
 criteria:
-  - metric: brake_engage_skew_s
+  - metric: brake_engage_skew_worst_s
     op: "<="
     threshold: 0.001
     unit: s
@@ -28,4 +32,5 @@ verified_by:
   - jam-down-compression
   - internal-jam-screw-nut
   - paper-5.3-load-path-failure
-reviewed: 150d207b417bc017
+depends_on: [brake.t_engage, brake.t_engage_backup, brake.t_engage_tol, control.ccdl_period]
+reviewed: 1512e02a2a047e61

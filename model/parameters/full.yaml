@@ -28,6 +28,7 @@ parameters:
     k_stick:  {value: 500.0, unit: N*m/rad, source: "assumed: elasto-plastic presliding stiffness of the POB friction on the motor shaft (10 mrad of motor, 0.15 mrad of screw, at the 5 N*m of both brakes)"}
     t_engage: {value: 0.02, unit: s, source: "assumed: spring-applied power-off brake response time"}
     t_engage_backup: {value: 0.02, unit: s, source: "assumed: same brake type on the backup MBA"}
+    t_engage_tol: {value: 0.2, unit: ms, source: "assumed: +/- spread of each POB's engagement time about its nominal (armature air gap and spring force tolerances of a spring-applied brake, coil discharge through its diode); the worst-case skew adds both brakes' spreads"}
   gearbox:
     i:        {value: 65.61, unit: "-", source: Table 2}
     k_g:      {value: 500.0, unit: N*m/deg, source: "Table 2 (mesh stiffness, gearbox output side)"}
@@ -85,6 +86,7 @@ parameters:
     a_cmd:     {value: 26.0, unit: mm/s^2, source: "assumed, calibrated: EMCU trim-acceleration limit on the speed command (nut side); reproduces the Table 3 row without load-path compliance (14.8 %), whose error the text leaves unexplained, and leaves 5.2's 2.5 mm/s^2 ramps untouched"}
     tau_cmd:   {value: 0.0, unit: s, source: "assumed: optional first-order filter on the speed command (off)"}
     dt_ctrl:   {value: 1.0e-4, unit: s, source: "assumed: EMCU / MCE sampling period (10 kHz)"}
+    ccdl_period: {value: 0.5, unit: ms, source: "assumed: frame period of the cross-channel data link between the two EMCU channels (2 kHz); the channel that detects a fault drops its POB at once, the other drops its POB when the detection reaches it at the next CCDL frame (section 2: each MBA has its own channel and POB)"}
   monitor:
     jam_speed_threshold: {value: 10.0, unit: r/min, source: "assumed: |RVDT speed - motor speed / i| threshold, screw side; 3.6 x the largest nominal discrepancy (2.8 r/min at the 5.2 reversal, metric max_speed_discrepancy_rpm)"}
     jam_time_threshold:  {value: 0.02, unit: s, source: "assumed: persistence time of the jam monitor; short, because in a jam the thrust the torque limiter lets through deflects the primary path towards the tie-bar clearance within ~0.05 s of the limiter slipping"}

@@ -91,6 +91,7 @@ def simulation_metrics(case: Case, cfg: Config, res: SimResult) -> dict:
     out["current_limit_A"] = _r(cfg.si("motor.I_max"))
     out["peak_motor_torque_Nm"] = _r(s["peak_T_em"])
     out["peak_screw_torque_Nm"] = _r(s["peak_T_tl"])
+    out["peak_ball_torque_Nm"] = _r(s.get("peak_T_bs"))
     out["torque_limiter_setting_Nm"] = _r(cfg.si("gearbox.T_tl"))
     out["torque_limiter_slip_deg"] = _r(math.degrees(s["slip_total"]))
     out["secondary_path_peak_force_N"] = _r(s["peak_F_sec"])
@@ -125,6 +126,9 @@ def simulation_metrics(case: Case, cfg: Config, res: SimResult) -> dict:
     out["false_alarms"] = 1 if early else 0
     b1, b2 = s["brake1_time"], s["brake2_time"]
     out["brake_engage_skew_s"] = _r(abs(b1 - b2)) if (b1 >= 0 and b2 >= 0) else None
+    tol = 2.0 * cfg.si("brake.t_engage_tol") if "brake.t_engage_tol" in cfg.params else 0.0
+    out["brake_engage_skew_worst_s"] = _r(abs(b1 - b2) + tol) if (b1 >= 0 and b2 >= 0) else None
+    out.update(M.shaper_split(res, amp))
     return out
 
 

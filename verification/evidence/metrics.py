@@ -69,6 +69,20 @@ def E_vmean(result: SimResult, amplitude: float) -> float | None:
     return float(abs(np.mean(e)) / amplitude * 100.0) if e.size else None
 
 
+def shaper_split(result: SimResult, amplitude: float) -> dict[str, float | None]:
+    """E_vmax split into the command shaper's lag (command vs the shaped reference the speed loop follows)
+    and the drive's own tracking (shaped reference vs trim speed), both in % of the amplitude."""
+    if amplitude <= 0 or "speed_ref_mm_s" not in result.channels:
+        return {"E_shaper_max_pct": None, "E_drive_max_pct": None}
+    act = _active(result)
+    ref = result["speed_ref_mm_s"][act]
+    if not ref.size:
+        return {"E_shaper_max_pct": None, "E_drive_max_pct": None}
+    lag = np.max(np.abs(result["speed_cmd_mm_s"][act] - ref)) / amplitude * 100.0
+    drive = np.max(np.abs(ref - result["trim_speed_mm_s"][act])) / amplitude * 100.0
+    return {"E_shaper_max_pct": round(float(lag), 6), "E_drive_max_pct": round(float(drive), 6)}
+
+
 def switching_clocks(result: SimResult) -> dict[str, float | None]:
     """t_bf,l / t_bf,u: first switch of the lower / upper ratchet-pawl from 'blocked' to 'freewheeling';
     t_fb,l / t_fb,u: the opposite switch (section 5). None when the switch never happens."""

@@ -78,3 +78,15 @@ mutants:
     fault: >-
       Worn gear teeth or a wrongly shimmed gear train: 3 deg of backlash at the gearbox output, so the motor angle
       runs ahead of the screw angle by up to 3 deg at every reversal of the torque.
+  - id: noback-disks-oiled
+    title: No-back friction disks oil-contaminated (0.2 x friction)
+    change: {scale: {noback.mu_s: 0.2, noback.mu_c: 0.2}}
+    fault: >-
+      A leaking seal floods the no-back's dry friction disks with grease or hydraulic fluid: their friction falls to
+      about a fifth (0.2 x mu_s, mu_c), below what it takes to hold the back-driving torque of the limit load.
+  - id: lvdt-threshold-low
+    title: Load path monitor threshold 60 % low
+    change: {scale: {monitor.lvdt_threshold: 0.4}}
+    fault: >-
+      The LVDT monitor's clearance-variation threshold is configured at 0.92 mm instead of 2.3 mm (a wrong constant, or the
+      LVDTs rigged with their null 1.4 mm off): the primary path's normal deflection under load is then taken for a failure.

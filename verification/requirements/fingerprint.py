@@ -25,15 +25,43 @@ def digest(obj: Any, length: int | None = None) -> str:
     return h[:length] if length else h
 
 
+def parameter_values(keys: tuple[str, ...]) -> dict:
+    """{key: [value, unit]} of the model parameters an item's criteria rest on (its ``depends_on``), in
+    every configuration of the model (None where a configuration lacks the key): a change of the
+    parameter file there changes the item's stamp, so the item turns suspect until it is reviewed."""
+    try:
+        from thsa_verify.model.params import ConfigError, config_dirs, load_config
+    except ImportError:  # the verification side without the model: the item text alone
+        return {}
+    names = sorted({p.stem for d in config_dirs() for p in Path(d).glob("*.yaml")})
+    out: dict = {}
+    for name in names:
+        try:
+            cfg = load_config(name)
+        except ConfigError:
+            continue
+        for k in keys:
+            p = cfg.params.get(k)
+            out.setdefault(k, {})[name] = None if p is None else [p.value, p.unit]
+    return out
+
+
 def normative_content(req: Requirement) -> dict:
     j = req.justification
-    return {
+    out = {
         "text": " ".join(req.text.split()),
         "criteria": [c.normative() for c in req.criteria],
         "parents": sorted(req.parents),
         "verified_by": sorted(req.verified_by),
         "justification": None if j is None else {"reason": j.reason, "approved_by": j.approved_by, "reference": j.reference},
     }
+    # Issue 11 (additive: items without these fields keep their stamps): the parameters the criteria's
+    # thresholds rest on, and the waiver of evidence that no mutant fails.
+    if getattr(req, "depends_on", ()):
+        out["depends_on"] = parameter_values(tuple(sorted(req.depends_on)))
+    if getattr(req, "mutation_justification", None):
+        out["mutation_justification"] = req.mutation_justification
+    return out
 
 
 def review_stamp(req: Requirement) -> str:
