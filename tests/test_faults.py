@@ -24,7 +24,9 @@ def test_external_jam_is_detected_by_the_jam_monitor_and_the_surface_frozen(dire
     assert m["torque_limiter_slip_deg"] > 1.0                      # the limiter slipped, protecting the motor
     assert m["peak_screw_torque_Nm"] <= m["torque_limiter_setting_Nm"] + 1e-6
     assert m["peak_motor_current_A"] <= m["current_limit_A"] * 1.05
-    assert m["brake_engage_skew_s"] == 0.0
+    # the backup channel drops its POB at the next CCDL frame after the detection: a skew within one frame
+    assert 0.0 < m["brake_engage_skew_s"] <= 0.5e-3 + 1e-9
+    assert m["brake_engage_skew_worst_s"] == pytest.approx(m["brake_engage_skew_s"] + 0.4e-3)
 
 
 @pytest.mark.parametrize("t_fail", [2.0, 3.5])

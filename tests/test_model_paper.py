@@ -16,18 +16,41 @@ def runs():
     return {key: run_case(load_case(key[0]), config="full", withs=key[1]).metrics for key in PAPER}
 
 
-@pytest.mark.parametrize("key", list(PAPER), ids=lambda k: f"{k[0]}{'+' + k[1][0] if k[1] else ''}")
-def test_indexes_land_near_the_paper_simulation_rows(runs, key):
-    got = runs[key]
-    for name, ref in PAPER[key].items():
-        value = got[name]
-        assert value is not None, name
-        if name.startswith("t_"):
-            assert abs(value - ref) <= 0.2, (name, value, ref)
-        elif name.startswith("E_"):
-            assert abs(value - ref) <= 0.25 * abs(ref), (name, value, ref)
-        else:
-            assert abs(value - ref) <= 0.15 * abs(ref), (name, value, ref)
+# The project's goal tolerances against the paper's simulation rows: mean currents within 10 %, E_vmax
+# within 15 %, switching clocks within 0.1 s. Where today's model misses a goal the test is an expected
+# failure with the reason (strict: it turns red when the miss is fixed, so the mark must then go).
+GOAL = {"I": 0.10, "E": 0.15, "t": 0.1}
+KNOWN_MISSES = {
+    ("paper-5.1-triangular-load", (), "I_ma_A"): "one gearbox.eta cannot fit both tables: eta fitted on 5.1 alone is "
+        "0.589, on 5.2 alone 0.658 (tools/calibrate.py --cross); the shipped 0.625 leaves 5.1's aiding current 12 % low",
+    ("paper-5.2-triangular-speed", (), "t_fb_l_s"): "the lower pawl re-engages ~0.1 s late with the speed loop's lag "
+        "(12.92 s vs 12.818 s); the pawl clearance is calibrated to both tables' shifts, not to this clock",
+    ("paper-5.2-triangular-speed", ("noback_rotary_backlash:clearance_deg=0",), "t_fb_l_s"): "without the pawl "
+        "clearance the clock leads by 0.19 s of the paper's 12.414 s: the paper's row has a delay this model does not",
+    ("paper-5.2-triangular-speed", ("noback_rotary_backlash:clearance_deg=0",), "E_vmax_pct"): "without the pawl "
+        "clearance E_vmax is 4.0 % against the paper's 4.81 % (17 % low): the ratchet switching transient is milder here",
+}
+
+
+def _goal_params():
+    for key, refs in PAPER.items():
+        for name in refs:
+            label = f"{key[0]}{'+' + key[1][0] if key[1] else ''}:{name}"
+            why = KNOWN_MISSES.get((key[0], key[1], name))
+            marks = [pytest.mark.xfail(strict=True, reason=why)] if why else []
+            yield pytest.param(key, name, id=label, marks=marks)
+
+
+@pytest.mark.parametrize("key, name", list(_goal_params()))
+def test_indexes_within_the_goal_tolerances_of_the_paper_simulation_rows(runs, key, name):
+    value, ref = runs[key][name], PAPER[key][name]
+    assert value is not None, name
+    if name.startswith("t_"):
+        assert abs(value - ref) <= GOAL["t"], (name, value, ref)
+    elif name.startswith("E_"):
+        assert abs(value - ref) <= GOAL["E"] * abs(ref), (name, value, ref)
+    else:
+        assert abs(value - ref) <= GOAL["I"] * abs(ref), (name, value, ref)
 
 
 def test_load_path_backlash_raises_the_maximum_speed_error_well_above_the_stiff_path(runs):

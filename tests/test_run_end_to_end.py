@@ -8,10 +8,9 @@ import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-import pytest
+import os
 
-pytest.importorskip("thsa_verify.verification.evidence.case_run")
-pytest.importorskip("thsa_verify.verification.evidence.cases")
+import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 MISSION_IDS = ["THSA-SAF-001", "THSA-SAF-002", "THSA-SAF-003", "THSA-PER-001"]
@@ -31,6 +30,29 @@ def full_run(tmp_path_factory):
 def test_check_is_clean_on_the_shipped_tree():
     proc = verify("check")
     assert proc.returncode == 0, proc.stderr
+
+
+def test_the_shipped_suite_passes(full_run):
+    """The shipped requirements, cases and model: every requirement passes, exit status 0."""
+    proc, out = full_run
+    res = json.loads((out / "results.json").read_text())
+    bad = {r["id"]: (r["status"], r["reason"]) for r in res["requirements"] if r["status"] != "pass"}
+    assert proc.returncode == 0 and not bad, (bad, proc.stdout[-1500:])
+
+
+def test_a_planted_design_defect_fails_the_suite(tmp_path):
+    """The same suite on a model whose backup brake engages 50 ms late: THSA-SAF-006 (and the parents it
+    rolls up into) fail, exit status 1."""
+    text = (ROOT / "model" / "parameters" / "full.yaml").read_text()
+    old = 't_engage_backup: {value: 0.02, unit: s'
+    assert old in text
+    (tmp_path / "full.yaml").write_text(text.replace(old, 't_engage_backup: {value: 0.07, unit: s'))
+    env = dict(os.environ, THSA_VERIFY_CONFIG_DIRS=str(tmp_path))
+    proc = subprocess.run([sys.executable, "-m", "thsa_verify.verification.cli.app", "run", "--out", str(tmp_path / "out"),
+                           "--only", "THSA-SAF-006", "--no-explore"], capture_output=True, text=True, cwd=ROOT, timeout=900, env=env)
+    assert proc.returncode == 1, proc.stdout[-1500:] + proc.stderr[-1500:]
+    reqs = {r["id"]: r for r in json.loads((tmp_path / "out" / "results.json").read_text())["requirements"]}
+    assert reqs["THSA-SAF-006"]["status"] == "fail" and "brake_engage_skew_worst_s = 0.05" in reqs["THSA-SAF-006"]["reason"]
 
 
 def test_run_writes_every_artifact_and_verdicts_with_margins(full_run):

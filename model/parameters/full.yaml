@@ -33,7 +33,7 @@ parameters:
     i:        {value: 65.61, unit: "-", source: Table 2}
     k_g:      {value: 500.0, unit: N*m/deg, source: "Table 2 (mesh stiffness, gearbox output side)"}
     d_g:      {value: 50.0, unit: N*m*s/rad, source: Table 2}
-    eta:      {value: 0.625, unit: "-", source: "assumed, calibrated: gear efficiency; with it the mean currents of Tables 3-4 are reproduced (independent implementations needed ~0.7)"}
+    eta:      {value: 0.625, unit: "-", source: "assumed, calibrated: gear efficiency; with it the mean currents of Tables 3-4 are reproduced (independent implementations needed ~0.7)", calibrated: {against: "Tables 3-4 full-model rows, mean currents I_mo and I_ma", method: "one-at-a-time sweep (tools/calibrate.py eta); cross-fit: 0.589 on 5.1 alone, 0.658 on 5.2 alone (tools/calibrate.py --cross)"}, uncertainty: {plus_minus: 0.035, basis: "half the spread of the two single-table fits"}}
     T_tl:     {value: 185.0, unit: N*m, source: "assumed: torque limiter slip torque at the gearbox output: 11 % above the nominal peak (167 N*m, no-back breakaway at the 5.2 reversal under 29 kN), below the motor's current-limited output eta*i*k_t*I_max (234 N*m), and low enough that the thrust it lets through a jam (75 kN) stays under the load-path monitor threshold"}
     backlash: {value: 0.5, unit: deg, source: "assumed: total mesh backlash at the output when gear_backlash is switched on"}
   noback:
@@ -45,7 +45,7 @@ parameters:
     omega_st: {value: 15.0, unit: r/min, source: Table 2}
     mu_s:     {value: 7.0e-3, unit: m, source: "Table 2 (friction coefficient times effective disk radius)"}
     mu_c:     {value: 4.5e-3, unit: m, source: "Table 2 (friction coefficient times effective disk radius)"}
-    clearance: {value: 6.1, unit: deg, source: "assumed, calibrated: pawl circumferential clearance (screw angle). 6.1 deg = 0.20 mm of nut travel, the travel implied by both engagement delays of the paper (0.116 s at 30 mm/s^2 in Table 3, 0.404 s at 2.5 mm/s^2 in Table 4); with the speed loop's lag here it delays t_fb,l by 0.32 s in 5.2 and gives t_fb,l = 1.127 s in 5.1 (tools/calibrate.py clearance). The text's '40 ms' is read as a typo for Table 4's 0.4 s"}
+    clearance: {value: 6.1, unit: deg, source: "assumed, calibrated: pawl circumferential clearance (screw angle). 6.1 deg = 0.20 mm of nut travel, the travel implied by both engagement delays of the paper (0.116 s at 30 mm/s^2 in Table 3, 0.404 s at 2.5 mm/s^2 in Table 4); with the speed loop's lag here it delays t_fb,l by 0.32 s in 5.2 and gives t_fb,l = 1.127 s in 5.1 (tools/calibrate.py clearance). The text's '40 ms' is read as a typo for Table 4's 0.4 s", calibrated: {against: "Table 4 t_fb,l shift between its rows (0.404 s) and Table 3 t_fb,l", method: "one-at-a-time sweep (tools/calibrate.py clearance)"}, uncertainty: {plus_minus: 1.0, unit: deg, basis: "the sweep's t_fb,l moves 0.05 s per deg, the tables give clocks to 0.01 s"}}
     T_block:  {value: 0.6, unit: N*m, source: "assumed: pawl strain-gauge threshold above which a ratchet counts as blocked; above the freewheel friction T_rw, which alone can keep a pawl lightly loaded"}
     k_stick:  {value: 2.0e5, unit: N*m/rad, source: "assumed: elasto-plastic presliding stiffness of the friction disks (holds exactly; 0.65 mrad at 130 N*m)"}
   screw:
@@ -62,7 +62,7 @@ parameters:
   load_path:
     k_ds:  {value: 1.5e6, unit: N/m, source: Table 2}
     d_pb:  {value: 1.0e6, unit: N*s/m, source: Table 2}
-    d_ds:  {value: 4.0e4, unit: N*s/m, source: "assumed, calibrated: damping of each preload disk-spring stack (interleaf friction; zeta ~0.9 for the THS mass on one stack), without which the THS rings undamped on the stacks; eq. 7 gives none"}
+    d_ds:  {value: 4.0e4, unit: N*s/m, source: "assumed, calibrated: damping of each preload disk-spring stack (interleaf friction; zeta ~0.9 for the THS mass on one stack), without which the THS rings undamped on the stacks; eq. 7 gives none", calibrated: {against: "Table 3 full-model row, E_vmax 31.8 %", method: "one-at-a-time sweep (tools/calibrate.py d_ds)"}, uncertainty: {range: [2.0e4, 8.0e4], unit: N*s/m, basis: "a stand-in (interleaf friction of the disk-spring stack) eq. 7 does not have: PER-001 on 5.1 gives E_vmax 70.5 % at 0, 43.6 % at 2e4, 35.1 % at 4e4, so the verdict rests on it; carried as a tolerance in the campaign"}}
     k_p_u: {value: 5.3e7, unit: N/m, source: Table 2}
     k_p_l: {value: 6.7e7, unit: N/m, source: Table 2}
     b_pb:  {value: 0.75, unit: mm, source: Table 2}
@@ -80,10 +80,10 @@ parameters:
     d_stop: {value: 6.0e5, unit: N*s/m, source: "assumed: external jam stop damping (zeta ~0.5)"}
   control:
     omega_i:   {value: 3000.0, unit: rad/s, source: "assumed: current-loop bandwidth of the MCE (PI by pole cancellation: Kp = L_s*omega_i, Ki = R_s*omega_i)"}
-    omega_c:   {value: 115.0, unit: rad/s, source: "assumed, calibrated: speed-loop crossover; PI gains designed from it with python-control (model/control_design.py)"}
+    omega_c:   {value: 115.0, unit: rad/s, source: "assumed, calibrated: speed-loop crossover; PI gains designed from it with python-control (model/control_design.py)", calibrated: {against: "Table 4 E_vmax of both rows and their t_fb,l", method: "one-at-a-time sweep (tools/calibrate.py omega_c)"}, uncertainty: {plus_minus: 25.0, unit: rad/s, basis: "loop tuning the paper does not give; the sweep's E_vmax moves < 1 % across 90-150 rad/s"}}
     pm_target: {value: 60.0, unit: deg, source: "assumed: speed-loop design phase margin"}
     speed_gain_scale: {value: 1.0, unit: "-", source: "assumed: the speed PI gains the EMCU runs, as a multiple of the designed ones (1 = as designed; a gain scaling error of the software is a change of it)"}
-    a_cmd:     {value: 26.0, unit: mm/s^2, source: "assumed, calibrated: EMCU trim-acceleration limit on the speed command (nut side); reproduces the Table 3 row without load-path compliance (14.8 %), whose error the text leaves unexplained, and leaves 5.2's 2.5 mm/s^2 ramps untouched"}
+    a_cmd:     {value: 26.0, unit: mm/s^2, source: "assumed, calibrated: EMCU trim-acceleration limit on the speed command (nut side); reproduces the Table 3 row without load-path compliance (14.8 %), whose error the text leaves unexplained, and leaves 5.2's 2.5 mm/s^2 ramps untouched", calibrated: {against: "Table 3 row without load-path compliance, E_vmax 14.8 %", method: "one-at-a-time sweep (tools/calibrate.py a_cmd)"}, uncertainty: {plus_minus: 2.0, unit: mm/s^2, basis: "a stand-in with no physical basis in the paper (the EMCU's command shaping is not given): the sweep moves that E_vmax by ~1.7 % per mm/s^2; the quadrant cases now command within it"}}
     tau_cmd:   {value: 0.0, unit: s, source: "assumed: optional first-order filter on the speed command (off)"}
     dt_ctrl:   {value: 1.0e-4, unit: s, source: "assumed: EMCU / MCE sampling period (10 kHz)"}
     ccdl_period: {value: 0.5, unit: ms, source: "assumed: frame period of the cross-channel data link between the two EMCU channels (2 kHz); the channel that detects a fault drops its POB at once, the other drops its POB when the detection reaches it at the next CCDL frame (section 2: each MBA has its own channel and POB)"}

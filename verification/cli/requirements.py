@@ -230,7 +230,7 @@ def cmd_run(args) -> int:
         catalogue = load_catalogue()
 
         def mutation(ids, outcomes):  # issue 11: the kill matrix of the selected requirements, reusing the shipped runs
-            return run_mutation(checked, catalogue, only=ids, jobs=args.jobs, nominal=outcomes, progress=show)["requirements"]
+            return run_mutation(checked, catalogue, only=ids, jobs=args.jobs, nominal=outcomes, progress=show)
     ev = run_requirements(checked, jobs=args.jobs, only=args.only, progress=show, explore=explore, campaigns=campaigns,
                           mutation=mutation, config=config)
     if tty:

@@ -104,6 +104,7 @@ class RequirementVerdict:
 class Evaluation:
     requirements: list[RequirementVerdict]
     outcomes: dict[str, CaseOutcome]
+    mutation: dict | None = None  # verify mutate's kill matrix, when the run assessed it
 
     @property
     def by_id(self) -> dict[str, RequirementVerdict]:

@@ -290,6 +290,9 @@ def results_dict(ev: Evaluation, checked: Checked, generated_at: str | None = No
             "cases": cells,
             "exploration": _finite(v.exploration) if v.exploration is not None else None,
             "campaigns": [_finite(c) for c in v.campaigns],
+            "scope_decisions": [dict(d) for d in getattr(r, "scope_decisions", ())],
+            "depends_on": sorted(getattr(r, "depends_on", ())),
+            "mutation_justification": getattr(r, "mutation_justification", None),
         })
     cases = []
     for cid, oc in ev.outcomes.items():
@@ -317,6 +320,14 @@ def results_dict(ev: Evaluation, checked: Checked, generated_at: str | None = No
            "requirements": reqs, "cases": cases, "model_under_test": _finite(model_identity())}
     if coverage is not None:
         out["coverage"] = _finite(coverage)
+    if getattr(ev, "mutation", None) is not None:
+        out["mutation"] = _finite(ev.mutation)
+    try:
+        from thsa_verify.verification.evidence.credibility import credibility
+
+        out["credibility"] = _finite(credibility())
+    except Exception as exc:  # the report still renders; it says why the section is empty
+        out["credibility"] = {"error": f"{type(exc).__name__}: {exc}", "calibrated": [], "cross": None}
     return out
 
 
@@ -418,7 +429,10 @@ def run_requirements(checked: Checked, *, evidence: Evidence | None = None, jobs
     mutated = None
     if mutation is not None:
         mutated = mutation(sorted(selected), outcomes)
-    return evaluate(checked, outcomes, set(only) if only else None, exploration, statistical, mutated)
+    ev = evaluate(checked, outcomes, set(only) if only else None, exploration, statistical,
+                  None if mutated is None else mutated["requirements"])
+    ev.mutation = mutated
+    return ev
 
 
 def ensure_writable(out: Path) -> Path:

@@ -30,12 +30,23 @@ mutants:
     fault: >-
       The no-back's disk-spring preload stack has relaxed (or a spring was left out): F_p = 250 N instead of 500 N,
       so the no-back's friction disks carry less normal force at small loads and the load path's free play grows.
+    equivalent: >-
+      The preload acts only while |F_L| < 2 F_p (eq. 7), 1 kN nominal, 0.5 kN here: below it the disk springs, not the
+      load, press the friction disks. The evidence moves by less than its resolution (verify mutate figures: PER-001
+      worst E_vmax 35.138 -> 35.138 %, E_vmean 0.496 -> 0.498 % of 1 %; SAF-011 worst detection travel 4.297 -> 4.310 mm of
+      5.5 mm; SAF-002 secondary path peak 77.8 -> 77.1 kN, required >= 29 kN; hold drift 0 um at +/-40 kN), and no requirement
+      states a behaviour at loads below 1 kN, so it violates no requirement's intent.
   - id: disk-friction-low
     title: No-back friction disks 40 % less friction
     change: {scale: {noback.mu_s: 0.6, noback.mu_c: 0.6}}
     fault: >-
       Contaminated (oiled) or worn no-back friction disks: static and kinetic friction 0.6 x nominal, so the no-back
       holds a smaller share of the back-driving torque of an aiding load.
+    equivalent: >-
+      At 0.6 x friction the no-back still holds the limit load: hold drift 0.0 um at +40 kN and -40 kN (required <= 10 um),
+      and tracking moves by 0.04 % (PER-001 worst E_vmax 35.138 -> 35.176 % of 40 %); irreversibility is first lost between
+      0.3 x (drift 0 um) and 0.2 x (83 mm), the oiled-disk mutant below, which kills THSA-SAF-003. A 40 % friction loss is
+      within the design's margin, not a violation of any requirement's intent.
   - id: pawl-clearance-x3
     title: Ratchet pawl clearance 3 x nominal
     change: {scale: {noback.clearance: 3.0}}
@@ -48,6 +59,12 @@ mutants:
     fault: >-
       The jam monitor's RVDT / motor speed discrepancy threshold is configured at 30 r/min instead of 10 r/min
       (a units or scaling error in the EMCU software): a jam is seen later or only through the position criterion.
+    equivalent: >-
+      Every jam of the evidence is still detected by the jam monitor at the same instant (SAF-011 worst detection time
+      0.2928 s of 0.4 s and travel 4.297 mm of 5.5 mm, unchanged; SAF-012 0.0048 s of 0.2 s, unchanged): its position
+      criterion (2 deg of motor / RVDT angle discrepancy) fires then whatever the speed threshold, and no nominal run comes
+      near either criterion (SAF-004: 0 false alarms). It violates no requirement's intent; it shows that on these cases the
+      speed criterion is not the one that detects.
   - id: lvdt-persistence-x10
     title: Load path monitor persistence 10 x nominal
     change: {scale: {monitor.lvdt_time_threshold: 10.0}}

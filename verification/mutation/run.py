@@ -114,6 +114,27 @@ def constant_metrics(verdicts_by_run: Mapping[str, object], rid: str) -> list[st
     return sorted(m for m, vals in seen.items() if count[m] >= 2 and len(vals) == 1)
 
 
+def worst_values(ev, nominal_ev) -> dict:
+    """{requirement: {metric: [shipped worst value, mutant worst value]}}: per numeric criterion metric, the
+    value on the case with the smallest margin, on the shipped model and on the mutant (the figures an
+    equivalence claim rests on)."""
+    out: dict = {}
+    for rid, v in sorted(ev.by_id.items()):
+        base = nominal_ev.by_id.get(rid)
+        for side, verdict in ((0, base), (1, v)):
+            if verdict is None:
+                continue
+            best: dict = {}
+            for c in verdict.criteria:
+                if _numeric(c.value) and c.normalised is not None and not c.case.startswith(("exploration", "campaign:", "mutation")):
+                    m = c.criterion.metric
+                    if m not in best or c.normalised < best[m][0]:
+                        best[m] = (c.normalised, round(float(c.value), 6))
+            for m, (_n, val) in best.items():
+                out.setdefault(rid, {}).setdefault(m, [None, None])[side] = val
+    return out
+
+
 def kill_matrix(checked: Checked, mutants: list[Mutant], outcomes: Mapping[str, Mapping[str, CaseOutcome]],
                 only: set[str] | None = None) -> dict:
     """The JSON of ``verify mutate``: per requirement its killers, per mutant its kills (module docstring)."""
@@ -129,7 +150,7 @@ def kill_matrix(checked: Checked, mutants: list[Mutant], outcomes: Mapping[str, 
         margins = {rid: (None if v.margin is None else round(v.margin, 6)) for rid, v in sorted(ev.items())}
         muts[m.id] = {"title": m.title, "fault": m.fault, "change": m.describe(), "kills": kills,
                       "equivalent": m.equivalent, "gap": not kills and m.equivalent is None,
-                      "errors": errors, "margins": margins,
+                      "errors": errors, "margins": margins, "figures": worst_values(evs[m.id], evs[NOMINAL]),
                       "failed_criteria": {rid: sorted({f"{c.case}: {c.reason}" for c in v.criteria if c.status == FAIL})
                                           for rid, v in sorted(ev.items()) if rid in kills}}
     kids = children_of(checked.requirements)
