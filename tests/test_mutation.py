@@ -55,8 +55,8 @@ def test_kills_gaps_and_constant_metrics_on_fake_outcomes():
     # SAF-002's STL criteria (issue 15) are judged on monitor records: passing ones on every outcome
     stl = {c.key: {"status": "pass", "robustness": 1.0} for c in checked.by_id["THSA-SAF-002"].criteria
            if getattr(c, "compiled", None) is not None}
-    nominal = {c: _outcome(c, stl, brake_engage_skew_s=0.0, **good) for c in cases}
-    late = {c: _outcome(c, stl, brake_engage_skew_s=0.05, **good) for c in cases}
+    nominal = {c: _outcome(c, stl, brake_engage_skew_worst_s=0.0008, **good) for c in cases}
+    late = {c: _outcome(c, stl, brake_engage_skew_worst_s=0.0504, **good) for c in cases}
     m_late, m_none = Mutant("late", "t", "f"), Mutant("none", "t", "f")
     res = kill_matrix(checked, [m_late, m_none], {NOMINAL: nominal, "late": late, "none": dict(nominal)},
                       only={"THSA-SAF-006", "THSA-SAF-002"})
@@ -67,7 +67,7 @@ def test_kills_gaps_and_constant_metrics_on_fake_outcomes():
     # a metric that never moves, shipped model and mutants alike, is flagged and the requirement cannot fail
     res = kill_matrix(checked, [m_none], {NOMINAL: nominal, "none": dict(nominal)}, only={"THSA-SAF-006"})
     r = res["requirements"]["THSA-SAF-006"]
-    assert r["constant_metrics"] == ["brake_engage_skew_s"] and r["verdict"] == "evidence cannot fail"
+    assert r["constant_metrics"] == ["brake_engage_skew_worst_s"] and r["verdict"] == "evidence cannot fail"
     assert res["summary"]["exit_status"] == 1
 
 

@@ -121,7 +121,7 @@ def test_export_csv_and_command(tmp_path, capsys):
     rows = list(csv.DictReader(io.StringIO(to_csv(reqs))))
     assert [r["id"] for r in rows] == sorted(r.id for r in reqs)
     saf6 = {r["id"]: r for r in rows}["THSA-SAF-006"]
-    assert saf6["parents"] == "THSA-SAF-001;THSA-SAF-002" and "brake_engage_skew_s <= 0.001 s" in saf6["criteria"]
+    assert saf6["parents"] == "THSA-SAF-001;THSA-SAF-002" and "brake_engage_skew_worst_s <= 0.001 s" in saf6["criteria"]
     out = tmp_path / "x.csv"
     assert cli.main(["export", "--csv", str(out), "--reqif", str(tmp_path / "x.reqif")]) == 0
     assert out.read_text().startswith("id,title,")

@@ -8,8 +8,6 @@ import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-import os
-
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -46,10 +44,15 @@ def test_a_planted_design_defect_fails_the_suite(tmp_path):
     text = (ROOT / "model" / "parameters" / "full.yaml").read_text()
     old = 't_engage_backup: {value: 0.02, unit: s'
     assert old in text
-    (tmp_path / "full.yaml").write_text(text.replace(old, 't_engage_backup: {value: 0.07, unit: s'))
-    env = dict(os.environ, THSA_VERIFY_CONFIG_DIRS=str(tmp_path))
-    proc = subprocess.run([sys.executable, "-m", "thsa_verify.verification.cli.app", "run", "--out", str(tmp_path / "out"),
-                           "--only", "THSA-SAF-006", "--no-explore"], capture_output=True, text=True, cwd=ROOT, timeout=900, env=env)
+    # a project with the shipped requirements and cases, whose configurations folder holds the defective full.yaml
+    (tmp_path / "configurations").mkdir()
+    (tmp_path / "configurations" / "full.yaml").write_text(text.replace(old, 't_engage_backup: {value: 0.07, unit: s'))
+    (tmp_path / "thsa-verify.toml").write_text(
+        f'[project]\nname = "planted"\nrequirements = "{ROOT / "requirements"}"\ncases = "{ROOT / "verification" / "cases"}"\n'
+        'configurations = "configurations"\nreports = "out"\n')
+    proc = subprocess.run([sys.executable, "-m", "thsa_verify.verification.cli.app", "--project", str(tmp_path), "run",
+                           "--out", str(tmp_path / "out"), "--only", "THSA-SAF-006", "--no-explore"],
+                          capture_output=True, text=True, cwd=tmp_path, timeout=900)
     assert proc.returncode == 1, proc.stdout[-1500:] + proc.stderr[-1500:]
     reqs = {r["id"]: r for r in json.loads((tmp_path / "out" / "results.json").read_text())["requirements"]}
     assert reqs["THSA-SAF-006"]["status"] == "fail" and "brake_engage_skew_worst_s = 0.05" in reqs["THSA-SAF-006"]["reason"]

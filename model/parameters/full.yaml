@@ -43,7 +43,7 @@ parameters:
     k_p:      {value: 1.0e4, unit: N*m/deg, source: Table 2}
     d_p:      {value: 850.0, unit: N*m*s/rad, source: Table 2}
     omega_st: {value: 15.0, unit: r/min, source: Table 2}
-    mu_s:     {value: 7.0e-3, unit: m, source: "Table 2 (friction coefficient times effective disk radius)"}
+    mu_s:     {value: 7.0e-3, unit: m, source: "Table 2 (friction coefficient times effective disk radius); design decision (THSA-SAF-004): lining specified to +/-10 % (3 sigma) after run-in, since above +14 % the breakaway at the 29 kN reversal slips the torque limiter and the jam monitor fires"}
     mu_c:     {value: 4.5e-3, unit: m, source: "Table 2 (friction coefficient times effective disk radius)"}
     clearance: {value: 6.1, unit: deg, source: "assumed, calibrated: pawl circumferential clearance (screw angle). 6.1 deg = 0.20 mm of nut travel, the travel implied by both engagement delays of the paper (0.116 s at 30 mm/s^2 in Table 3, 0.404 s at 2.5 mm/s^2 in Table 4); with the speed loop's lag here it delays t_fb,l by 0.32 s in 5.2 and gives t_fb,l = 1.127 s in 5.1 (tools/calibrate.py clearance). The text's '40 ms' is read as a typo for Table 4's 0.4 s", calibrated: {against: "Table 4 t_fb,l shift between its rows (0.404 s) and Table 3 t_fb,l", method: "one-at-a-time sweep (tools/calibrate.py clearance)"}, uncertainty: {plus_minus: 1.0, unit: deg, basis: "the sweep's t_fb,l moves 0.05 s per deg, the tables give clocks to 0.01 s"}}
     T_block:  {value: 0.6, unit: N*m, source: "assumed: pawl strain-gauge threshold above which a ratchet counts as blocked; above the freewheel friction T_rw, which alone can keep a pawl lightly loaded"}

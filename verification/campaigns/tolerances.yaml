@@ -27,10 +27,17 @@ scenarios:
   - hold-tension-limit-load
   - hold-compression-limit-load
 parameters:
-  noback.mu_s:     {distribution: normal, tolerance: 20%, reason: "friction disk lining, static; 3 sigma = 20 %"}
-  noback.mu_c:     {distribution: normal, tolerance: 20%, reason: "friction disk lining, kinetic; 3 sigma = 20 %"}
+  # Design decision (THSA-SAF-004, issue 11): the lining is specified to 10 % (3 sigma) after run-in, not 20 %. At 20 % the
+  # campaign found P(false alarm) ~0.06: above +14 % mu_s the no-back's breakaway at the 5.2 reversal (29 kN) exceeds the
+  # torque limiter setting, the limiter slips ~1.7 deg and the jam monitor's position criterion fires. The setting cannot
+  # rise instead: the thrust it lets through a jam must stay under the load-path monitor threshold (THSA-SAF-011).
+  noback.mu_s:     {distribution: normal, tolerance: 10%, reason: "friction disk lining, static; 3 sigma = 10 % (specified, with a run-in of the disks before acceptance test)"}
+  noback.mu_c:     {distribution: normal, tolerance: 10%, reason: "friction disk lining, kinetic; 3 sigma = 10 % (same specification)"}
   noback.F_p:      {distribution: uniform, tolerance: 10%, reason: "disk spring preload, set at assembly"}
   load_path.b_pb:  {distribution: uniform, bounds: [0.65, 0.85], reason: "load-path backlash within its drawing tolerance (mm)"}
   load_path.k_p_u: {distribution: triangular, tolerance: 15%, reason: "upper no-back contact stiffness"}
   load_path.k_p_l: {distribution: triangular, tolerance: 15%, reason: "lower no-back contact stiffness"}
   screw.f_c:       {distribution: uniform, tolerance: 20%, reason: "ball screw-nut Coulomb friction, lubrication and wear"}
+  # A fitted stand-in with no physical basis in eq. 7 (model/parameters/full.yaml: calibrated, uncertainty): carried over its
+  # declared range so no verdict rests on the one value fitted to Table 3 (issue 11).
+  load_path.d_ds:  {distribution: uniform, bounds: [2.0e4, 8.0e4], reason: "disk-spring stack damping (interleaf friction), a stand-in calibrated to Table 3's 31.8 %"}
