@@ -40,4 +40,4 @@ parameters:
   screw.f_c:       {distribution: uniform, tolerance: 20%, reason: "ball screw-nut Coulomb friction, lubrication and wear"}
   # A fitted stand-in with no physical basis in eq. 7 (model/parameters/full.yaml: calibrated, uncertainty): carried over its
   # declared range so no verdict rests on the one value fitted to Table 3 (issue 11).
-  load_path.d_ds:  {distribution: uniform, bounds: [2.0e4, 8.0e4], reason: "disk-spring stack damping (interleaf friction), a stand-in calibrated to Table 3's 31.8 %"}
+  load_path.d_ds:  {distribution: uniform, bounds: [20000.0, 80000.0], reason: "disk-spring stack damping (interleaf friction), a stand-in calibrated to Table 3's 31.8 %"}
