@@ -1,0 +1,108 @@
+"""Issue 11: honest statuses, review stamps over the parameters an item depends on, scope decisions,
+calibrated parameters with their provenance."""
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+from thsa_verify.verification.evidence.evaluate import ERROR, INCONCLUSIVE, PASS, FAIL, exploration_status, samples_needed
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def test_exploration_statuses_say_what_is_missing():
+    assert exploration_status({"falsified": True, "counterexample": "x.yaml"})[0] == FAIL
+    st, why = exploration_status({"falsified": False, "search_examples": 0, "invalid": 40, "budget": 40,
+                                  "invalid_reasons": ["motor speed left its physical range"]})
+    assert st == ERROR and "all 40 generated scenarios diverged" in why and "motor speed" in why
+    st, why = exploration_status({"falsified": False, "search_examples": 12, "invalid": 28, "budget": 40})
+    assert st == INCONCLUSIVE and "12 valid examples" in why and "needs at least 20" in why
+    assert exploration_status({"falsified": False, "search_examples": 39, "invalid": 1, "budget": 40})[0] == PASS
+
+
+def test_samples_needed_to_demonstrate_a_target():
+    assert samples_needed(1e-3, 0.95) == 2995  # the campaign spec's own comment
+    assert samples_needed(0.6, 0.95) == 4
+    assert samples_needed(0.1, 0.95, failures=2) > samples_needed(0.1, 0.95)
+
+
+def test_a_kernel_event_overflow_is_an_error_not_a_verdict(monkeypatch):
+    from thsa_verify.verification.evidence import case_run
+    from thsa_verify.verification.evidence.cases import load_case
+    from thsa_verify.verification.evidence.runner import run_one
+
+    real = case_run.simulate
+
+    def overflowing(*a, **kw):
+        res = real(*a, **kw)
+        res.summary["overflow"] = 1.0
+        return res
+
+    monkeypatch.setattr(case_run, "simulate", overflowing)
+    oc = run_one(case_run.run_case, load_case("track-up-tension"))
+    assert oc.status == "error" and "event buffer overflowed" in oc.reason
+
+
+def _item(d: Path, extra: str) -> Path:
+    f = d / "THSA-TST-001.yaml"
+    f.write_text("id: THSA-TST-001\ntitle: t\ntext: The THSA shall hold.\nrationale: r\ntype: safety\nlevel: system\n"
+                 "method: inspection\nsource: s\n" + extra)
+    return f
+
+
+def test_a_review_stamp_covers_the_parameters_the_item_depends_on(tmp_path, monkeypatch):
+    from thsa_verify.verification.requirements.fingerprint import review_stamp
+    from thsa_verify.verification.requirements.items import load_requirements
+
+    (tmp_path / "req").mkdir()
+    _item(tmp_path / "req", "depends_on: [gearbox.T_tl]\n")
+    (r,) = load_requirements(tmp_path / "req").requirements
+    before = review_stamp(r)
+    conf = tmp_path / "conf"
+    conf.mkdir()
+    text = (ROOT / "model" / "parameters" / "full.yaml").read_text()
+    old = "T_tl:     {value: 185.0,"
+    assert old in text
+    (conf / "full.yaml").write_text(text.replace(old, "T_tl:     {value: 200.0,"))
+    monkeypatch.setenv("THSA_VERIFY_CONFIG_DIRS", str(conf))
+    assert review_stamp(r) != before  # the limiter re-set: the item is suspect until reviewed
+    (conf / "full.yaml").write_text(text)
+    assert review_stamp(r) == before
+
+
+def test_scope_decisions_are_parsed_and_checked(tmp_path):
+    from thsa_verify.verification.requirements.items import load_requirements
+
+    (tmp_path / "a").mkdir()
+    _item(tmp_path / "a", "scope_decision:\n  counterexample: found.yaml\n  old: o\n  new: n\n  reason: why\n")
+    (r,) = load_requirements(tmp_path / "a").requirements
+    assert r.scope_decisions == ({"counterexample": "found.yaml", "old": "o", "new": "n", "reason": "why"},)
+    (tmp_path / "b").mkdir()
+    _item(tmp_path / "b", "scope_decision:\n  - counterexample: found.yaml\n    old: o\n")
+    probs = [str(p) for p in load_requirements(tmp_path / "b").problems if p.level == "error"]
+    assert any("needs a non-empty new, reason" in p and "THSA-TST-001.yaml" in p for p in probs)
+
+
+def test_the_shipped_narrowed_items_carry_their_scope_decisions():
+    from thsa_verify.verification.requirements.items import load_requirements
+
+    reqs = {r.id: r for r in load_requirements(ROOT / "requirements").requirements}
+    for rid in ("THSA-PER-001", "THSA-SAF-011"):
+        (d,) = reqs[rid].scope_decisions
+        assert (ROOT / d["counterexample"]).is_file() and d["old"] != d["new"]
+
+
+def test_every_fitted_parameter_declares_what_it_was_fitted_against_and_its_uncertainty():
+    from thsa_verify.verification.evidence.credibility import calibrated_parameters
+
+    rows = {r["key"]: r for r in calibrated_parameters("full")}
+    assert {"gearbox.eta", "noback.clearance", "control.a_cmd", "control.omega_c", "load_path.d_ds"} <= set(rows)
+    for r in rows.values():
+        assert r["against"] and r["method"] and r["uncertainty"], r["key"]
+    import yaml
+
+    raw = yaml.safe_load((ROOT / "model" / "parameters" / "full.yaml").read_text())["parameters"]
+    said = {f"{g}.{k}" for g, entries in raw.items() for k, spec in entries.items() if "calibrated" in spec["source"]}
+    assert said <= set(rows)  # none says "calibrated" in its prose only
