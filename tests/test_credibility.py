@@ -29,18 +29,19 @@ def test_samples_needed_to_demonstrate_a_target():
 
 
 def test_a_kernel_event_overflow_is_an_error_not_a_verdict(monkeypatch):
+    from thsa_verify.model import simulator
     from thsa_verify.verification.evidence import case_run
     from thsa_verify.verification.evidence.cases import load_case
     from thsa_verify.verification.evidence.runner import run_one
 
-    real = case_run.simulate
+    real = simulator.simulate
 
     def overflowing(*a, **kw):
         res = real(*a, **kw)
         res.summary["overflow"] = 1.0
         return res
 
-    monkeypatch.setattr(case_run, "simulate", overflowing)
+    monkeypatch.setattr(simulator, "simulate", overflowing)  # the built-in model under test calls it
     oc = run_one(case_run.run_case, load_case("track-up-tension"))
     assert oc.status == "error" and "event buffer overflowed" in oc.reason
 
