@@ -67,6 +67,8 @@ METRIC_NEEDS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "freeze_stopping_distance_mm": ((), ("frozen", "det_time", "x_freeze", "x_detect")),
     "detection_travel_mm": (("rvdt_speed_rpm",), ("det_time",)),
     "false_alarms": ((), ("det_time",)), "brake_engage_skew_s": ((), ("brake1_time", "brake2_time")),
+    "brake_engage_skew_worst_s": ((), ("brake1_time", "brake2_time")), "peak_ball_torque_Nm": ((), ("peak_T_bs",)),
+    "E_shaper_max_pct": (_TRACK + ("speed_ref_mm_s",), ()), "E_drive_max_pct": (_TRACK + ("speed_ref_mm_s",), ()),
 }
 
 FROZEN_SPEED_RAD_S = 0.5  # the kernel's "drive stopped" test for the freeze position (model/drivetrain.py)
