@@ -125,12 +125,21 @@ def _did_you_mean(key: str, known) -> str:
     return did_you_mean(key, known)
 
 
+class _Calibrated(BaseModel):
+    """What a fitted parameter was fitted against and how (issue 11: calibration kept apart from validation)."""
+    model_config = ConfigDict(extra="forbid")
+    against: Annotated[str, Field(min_length=1)]
+    method: Annotated[str, Field(min_length=1)]
+
+
 class _Entry(BaseModel):
-    """One parameter: ``{value, unit, source}``."""
+    """One parameter: ``{value, unit, source}``, and for a fitted one ``calibrated`` and its ``uncertainty``."""
     model_config = ConfigDict(extra="forbid")
     value: Annotated[float, Field(strict=True, allow_inf_nan=False)]
     unit: str
     source: Annotated[str, Field(min_length=1)]
+    calibrated: _Calibrated | None = None
+    uncertainty: dict | None = None
 
 
 class _ParameterFile(BaseModel):
