@@ -23,12 +23,13 @@ CHANNEL_UNITS: dict[str, str] = {
     "torque_limiter_slip_deg": "deg", "primary_path_force_N": "N", "secondary_path_force_N": "N",
     "brake_engaged": "-", "screw_torque_Nm": "N*m", "noback_axial_mm": "mm", "noback_upper_normal_N": "N",
     "noback_lower_normal_N": "N", "frozen": "-", "speed_discrepancy_rpm": "r/min", "screw_axial_mm": "mm",
+    "speed_ref_mm_s": "mm/s",
 }
 INPUT_CHANNELS = ("speed_cmd_mm_s", "load_force_N")  # the master knows what it applied
 
 # Run-wide figures (SimResult.summary keys the metrics read) and their SI units.
 FIGURE_UNITS: dict[str, str] = {
-    "peak_cur": "A", "peak_T_em": "N*m", "peak_T_tl": "N*m", "slip_total": "rad", "peak_F_sec": "N",
+    "peak_cur": "A", "peak_T_em": "N*m", "peak_T_tl": "N*m", "peak_T_bs": "N*m", "slip_total": "rad", "peak_F_sec": "N",
     "peak_F_prim": "N", "max_lvdt": "m", "max_disc": "rad/s", "det_time": "s", "monitor": "-", "frozen": "-",
     "brake1_time": "s", "brake2_time": "s", "x_freeze": "m", "x_detect": "m", "post_freeze_drift": "m",
 }
@@ -36,6 +37,7 @@ FIGURE_UNITS: dict[str, str] = {
 # Channels from which each figure can be rebuilt (None: it cannot; the model must give it).
 FIGURE_FROM: dict[str, tuple[str, ...] | None] = {
     "peak_cur": ("motor_current_A",), "peak_T_em": ("motor_torque_Nm",), "peak_T_tl": ("screw_torque_Nm",),
+    "peak_T_bs": None,  # the ball contact torque is not logged: the model must give the figure
     "slip_total": ("torque_limiter_slip_deg",), "peak_F_sec": ("secondary_path_force_N",),
     "peak_F_prim": ("primary_path_force_N",), "max_lvdt": ("lvdt_secondary_mm", "lvdt_nut_mm", "frozen"),
     "max_disc": ("speed_discrepancy_rpm", "frozen"), "det_time": ("frozen",),
