@@ -69,7 +69,7 @@ scope_decision:
       reaching 46 %); the shaper does not follow them by design, so they were taken out of scope (commit 66e3fa3).
       The quadrant cases then still commanded 30 mm/s^2 ramps, outside the new scope: issue 11 moved them to 26 mm/s^2.
 depends_on: [control.a_cmd, control.omega_c, control.speed_gain_scale]
-reviewed: 41e4201b0d56b14b
+reviewed: 473d2c29dedbf7e9
 exploration:
   strategy: tracking
   duration_s: [6, 10]
