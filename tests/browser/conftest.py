@@ -103,6 +103,8 @@ def _campaign_page(out: Path) -> Path:
 def _diagnosis_page(out: Path) -> Path | None:
     import numpy as np
 
+    import jinja2
+
     from thsa_verify.reports.diagnosis_report import write_diagnosis
 
     t = np.arange(0, 2.0, 0.001)
@@ -130,8 +132,8 @@ def _diagnosis_page(out: Path) -> Path | None:
     path = out / "diagnosis.html"
     try:
         write_diagnosis(path, result, {"t": t, "measured": ch, "baseline": ch, "extended": ch}, disc, meta)
-    except (KeyError, TypeError, ValueError):  # the diagnosis report's inputs changed shape: its own tests say how
-        return None
+    except (KeyError, TypeError, ValueError, jinja2.exceptions.UndefinedError):
+        return None  # the diagnosis report's inputs changed shape: its own tests say how
     return path
 
 
