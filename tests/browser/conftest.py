@@ -119,13 +119,17 @@ def _diagnosis_page(out: Path) -> Path | None:
             "concentration": {"peak_window_s": [0.5, 0.6], "peak_share": 0.4, "window_s": 0.1},
             "noise": {"motor_current_A": {"marginal_sigma": 0.05, "white_sigma": 0.05, "ar": [0.1]}}}
     keys = ("I_mo_A", "I_ma_A", "E_vmax_pct", "E_vmean_pct", "t_bf_l_s", "t_bf_u_s", "t_fb_l_s", "t_fb_u_s")
-    entry = {"channels": {"motor_current_A": {"fit_pct": 90.0, "nrmse": 0.1, "max_error": 1.0}},
-             "heldout_rmse": {"motor_current_A": 0.1}, "heldout_error": 2.0, "indexes": {k: None for k in keys}}
+    entry = {"channels": {"motor_current_A": {"fit_pct": 90.0, "nrmse": 0.1, "max_error": 1.0, "fit_flag": None}},
+             "heldout_noise_units": {"motor_current_A": 1.1}, "heldout_error": 2.0, "indexes": {k: None for k in keys}}
     result = {"causes": [{"effect": "noback_stribeck", "parameters": {"x": 1.0}, "intervals": {"x": [0.9, 1.1]},
                           "evidence": {"physics": "friction", "delta_bic": 50.0, "null_threshold": 1.0, "cv_gain": 0.5,
                                        "signature": {"share_in_expected": 0.9, "expected_windows": ["steady"], "enrichment": 2.0},
                                        "ambiguous_with": [], "kind": "physical effect"}}],
-              "candidates": [], "gain": {"baseline": entry, "extended": {**entry, "heldout_reduction_pct": 50.0},
+              "headline": "Cause: noback_stribeck", "dropped": [],
+              "unexplained": None,
+              "calibration": [{"key": "gearbox.eta", "file_value": 0.625, "value": 0.7, "interval": [0.69, 0.71], "unit": "-",
+                               "bounds": [0.5, 0.85], "reason": "efficiency", "at_bound": False}],
+              "candidates": [], "gain": {"baseline": entry, "calibrated": entry, "extended": {**entry, "heldout_reduction_pct": 50.0},
                                          "measured": {"indexes": {k: None for k in keys}}}}
     meta = {"data": "rig.csv", "base": "baseline", "duration_s": 2.0, "rate_hz": 1000.0, "seed": 0, "wall_s": 1.0,
             "jobs": 1, "when": "2026-01-01 00:00 UTC"}
