@@ -5,7 +5,6 @@ reports package does not depend on the diagnosis code.
 """
 from __future__ import annotations
 
-import io
 import math
 from pathlib import Path
 from typing import Any, Mapping, Sequence
@@ -18,17 +17,18 @@ from matplotlib.figure import Figure  # noqa: E402
 from jinja2 import Environment, FileSystemLoader, StrictUndefined  # noqa: E402
 from markupsafe import Markup  # noqa: E402
 
+from thsa_verify.reports.provenance import collect  # noqa: E402
+from thsa_verify.reports.svg import inline_svg  # noqa: E402
+
 TEMPLATES = Path(__file__).resolve().parent / "templates"
 MAX_POINTS = 3000
 CHANNELS = (("trim_speed_mm_s", "Trim speed", "mm/s"), ("motor_current_A", "Motor current", "A"))
 STYLE = {"svg.hashsalt": "thsa-verify-diagnosis", "svg.fonttype": "none", "font.size": 8, "path.simplify": True}
 
 
-def _svg(fig: Figure) -> Markup:
-    buf = io.StringIO()
-    fig.savefig(buf, format="svg", metadata={"Date": None})
-    s = buf.getvalue()
-    return Markup(s[s.index("<svg"):])  # produced by matplotlib from numbers only
+def _svg(fig: Figure, name: str) -> Markup:
+    """The figure as inline SVG whose ids are unique on the page (prefixed ``diag-NAME``)."""
+    return Markup(inline_svg(fig, f"diag-{name}"))  # produced by matplotlib from numbers only
 
 
 def _stride(n: int) -> int:
@@ -62,7 +62,7 @@ def overlay_svg(series: Mapping[str, Any]) -> Markup:
         ax.grid(True, linewidth=0.3)
         ax.set_xlabel("time (s)")
         fig.tight_layout()
-        return _svg(fig)
+        return _svg(fig, "overlay")
 
 
 def residual_svg(series: Mapping[str, Any]) -> Markup:
@@ -83,7 +83,7 @@ def residual_svg(series: Mapping[str, Any]) -> Markup:
             ax.legend(loc="upper right", fontsize=6, frameon=False)
         axes[-1].set_xlabel("time (s)")
         fig.tight_layout()
-        return _svg(fig)
+        return _svg(fig, "residual")
 
 
 def signature_svg(before: Mapping[str, Mapping], after: Mapping[str, Mapping]) -> Markup:
@@ -104,7 +104,7 @@ def signature_svg(before: Mapping[str, Mapping], after: Mapping[str, Mapping]) -
             ax.set_title(f"{ch}: residual energy enrichment", loc="left", fontsize=8)
             ax.legend(fontsize=6, frameon=False)
         fig.tight_layout()
-        return _svg(fig)
+        return _svg(fig, "signature")
 
 
 def acf_svg(white: Mapping[str, Mapping], white_ext: Mapping[str, Mapping]) -> Markup:
@@ -122,7 +122,7 @@ def acf_svg(white: Mapping[str, Mapping], white_ext: Mapping[str, Mapping]) -> M
             ax.grid(True, linewidth=0.3)
             ax.legend(fontsize=6, frameon=False)
         fig.tight_layout()
-        return _svg(fig)
+        return _svg(fig, "acf")
 
 
 def _num(x: Any, nd: int = 4) -> str:
@@ -154,7 +154,9 @@ def render_diagnosis(result: Mapping[str, Any], series: Mapping[str, Any], discr
     }
     index_keys: Sequence[str] = ("I_mo_A", "I_ma_A", "E_vmax_pct", "E_vmean_pct", "t_bf_l_s", "t_bf_u_s", "t_fb_l_s", "t_fb_u_s")
     return environment().get_template("diagnosis.html.j2").render(
-        result=result, discrepancy=discrepancy, meta=meta, plots=plots, index_keys=index_keys)
+        result=result, discrepancy=discrepancy, meta=meta, plots=plots, index_keys=index_keys,
+        prov=collect(config_names=[str(meta.get("base") or "")] if meta.get("base") else (),
+                     extra={"measured data": str(meta.get("data", ""))}))
 
 
 def write_diagnosis(path: Path, result, series, discrepancy, meta) -> None:

@@ -9,7 +9,7 @@ import pytest
 from conftest import FAIL_ID, PLANTED_LIMIT_A, SUSPECT_ID
 
 PAGES = ("traceability", "coverage", "campaign", "diagnosis")
-OWN = ("traceability", "coverage", "campaign")  # the diagnosis page's ids and provenance are its own module's tests
+OWN = PAGES  # every report: unique ids, provenance
 
 
 class _Ids(HTMLParser):
