@@ -69,8 +69,20 @@ KNOWN_OPEN = {  # a documented failure, kept visible (strict: it must start pass
 }
 
 
-@pytest.mark.parametrize("effect", [pytest.param(e, marks=pytest.mark.xfail(strict=True, reason=KNOWN_OPEN[e]))
-                                    if e in KNOWN_OPEN else e for e in PHYSICAL])
+# One diagnosis on a drawn rig takes 1-3 min on this machine: the default suite hides the pawl clearance (the
+# paper's principal effect, with the report written); the other five effects run with `pytest -m slow`
+# (about 10 min), and tools/bench_diagnose_rig.py draws 50 records.
+IN_DEFAULT_SUITE = ("noback_rotary_backlash",)
+
+
+def _marks(e: str) -> list:
+    marks = [] if e in IN_DEFAULT_SUITE else [pytest.mark.slow]
+    if e in KNOWN_OPEN:
+        marks.append(pytest.mark.xfail(strict=True, reason=KNOWN_OPEN[e]))
+    return marks
+
+
+@pytest.mark.parametrize("effect", [pytest.param(e, marks=_marks(e)) for e in PHYSICAL])
 def test_hidden_effect_on_a_drawn_rig_is_named_first_and_recovered(tmp_path, capsys, effect):
     path, d = rig_record(tmp_path, f"rig {effect}", effect)
     out_dir = tmp_path / "out"
