@@ -100,10 +100,8 @@ def _campaign_page(out: Path) -> Path:
     return write_campaign_report(folder, res, {"R-1": names})
 
 
-def _diagnosis_page(out: Path) -> Path | None:
+def _diagnosis_page(out: Path) -> Path:
     import numpy as np
-
-    import jinja2
 
     from thsa_verify.reports.diagnosis_report import write_diagnosis
 
@@ -134,16 +132,14 @@ def _diagnosis_page(out: Path) -> Path | None:
     meta = {"data": "rig.csv", "base": "baseline", "duration_s": 2.0, "rate_hz": 1000.0, "seed": 0, "wall_s": 1.0,
             "jobs": 1, "when": "2026-01-01 00:00 UTC"}
     path = out / "diagnosis.html"
-    try:
-        write_diagnosis(path, result, {"t": t, "measured": ch, "baseline": ch, "extended": ch}, disc, meta)
-    except (KeyError, TypeError, ValueError, jinja2.exceptions.UndefinedError):
-        return None  # the diagnosis report's inputs changed shape: its own tests say how
+    # No fallback: if the diagnosis report's inputs change shape, this fixture must fail, not skip the page.
+    write_diagnosis(path, result, {"t": t, "measured": ch, "baseline": ch, "extended": ch}, disc, meta)
     return path
 
 
 @pytest.fixture(scope="session")
 def reports(tmp_path_factory) -> dict:
-    """Paths of the four reports (diagnosis None if it cannot be rendered from the fixed inputs) and the results."""
+    """Paths of the four reports and the results."""
     from thsa_verify.verification.evidence.runner import run_requirements, write_artifacts
     from thsa_verify.verification.requirements.integrity import check
 

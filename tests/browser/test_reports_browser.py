@@ -28,10 +28,7 @@ class _Ids(HTMLParser):
 
 
 def _page(reports, name) -> Path:
-    path = reports[name]
-    if path is None:
-        pytest.skip(f"the {name} report could not be rendered from the fixed test inputs")
-    return path
+    return reports[name]
 
 
 @pytest.mark.parametrize("name", PAGES)
