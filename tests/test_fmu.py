@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 import yaml
 
-fmpy = pytest.importorskip("fmpy")
-pytest.importorskip("pythonfmu")
+import fmpy  # noqa: E402,F401  (the test extra installs FMPy and pythonfmu: a missing one is an error, not a skip)
+import pythonfmu  # noqa: E402,F401
 
 from thsa_verify.model.params import resolve  # noqa: E402
 from thsa_verify.model.scenario import Fault, Scenario  # noqa: E402
@@ -25,9 +25,7 @@ from thsa_verify.verification.evidence.cases import parse_case  # noqa: E402
 from thsa_verify.verification.model_under_test import model as mut  # noqa: E402
 from thsa_verify.verification.model_under_test.fmu import FMUError, FMUModel  # noqa: E402
 from thsa_verify.verification.model_under_test.model import NotApplicable  # noqa: E402
-from thsa_verify.verification.model_under_test.stepper import CAN_STEP  # noqa: E402
 
-steps = pytest.mark.skipif(not CAN_STEP, reason="the kernel has no resumable entry point (model/drivetrain.py run_chunk)")
 
 # A short jam scenario that moves, switches a ratchet, detects, brakes and freezes within 0.6 s.
 JAM = Scenario(duration_s=0.9, command={"shape": "trapezoid", "amplitude": 15.0, "accel": 60.0, "start_s": 0.05},
@@ -74,7 +72,6 @@ def test_the_exported_fmu_is_a_valid_fmi2_co_simulation_fmu_with_units_and_initi
         assert v[key].causality == "parameter" and v[key].unit == p.unit and float(v[key].start) == p.value
 
 
-@steps
 def test_the_stepped_kernel_in_an_fmu_at_the_emcu_period_is_the_native_run_bit_for_bit(exported, tmp_path):
     """At a communication step of one EMCU period the FMU sees exactly the samples the kernel would."""
     cfg = resolve("full")
@@ -92,7 +89,6 @@ def test_the_stepped_kernel_in_an_fmu_at_the_emcu_period_is_the_native_run_bit_f
     assert nat.summary["det_time"] > 0  # the jam was detected inside the window
 
 
-@steps
 def test_a_one_millisecond_step_holds_the_inputs_and_stays_within_the_stated_tolerance(exported):
     cfg = resolve("full")
     model = FMUModel.open(exported)
@@ -107,11 +103,10 @@ def test_a_one_millisecond_step_holds_the_inputs_and_stays_within_the_stated_tol
            [e[1] for e in fmu.events if e[1].endswith(("blocked", "free"))]
 
 
-@steps
 def test_verify_run_on_the_exported_fmu_gives_the_native_verdicts(exported, tmp_path, capsys):
     only = ["--only", "THSA-SAF-003", "--no-explore", "--jobs", "1"]  # two 11 s holds under limit load, brakes engaged
-    assert main(["run", *only, "--out", str(tmp_path / "native")]) in (0, 1)
-    assert main(["run", *only, "--model", str(exported), "--out", str(tmp_path / "fmu")]) in (0, 1)
+    assert main(["run", *only, "--out", str(tmp_path / "native")]) == 0  # the shipped SAF-003 passes
+    assert main(["run", *only, "--model", str(exported), "--out", str(tmp_path / "fmu")]) == 0
     out = capsys.readouterr().out
     assert "model under test: thsa.fmu" in out
     nat = json.loads((tmp_path / "native" / "results.json").read_text())
@@ -150,7 +145,6 @@ def test_a_unit_the_fmu_does_not_declare_is_a_unit_mismatch(exported, tmp_path):
         FMUModel.open(path)
 
 
-@steps
 def test_an_error_status_of_the_fmu_is_one_message_with_its_log(exported, tmp_path, capsys):
     # 3e-5 s is no whole number of EMCU periods: the slave refuses the step with an error status.
     path = _map(exported, tmp_path, lambda m: m.update(communication_step_s=3e-5, output_interval_s=3e-5))
@@ -177,7 +171,6 @@ def _case(raw) -> object:
     return parse_case(base, Path("<test>"))
 
 
-@steps
 def test_a_model_without_a_channel_or_a_fault_gives_not_applicable_never_pass(exported, tmp_path):
     from thsa_verify.verification.evidence.evaluate import NOT_APPLICABLE
     from thsa_verify.verification.evidence.runner import outcome_from_run, run_one

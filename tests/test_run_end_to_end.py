@@ -85,7 +85,7 @@ def test_a_single_job_rerun_gives_the_same_verdicts(full_run, tmp_path):
     _, out = full_run
     full = {r["id"]: r for r in json.loads((out / "results.json").read_text())["requirements"]}
     proc = verify("run", "--out", str(tmp_path), "--only", "THSA-SAF-003", "--jobs", "1")
-    assert proc.returncode in (0, 1), proc.stderr[-2000:]
+    assert proc.returncode == 0, proc.stdout[-1500:] + proc.stderr[-2000:]  # the shipped SAF-003 passes
     (again,) = json.loads((tmp_path / "results.json").read_text())["requirements"]
     assert again["criteria"] == full["THSA-SAF-003"]["criteria"] and again["margin"] == full["THSA-SAF-003"]["margin"]
 
@@ -97,6 +97,6 @@ def test_script_title_is_escaped_in_the_real_report(tmp_path):
     p.write_text("\n".join('title: "<script>alert(1)</script> escaped title"' if line.startswith("title:") else line
                            for line in p.read_text().splitlines()) + "\n")
     proc = verify("run", "--requirements", str(reqs), "--out", str(tmp_path / "out"), "--only", "THSA-PER-002")
-    assert proc.returncode in (0, 1), proc.stderr[-2000:]
+    assert proc.returncode == 0, proc.stdout[-1500:] + proc.stderr[-2000:]  # a title is not a verdict
     html = (tmp_path / "out" / "traceability.html").read_text()
     assert "<script>alert(1)</script>" not in html and "&lt;script&gt;alert(1)&lt;/script&gt; escaped title" in html
