@@ -16,6 +16,7 @@ import pytest
 import yaml
 
 from thsa_verify.verification.campaign.spec import load_spec
+from thsa_verify.verification.cli.campaign import exit_status
 from thsa_verify.verification.campaign.run import Progress, run_campaign
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -141,7 +142,7 @@ def test_resume_completes_a_killed_campaign_without_recomputing(spec_file, refer
 
     done = subprocess.run(args + ["--resume", "--json"], cwd=ROOT, capture_output=True, text=True, timeout=180)
     verdicts = [st["verdict"]["status"] for st in reference["statistics"]["requirements"].values() if st["verdict"]]
-    assert done.returncode == (0 if all(v == "pass" for v in verdicts) else 1), done.stderr[-2000:]  # as uninterrupted
+    assert done.returncode == exit_status(verdicts), done.stderr[-2000:]  # as uninterrupted
     res = json.loads(done.stdout)
     idx = lines_of(samples)
     assert sorted(idx) == list(range(SAMPLES)) and max(Counter(idx).values()) == 1

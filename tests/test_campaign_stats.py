@@ -108,3 +108,14 @@ def test_saltelli_design_gives_sobol_indices_of_the_margin():
     assert sob["p.b"]["total"] == pytest.approx(0.01 / 1.01, abs=0.01) and abs(sob["p.c"]["total"]) < 0.005
     no = campaign_statistics(recs, keys, [Check("R-1", (), None)])["requirements"]["R-1"]
     assert no["sobol"] is None
+
+
+def test_campaign_exit_status_tells_a_shown_violation_from_a_target_not_yet_demonstrated():
+    from thsa_verify.verification.cli.campaign import exit_status
+
+    shown = statistical_verdict(30, 100, 0.1, 0.95)["status"]       # lower bound ~0.22 > 0.1
+    pending = statistical_verdict(0, 20, 0.1, 0.95)["status"]       # upper bound ~0.14 > 0.1
+    done = statistical_verdict(0, 100, 0.1, 0.95)["status"]
+    assert (shown, pending, done) == ("fail", "inconclusive", "pass")
+    assert exit_status([done, pending]) == 3 and exit_status([pending, shown]) == 1 and exit_status([done]) == 0
+    assert exit_status([]) == 0

@@ -82,9 +82,17 @@ def run(args) -> int:
 
 
 def _status(results) -> int:
-    """1 when a declared statistical target is not demonstrated, 0 otherwise."""
-    verdicts = [st["verdict"] for st in results["statistics"]["requirements"].values() if st["verdict"]]
-    return 0 if all(v["status"] == "pass" for v in verdicts) else 1
+    """`verify run`'s scheme: 1 when a declared target is shown violated (even the lower confidence bound is
+    above it), 3 when nothing is violated but some target is not yet demonstrated, 0 when every one is."""
+    return exit_status([st["verdict"]["status"] for st in results["statistics"]["requirements"].values()
+                        if st["verdict"]])
+
+
+def exit_status(statuses) -> int:
+    statuses = list(statuses)
+    if "fail" in statuses:
+        return 1
+    return 3 if any(s != "pass" for s in statuses) else 0
 
 
 # ---------------------------------------------------------------- `verify run` side
