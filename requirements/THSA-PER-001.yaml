@@ -22,6 +22,11 @@ rationale: >-
   quadrant cases command 26 mm/s^2 ramps, within the stated scope, so their error is the drive's and
   differs between aiding and opposing loads (7.9 % and 4.9 % on the shipped model), where their former
   30 mm/s^2 ramps gave 13.38 % in all four, the shaper's lag alone.
+  On the section 5.1 scenario E_vmax rests on the damping of the disk-spring stacks (load_path.d_ds, a
+  stand-in eq. 7 does not have: 70.5 % with none, 35.1 % at the fitted 4e4 N*s/m, 40 % at ~2.6e4): that
+  damping is a specified property of the component, derived requirement THSA-PER-003 (at least 3.0e4 per
+  stack, checked by its sinusoidal load test), and the tolerance campaign draws it over what that
+  specification admits, so the verdict does not rest on the fitted value.
 type: performance
 level: system
 method: test
@@ -68,8 +73,8 @@ scope_decision:
       Exploration found sustained command slopes beyond the EMCU's 26 mm/s^2 shaping (a 30 mm/s^2 triangle
       reaching 46 %); the shaper does not follow them by design, so they were taken out of scope (commit 66e3fa3).
       The quadrant cases then still commanded 30 mm/s^2 ramps, outside the new scope: issue 11 moved them to 26 mm/s^2.
-depends_on: [control.a_cmd, control.omega_c, control.speed_gain_scale]
-reviewed: 473d2c29dedbf7e9
+depends_on: [control.a_cmd, control.omega_c, control.speed_gain_scale, load_path.d_ds]
+reviewed: "3be090f7d85758c1"
 exploration:
   strategy: tracking
   duration_s: [6, 10]

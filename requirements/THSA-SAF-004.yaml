@@ -8,12 +8,25 @@ rationale: >-
   leaves a healthy actuator frozen. The count must be zero; the criterion "fewer than one alarm"
   gives a margin of +1 per case. The monitor thresholds are chosen above the nominal worst signals
   (max_speed_discrepancy_rpm, max_lvdt_variation_mm) reported by the same cases. Under manufacturing
-  tolerances (campaign `tolerances`) the no-back's static friction mu_s decides it: above +14 % of
-  nominal its breakaway torque at the 29 kN reversal of section 5.2 exceeds the torque limiter setting,
-  the limiter slips about 1.7 deg and the jam monitor's position criterion declares a jam (P(violation)
-  0.06 with a 20 % 3-sigma lining tolerance). Design decision: the lining is specified to 10 % (3 sigma)
-  after a run-in of the disks, which puts +14 % at 4.2 sigma; raising the limiter setting instead would
-  let a jam's thrust past the load-path monitor threshold (THSA-SAF-011 requires the jam monitor).
+  tolerances (campaign `tolerances`) the torque budget at the 29 kN reversal of section 5.2 decides it:
+  the no-back's breakaway (static friction mu_s) plus the screw-nut friction (f_c, eq. 5) must stay
+  under the torque limiter setting T_tl = 185 N*m, else the limiter slips about 1.7 deg and the jam
+  monitor's position criterion (2 deg) declares a jam. Budget on the shipped model (5.2, dt 5e-5 s):
+  with f_c nominal the limiter first slips at mu_s +10 % and the alarm fires from +11 %; with f_c at
+  +20 % (its tolerance) it slips from +8 % (0.002 deg) and the alarm fires from +9.3 %. The first
+  decision (lining 10 % at 3 sigma, truncated there) left that corner inside the tolerance box: 2/3000
+  false alarms, mu_s +9.2-9.7 % with f_c +19.5-20 %. Decision, with f_c in the budget: the breakaway
+  torque of every no-back is measured at acceptance after the run-in of its disks, at the reference
+  load, and a unit above nominal +7 % is run in again or gets new disks; with 1 % for the uncertainty of
+  that measurement no accepted unit exceeds +8 %, where even f_c +20 % only touches the setting (0.002
+  deg, no alarm; 1.3 points of mu_s short of the alarm). The lining process itself stays at 10 %
+  (3 sigma): the screen, not a tighter lining, takes the high tail (about 2 % of units, z > 2.1, on
+  the high side). Not chosen: raising T_tl (195 N*m would put the 5.2 alarm at mu_s +14.5 % but lets a jam
+  thrust deflect the primary path 2.38 mm, past the 2.3 mm LVDT threshold, and at 200 N*m the tie bar
+  starts to carry the jam thrust, so a jam would be attributed to the load path, against
+  THSA-SAF-011); tightening f_c (wear and lubrication, it cannot be screened at acceptance, and
+  f_c +20 % moves the alarm by only 1.7 points of mu_s). The limiter setting is taken at its nominal
+  value: its own setting tolerance is not in the campaign and would come out of the same budget.
 type: safety
 level: system
 method: test
@@ -30,7 +43,8 @@ verified_by:
   - track-down-tension
   - track-up-compression
   - track-down-compression
-reviewed: 698933e8a1fe15ff
+depends_on: [gearbox.T_tl, noback.mu_s, screw.f_c, monitor.jam_angle_threshold, monitor.jam_speed_threshold, monitor.lvdt_threshold]
+reviewed: "74c3772b98f8afab"
 exploration:
   strategy: nominal
   duration_s: [5, 10]

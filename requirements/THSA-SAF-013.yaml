@@ -16,8 +16,17 @@ rationale: >-
   uncontrolled displacement"). The thresholds are assumed engineering allocations at the nut, not
   values read from the model; the aircraft's flutter analysis would set the real ones from the
   surface geometry, which the paper does not give. 0.05 mm for the braked hold (1.5 deg of screw
-  angle) is the order of a preloaded ball nut plus a healthy reduction gear train's backlash at its
-  output (arc-minutes to about a degree); it is the state the surface flies in. 0.30 mm (9 deg of
+  angle), the state the surface flies in, is a build-up of the drive train at its wear limit, not a
+  figure of any model run or mutant: the ball nut is preloaded (no backlash, screw.b_sn = 0); the
+  gearbox output backlash is assumed 0.5 deg new (gearbox.backlash) with a wear limit of twice that,
+  1.0 deg, which a reversal crosses flank to flank (1.0 / 360 x 12 mm lead = 0.033 mm); the mesh and
+  brake compliance under a limit-load reversal adds 0.006 mm (Table 2's k_g, the shipped model's
+  figure); sum 0.039 mm, allocated 0.05 mm with 25 % for the spread of the compliances. The
+  gear-backlash-3deg mutant (three times the wear limit) exceeds it in the worst case by a factor 2
+  (0.106 mm flank to flank); the braked case shows it at 0.055 mm because the model starts with the
+  mesh centred in its backlash and, with the drive off throughout, crosses half of it (a case that
+  trims, stops and engages the brakes would leave the mesh on a flank; the case format has no such
+  sequence yet). 0.30 mm (9 deg of
   screw angle) for the no-back alone is a failure-condition allocation: the no-back holds alone only
   after both brakes have lost their hold (or in the ground test of the no-back), for which the
   flutter clearance is shown with the larger free play of the failed state (25.629(d)). The item
@@ -47,5 +56,5 @@ verified_by:
   - freeplay-noback-tension-to-compression
   - freeplay-noback-compression-to-tension
   - freeplay-noback-slow-take-up
-depends_on: [noback.clearance, gearbox.backlash, noback.T_rw]   # the rationale quotes the clearance and the freewheel friction
-reviewed: 383cd6a4f90069bb
+depends_on: [noback.clearance, gearbox.backlash, noback.T_rw, gearbox.k_g, screw.b_sn]   # the rationale quotes the clearance, the freewheel friction and the braked build-up
+reviewed: "4cbf85ed4b94e4aa"

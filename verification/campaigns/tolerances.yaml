@@ -27,26 +27,30 @@ scenarios:
   - hold-tension-limit-load
   - hold-compression-limit-load
 parameters:
-  # Design decision (THSA-SAF-004, issue 11): the lining is specified to 10 % (3 sigma) after run-in, not 20 %. At 20 % the
-  # campaign found P(false alarm) ~0.06: above +14 % mu_s the no-back's breakaway at the 5.2 reversal (29 kN) exceeds the
-  # torque limiter setting, the limiter slips ~1.7 deg and the jam monitor's position criterion fires. The setting cannot
-  # rise instead: the thrust it lets through a jam must stay under the load-path monitor threshold (THSA-SAF-011).
-  # Result after the decision (3000 samples, seed 20261212, 2026-12-15): SAF-004 NOT demonstrated, 2/3000 false alarms
-  # (upper bound 0.0021 > 1e-3), both on 5.2 with mu_s +9 % (inside the 10 %) and screw.f_c +20 %: the screw-nut
-  # friction adds to the breakaway at the reversal and the limiter slips 1.7 deg (with f_c nominal it touches the setting,
-  # 0.006 deg). The decision has to take f_c's tolerance in (or move the limiter budget); PER-001 fails on d_ds (below).
-  noback.mu_s:     {distribution: normal, tolerance: 10%, reason: "friction disk lining, static; 3 sigma = 10 % (specified, with a run-in of the disks before acceptance test)"}
+  # Design decision (THSA-SAF-004, issue 11), second round. First round: lining 10 % (3 sigma) after run-in, not 20 % (at 20 % the
+  # campaign found P(false alarm) ~0.06). Its 3000-sample run (seed 20261212) still gave 2/3000 false alarms (upper bound
+  # 0.0021 > 1e-3), both on 5.2 with mu_s +9.2-9.7 % and screw.f_c +19.5-20 %: the screw-nut friction adds to the no-back's
+  # breakaway at the 29 kN reversal, the 185 N*m limiter slips 1.7 deg and the jam monitor's 2 deg position criterion fires.
+  # Budget with f_c in it (5.2, dt 5e-5): f_c +20 % -> the limiter slips from mu_s +8 %, the alarm fires from +9.3 %.
+  # Decision: every no-back's breakaway torque is screened at acceptance (after run-in) to <= nominal +7 %; with 1 % for the
+  # measurement, no accepted unit exceeds +8 %. The lining process keeps its 10 % at 3 sigma (sigma 3.33 %); the screen cuts
+  # the high tail, so mu_s is drawn normal, sigma 2.333e-4 m, truncated at [-10 %, +8 %]. T_tl cannot rise instead: 195 N*m
+  # lets a jam deflect the primary path 2.38 mm, past the 2.3 mm LVDT threshold (THSA-SAF-011 needs the jam monitor).
+  noback.mu_s:     {distribution: normal, bounds: [6.3e-3, 7.56e-3], sigma: 2.333e-4, reason: "friction disk lining, static: process 3 sigma = 10 % after run-in; breakaway torque screened at acceptance to <= +7 % (+1 % measurement), so truncated at -10 % / +8 % (THSA-SAF-004)"}
   noback.mu_c:     {distribution: normal, tolerance: 10%, reason: "friction disk lining, kinetic; 3 sigma = 10 % (same specification)"}
   noback.F_p:      {distribution: uniform, tolerance: 10%, reason: "disk spring preload, set at assembly"}
   load_path.b_pb:  {distribution: uniform, bounds: [0.65, 0.85], reason: "load-path backlash within its drawing tolerance (mm)"}
   load_path.k_p_u: {distribution: triangular, tolerance: 15%, reason: "upper no-back contact stiffness"}
   load_path.k_p_l: {distribution: triangular, tolerance: 15%, reason: "lower no-back contact stiffness"}
   screw.f_c:       {distribution: uniform, tolerance: 20%, reason: "ball screw-nut Coulomb friction, lubrication and wear"}
-  # A fitted stand-in with no physical basis in eq. 7 (model/parameters/full.yaml: calibrated, uncertainty): carried over its
-  # declared range so no verdict rests on the one value fitted to Table 3 (issue 11). Result (3000 samples): PER-001 fails,
-  # 294/3000, P(violation) >= 0.089 at 95 %: every sample with d_ds below ~2.6e4 N*s/m exceeds 40 % E_vmax on 5.1 (rho +0.96).
-  # SAF-003 is demonstrated (0/3000, P <= 0.000998). The load delay below moves no verdict (rho -0.01).
-  load_path.d_ds:  {distribution: uniform, bounds: [20000.0, 80000.0], reason: "disk-spring stack damping (interleaf friction), a stand-in calibrated to Table 3's 31.8 %"}
+  # Design decision (THSA-PER-003, derived from THSA-PER-001, issue 11): the disk-spring stack damping, a stand-in eq. 7 does
+  # not have (full.yaml: calibrated to Table 3's 31.8 %), decides PER-001 on 5.1 alone (E_vmax 39.9 % at 2.6e4, 38.1 % at 3e4;
+  # the other tolerances move it by 0.02 points). Over its declared range [2e4, 8e4] the 3000-sample run failed PER-001 in
+  # 294/3000 samples (every one below ~2.6e4; SAF-003 0/3000 demonstrated; the load delay moved nothing, rho -0.01). It is now
+  # a specified property of the stacks: >= 3.0e4 per stack, measured at acceptance by the sinusoidal load test of PER-003
+  # (case load-path-damping-test). Drawn over what the specification admits: the minimum less 5 % for the measurement, up to
+  # the top of the declared range (more damping only lowers E_vmax).
+  load_path.d_ds:  {distribution: uniform, bounds: [28500.0, 80000.0], reason: "disk-spring stack damping (interleaf friction), a stand-in calibrated to Table 3's 31.8 %, specified >= 3.0e4 per stack (THSA-PER-003) and measured at acceptance within 5 %"}
 conditions:
   # The 5.1 case's load delay (0.75 s) is a case-level stand-in for the load generator's bounded dynamics (section 5.1),
   # fitted to Table 3's t_bf,l, which it shifts one to one (issue 11). It has no physical basis of its own, so it is

@@ -99,6 +99,38 @@ def lost_motion_mm(res: SimResult, lead_m: float) -> float | None:
     return float(np.ptp(turns)) * lead_m * 1e3
 
 
+def load_path_damping(res: SimResult, load: dict, skip_cycles: int = 3) -> float | None:
+    """Equivalent viscous damping of the primary load path (N*s/m) from a sinusoidal load test.
+
+    The hysteresis-loop measurement of a spring-damper element: over whole load cycles in steady
+    state, the energy the path dissipates per cycle E_d = |closed integral of F dx| (primary-path
+    force against the screw's axial deflection relative to the upper gimbal, eq. 7's x_st) equals
+    pi c omega X^2 for a viscous damper c at amplitude X, so c_eq = E_d / (pi omega X^2). For a
+    hysteretic (friction) element c_eq depends on amplitude and frequency, which is why the test
+    fixes both. None unless the run is a sine load with no trim commanded and at least one whole
+    cycle after ``skip_cycles`` of settling.
+    """
+    if load.get("shape") != "sine" or len(res.t) < 2 or np.any(res["speed_cmd_mm_s"] != 0.0):
+        return None
+    period = float(load["period_s"])
+    t = res.t
+    start = float(load.get("start_s", 0.0)) + float(load.get("delay_s", 0.0)) + skip_cycles * period
+    end = t[-1]
+    if "cycles" in load:
+        end = min(end, float(load.get("start_s", 0.0)) + float(load.get("delay_s", 0.0)) + float(load["cycles"]) * period)
+    n = int(np.floor((end - start) / period + 1e-9))
+    if n < 1:
+        return None
+    w = (t >= end - n * period - 1e-12) & (t <= end + 1e-12)
+    x = res["noback_axial_mm"][w] * 1e-3
+    f = res["primary_path_force_N"][w]
+    amp = 0.5 * float(np.ptp(x))
+    if amp <= 0.0:
+        return None
+    energy = abs(float(np.trapezoid(f, x))) / n
+    return energy / (math.pi * (2.0 * math.pi / period) * amp * amp)
+
+
 def simulation_metrics(case: Case, cfg: Config, res: SimResult) -> dict:
     amp = case.amplitude_mm_s
     s = res.summary
@@ -120,6 +152,7 @@ def simulation_metrics(case: Case, cfg: Config, res: SimResult) -> dict:
     x = res["nut_position_mm"][w]
     out["max_hold_drift_um"] = _r(float(np.max(np.abs(x - x[0]))) * 1e3) if x.size else None
     out["reversal_lost_motion_mm"] = _r(lost_motion_mm(res, cfg.si("screw.l_s")))
+    out["load_path_damping_Ns_m"] = _r(load_path_damping(res, case.raw.get("load") or {}), 1)
     # Faults and monitoring.
     detected = s["det_time"] >= 0
     t_fault = min((f.time_s for f in case.scenario.faults), default=None)

@@ -44,6 +44,7 @@ METRICS: dict[str, MetricInfo] = {m.name: m for m in [
     _m("torque_limiter_slip_deg", "deg", "float", "Total slip angle of the torque limiter over the run."),
     _m("max_hold_drift_um", "um", "float", "Largest surface (nut) displacement from its position at the start of the hold window."),
     _m("reversal_lost_motion_mm", "mm", "float", "Peak-to-peak screw rotation as nut travel (RVDT angle x l_s / 2 pi) in a run with no trim commanded: the drive train's lost motion (pawl clearance, gear backlash) as the load reverses; none when a trim is commanded."),
+    _m("load_path_damping_Ns_m", "N*s/m", "float", "Equivalent viscous damping of the primary load path from a sinusoidal load test with no trim: energy dissipated per cycle over pi omega X^2 (primary-path force against the screw's axial deflection); none for any other run."),
     _m("secondary_path_peak_force_N", "N", "float", "Largest magnitude of the force carried by the secondary load path."),
     _m("primary_path_peak_force_N", "N", "float", "Largest magnitude of the force carried by the primary load path."),
     _m("max_lvdt_variation_mm", "mm", "float", "Largest secondary-path clearance variation seen by the LVDTs."),

@@ -64,6 +64,7 @@ METRIC_NEEDS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "max_lvdt_variation_mm": ((), ("max_lvdt",)), "max_speed_discrepancy_rpm": ((), ("max_disc",)),
     "max_hold_drift_um": (("nut_position_mm",), ()),
     "reversal_lost_motion_mm": (("speed_cmd_mm_s", "rvdt_speed_rpm"), ()),
+    "load_path_damping_Ns_m": (("speed_cmd_mm_s", "noback_axial_mm", "primary_path_force_N"), ()),
     "detected": ((), ("det_time",)), "monitor": ((), ("det_time", "monitor")),
     "detection_time_s": ((), ("det_time",)), "frozen": ((), ("frozen",)),
     "post_freeze_drift_mm": ((), ("frozen", "post_freeze_drift")),

@@ -110,3 +110,10 @@ mutants:
     fault: >-
       The LVDT monitor's clearance-variation threshold is configured at 0.92 mm instead of 2.3 mm (a wrong constant, or the
       LVDTs rigged with their null 1.4 mm off): the primary path's normal deflection under load is then taken for a failure.
+  - id: disk-springs-undamped
+    title: Disk-spring stacks with 30 % of the specified damping
+    change: {scale: {load_path.d_ds: 0.3}}
+    fault: >-
+      The no-back's preload disk-spring stacks are assembled greased (or stacked in series where parallel pairs were
+      specified), so the interleaf friction that damps the THS mass on the stacks falls to about 30 % (1.2e4 N*s/m per
+      stack): the surface speed rings at every speed or load step in the preload zone.
