@@ -24,6 +24,7 @@ class SimResult:
     config_name: str
     config_fingerprint: str
     gear_ratio: float = 1.0
+    screw_lead_m: float | None = None   # screw lead l_s (m/rev, Table 2): screw turns from the RVDT as nut-equivalent travel
     speed_loop: dict = field(default_factory=dict)
     faults: list[dict] = field(default_factory=list)
     solver: dict = field(default_factory=dict)   # which integrator ran and its counts (model.simulator.simulate)

@@ -204,6 +204,6 @@ def simulate(cfg: Config, scenario: Scenario, dt: float | None = None, solver: s
     channels = {name: log[name].copy() for name in L.CHANNELS}
     summ = {name: float(summary[name]) for name in L.SUMMARY}
     return SimResult(t=channels["t"], channels=channels, events=ev, summary=summ, sim_time_s=float(scenario.duration_s),
-                     wall_s=wall, dt=float(dt), gear_ratio=float(p["gearbox"]["i"]), config_name=cfg.name, config_fingerprint=cfg.fingerprint(),
+                     wall_s=wall, dt=float(dt), gear_ratio=float(p["gearbox"]["i"]), screw_lead_m=float(p["screw"]["l_s"]), config_name=cfg.name, config_fingerprint=cfg.fingerprint(),
                      speed_loop=design.as_dict(), faults=[f.as_dict() for f in scenario.faults],
                      solver=stats or {"solver": "fixed", "steps": float(n_steps)})

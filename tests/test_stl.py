@@ -28,16 +28,18 @@ def stl(raw, index=0):
     return c
 
 
-def fake(duration=5.0, fault=3.0, brakes=(3.2, 3.2), x=None, detected=None, drive=True, hold=None):
-    """A SimResult with the channels the derived signals read: a fault, the two brakes, a position."""
+def fake(duration=5.0, fault=3.0, brakes=(3.2, 3.2), x=None, detected=None, drive=True, hold=None, rvdt=None, lead=0.012):
+    """A SimResult with the channels the derived signals read: a fault, the two brakes, a position, the RVDT."""
     t = np.round(np.arange(int(round(duration / DT)) + 1) * DT, 9)
     b = np.zeros_like(t) + sum((t >= tb).astype(float) for tb in brakes if tb is not None)
     ch = {"t": t, "brake_engaged": b, "nut_position_mm": np.zeros_like(t) if x is None else x(t),
-          "frozen": (b >= 2).astype(float), "speed_cmd_mm_s": np.zeros_like(t), "trim_speed_mm_s": np.zeros_like(t)}
+          "frozen": (b >= 2).astype(float), "speed_cmd_mm_s": np.zeros_like(t), "trim_speed_mm_s": np.zeros_like(t),
+          "rvdt_speed_rpm": np.zeros_like(t) if rvdt is None else rvdt(t)}
     events = [(float(detected), "detected", 1.0)] if detected is not None else []
     events += [(tb, f"brake{i + 1}", 1.0) for i, tb in enumerate(brakes) if tb is not None]
     res = SimResult(t=t, channels=ch, events=events, summary={}, sim_time_s=duration, wall_s=0.0, dt=2e-5,
-                    config_name="fake", config_fingerprint="", faults=[] if fault is None else [{"kind": "external_jam", "time_s": fault}])
+                    config_name="fake", config_fingerprint="", faults=[] if fault is None else [{"kind": "external_jam", "time_s": fault}],
+                    screw_lead_m=lead)
     case = SimpleNamespace(id="fake", raw={"hold_window_s": hold} if hold else {}, amplitude_mm_s=15.0,
                            scenario=SimpleNamespace(drive=drive), duration_s=duration)
     return res, case
@@ -81,12 +83,12 @@ def test_verify_check_reports_a_bad_formula_with_file_line_field_and_exits_2(tmp
     f = reqs / "THSA-SAF-001.yaml"
     text = f.read_text().replace("eventually[0:0.45](always(", "eventually[0:0.45(always(")
     f.write_text(text)
-    line = next(i for i, ln in enumerate(text.splitlines(), 1) if ln.strip() == "stl: >-")
+    line = [i for i, ln in enumerate(text.splitlines(), 1) if ln.strip() == "stl: >-"][1]  # fail-frozen-after-jam
     assert cli.main(["check", "--requirements", str(reqs), "--cases", str(tmp_path / "cases")]) == 2
     err = capsys.readouterr().err
     errors = [ln for ln in err.splitlines() if ": error:" in ln]
     assert len(errors) == 1, err
-    assert f"THSA-SAF-001.yaml:{line}: error: field 'criteria[0].stl': STL syntax error" in errors[0]
+    assert f"THSA-SAF-001.yaml:{line}: error: field 'criteria[1].stl': STL syntax error" in errors[0]
     assert "Traceback" not in err
 
 
@@ -137,6 +139,50 @@ def test_a_horizon_past_the_trace_end_is_inconclusive_not_a_pass():
     c = stl({"stl": "always[0:2](brakes_both or not fault_active)"})
     o = monitor(c, res, case)
     assert o.status == "inconclusive" and "exceeds" in o.reason
+
+
+TRAVEL = {"stl": "always(rise(jam) implies ((travel <= 5.5) until (always(brakes_both and abs(drift) <= 0.1))))",
+          "signals": {"jam": "fault_active", "travel": {"channel": "fault_travel_mm", "unit": "mm", "scale": 5.5},
+                      "drift": {"channel": "freeze_drift_mm", "unit": "mm", "scale": 0.1}}}
+
+
+def walk(t):
+    """The RVDT of a screw turning at 75 r/min (15 mm/s of nut-equivalent travel at the 12 mm lead) from 3 s on."""
+    return np.where(t >= 3.0, -75.0, 300.0)  # before the fault it turns too (the trim): not counted
+
+
+def test_fault_travel_is_the_screw_travel_since_the_fault_from_the_rvdt_and_the_lead():
+    from thsa_verify.verification.stl.signals import compute
+
+    res, case = fake(rvdt=walk)
+    x = compute("fault_travel_mm", res, case)
+    assert x[res.t < 3.0 - 1e-9].max() == 0.0
+    assert x[np.searchsorted(res.t, 3.2)] == pytest.approx(15.0 * 0.2, abs=0.016)   # within one 1 ms sample at 15 mm/s
+    res, case = fake(rvdt=walk, lead=0.006)
+    assert compute("fault_travel_mm", res, case)[-1] == pytest.approx(7.5 * 2.0, abs=0.01)  # half the lead, half the travel
+
+
+def test_the_travel_deadline_gives_the_travel_margin_and_names_the_travel_when_the_brakes_come_too_late():
+    c = stl(TRAVEL)
+    ok = monitor(c, *fake(rvdt=walk, brakes=(3.2, 3.2)))  # both brakes after 3.0 mm of travel
+    assert ok.status == PASS and ok.robustness == pytest.approx((5.5 - 3.0) / 5.5, abs=0.005)
+    late = monitor(c, *fake(rvdt=walk, brakes=(3.2, 3.5)))  # the second after 7.5 mm: past 5.5 mm at t = 3.366 s
+    assert late.status == FAIL and late.robustness == pytest.approx((5.5 - 7.5) / 5.5, abs=0.005)
+    assert late.t_worst == pytest.approx(3.0) and late.explanation[-1]["formula"] == "travel <= 5.5"
+    assert late.explanation[-1]["t"] == pytest.approx(3.5, abs=2e-3)   # the worst travel before both brakes held
+    assert "before `always(brakes_both and (abs(drift) <= 0.1))` held at t = 3.5000 s" in late.reason
+    never = monitor(c, *fake(rvdt=lambda t: np.zeros_like(t), brakes=(3.2, None)))   # no travel, one brake only
+    assert never.status == FAIL and never.explanation[-1]["formula"] == "brakes_both"   # strong until: B must come
+    assert "never held" in never.reason
+
+
+def test_a_model_that_gives_no_screw_lead_cannot_give_the_travel_signal():
+    from thsa_verify.verification.stl.hooks import monitor_run
+
+    c = stl(TRAVEL)
+    res, case = fake(rvdt=walk, lead=None)
+    rec = monitor_run([c], case, SimpleNamespace(result=res))[c.key]
+    assert rec["status"] == "not-applicable" and "screw_lead_m" in rec["reason"]
 
 
 def test_precedence_catches_a_monitor_that_fires_before_the_failure():
@@ -204,6 +250,29 @@ def test_shipped_stl_criteria_green_on_the_model_and_red_on_a_late_brake():
     assert "brakes_both" in late["explanation"][-1]["formula"] and late["explanation"][-1]["t"] == pytest.approx(3.45, abs=2e-3)
 
 
+def test_saf001_counterexample_broke_only_the_old_deadline_and_passes_the_travel_bound_of_saf011():
+    """The scope decision of THSA-SAF-001: a jam at -10 mm/s against +20 kN is detected after 0.437 s, within
+    SAF-011's 5.5 mm of travel; the old 0.45 s deadline at every speed failed on it, the travel bound passes it
+    with the travel margin, and the travel signal at the detection is the scalar detection_travel_mm."""
+    from thsa_verify.verification.evidence.case_run import run_case
+    from thsa_verify.verification.evidence.cases import load_cases
+    from thsa_verify.verification.stl.signals import compute
+
+    req = check().by_id["THSA-SAF-001"]
+    by = {c.name: c for c in req.criteria if getattr(c, "compiled", None) is not None}
+    case = load_cases()["found-thsa-saf-001-91bd4005"]
+    assert "found-thsa-saf-001-91bd4005" not in by["fail-frozen-after-jam"].cases   # judged on the travel bound only
+    run = run_case(case)
+    travel = monitor(by["fail-frozen-within-travel"], run.result, case)
+    assert travel.status == PASS and travel.robustness == pytest.approx((5.5 - 4.32) / 5.5, abs=0.01)
+    old = monitor(by["fail-frozen-after-jam"], run.result, case)   # the former deadline, applied at 10 mm/s
+    assert old.status == FAIL and old.explanation[-1]["formula"] == "brakes_both"
+    assert old.explanation[-1]["t"] == pytest.approx(2.55, abs=2e-3)
+    x = compute("fault_travel_mm", run.result, case)
+    k = int(np.searchsorted(run.result.t, 2.1 + run.metrics["detection_time_s"] - 1e-9))
+    assert x[k] == pytest.approx(run.metrics["detection_travel_mm"], abs=0.02) and x[k] < 5.5
+
+
 def test_verify_run_on_a_late_brake_turns_the_stl_verdict_red_with_the_time_in_the_report(tmp_path):
     import functools
     import json
@@ -217,7 +286,10 @@ def test_verify_run_on_a_late_brake_turns_the_stl_verdict_red_with_the_time_in_t
     results = write_artifacts(tmp_path, ev, checked, generated_at="fixed")
     saf1 = next(r for r in results["requirements"] if r["id"] == "THSA-SAF-001")
     rows = [c for c in saf1["criteria"] if c["metric"] == "stl:fail-frozen-after-jam"]
-    assert len(rows) == 6 and {c["status"] for c in rows} == {FAIL}
+    assert len(rows) == 5 and {c["status"] for c in rows} == {FAIL}   # the 15 mm/s cases it is judged on
+    # The travel bound passes: the screw has stopped turning when the late brake engages (THSA-SAF-001's scope decision).
+    travel = [c for c in saf1["criteria"] if c["metric"] == "stl:fail-frozen-within-travel"]
+    assert len(travel) == 7 and {c["status"] for c in travel} == {PASS}
     jam = next(c for c in rows if c["case"] == "jam-up-tension")
     assert jam["stl"]["t_worst"] == pytest.approx(3.0, abs=1e-3) and jam["normalised_margin"] == -1.0
     assert len(jam["stl"]["series"]["t"]) <= 300 and min(jam["stl"]["series"]["robustness"]) == -1.0
@@ -230,10 +302,14 @@ def test_exploration_targets_stl_robustness_and_the_shrunk_counterexample_names_
     from thsa_verify.verification.exploration.domain import parse_domain
     from thsa_verify.verification.exploration.explore import PROFILES, Task, explore_task, replay_margin
 
+    from thsa_verify.verification.evidence.cases import load_cases
+    from thsa_verify.verification.exploration.explore import scoped_criteria
+
     req = check().by_id["THSA-SAF-001"]
-    crit = tuple(c for c in req.criteria if getattr(c, "compiled", None) is not None)
     dom = parse_domain({"strategy": "fault", "duration_s": 5, "load_N": [-20000, 20000], "speed_mm_s": [10, 15],
                         "faults": ["external_jam"], "fault_time_s": [1.5, 3.5]}, req.id, "test")
+    [(_label, dom, crit)] = scoped_criteria(req, dom, load_cases())   # the time bound, on its cases' 15 mm/s scope
+    assert dom.speed_mm_s == (15.0, 15.0) and [c.name for c in crit] == ["fail-frozen-after-jam"]
     task = Task(req.id, req.title, dom, crit, PROFILES["ci"], 4, 0, ("brake.t_engage_backup=0.5",), str(tmp_path),
                 "hypothesis", False)
     r = explore_task(task)

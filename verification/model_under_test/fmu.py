@@ -352,6 +352,7 @@ class FMUModel(ModelUnderTest):
         gear = cfg.si("gearbox.i") if "gearbox.i" in cfg.params else 1.0
         return SimResult(t=t, channels=channels, events=ev, summary=summary, sim_time_s=D, wall_s=wall, dt=h,
                          config_name=cfg.name, config_fingerprint=cfg.fingerprint(), gear_ratio=gear,
+                         screw_lead_m=cfg.si("screw.l_s") if "screw.l_s" in cfg.params else None,
                          faults=[f.as_dict() for f in scenario.faults])
 
     def available(self) -> tuple[set[str], set[str]]:

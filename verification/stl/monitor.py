@@ -133,6 +133,17 @@ def _explain(trees: _Trees, norm, src, i: int, t: np.ndarray, end: int, depth: i
             j = a + len(child) - 1 - int(np.argmax(child[::-1]))  # the latest of the best: the deadline on ties
             step["note"] = f"never held in [{t[a]:.4f}, {t[b]:.4f}] s (closest at t = {t[j]:.4f} s)"
         return out + _explain(trees, nk[0], sk[0], j, t, end, depth + 1)
+    if k == "Until":  # A until B (strong, finite trace): B must come, A hold at every sample before it
+        a_rho, b_rho = trees.rho(nk[0]), trees.rho(nk[1])
+        held = np.flatnonzero(b_rho[i:end + 1] >= 0)
+        if not held.size:
+            j = i + int(np.argmax(b_rho[i:end + 1]))
+            step["note"] = f"`{render(sk[1])}` never held in [{t[i]:.4f}, {t[end]:.4f}] s (closest at t = {t[j]:.4f} s)"
+            return out + _explain(trees, nk[1], sk[1], j, t, end, depth + 1)
+        jb = i + int(held[0])
+        j = i + int(np.argmin(a_rho[i:max(jb, i + 1)]))  # A need not hold where B does
+        step["note"] = f"`{render(sk[0])}` was violated at t = {t[j]:.4f} s, before `{render(sk[1])}` held at t = {t[jb]:.4f} s"
+        return out + _explain(trees, nk[0], sk[0], j, t, end, depth + 1)
     if k == "Neg":
         step["note"] = "the negated formula held"
     return out

@@ -79,6 +79,26 @@ def _freeze_drift_mm(res, _case) -> np.ndarray:
     return np.where(np.arange(len(x)) >= k, x - x[k], 0.0)
 
 
+def _fault_travel_mm(res, _case) -> np.ndarray:
+    """Screw travel since the first fault's onset, nut-equivalent (mm), 0 before it.
+
+    The screw's turns are the RVDT's: lead l_s (Table 2, ``SimResult.screw_lead_m``) x the sum of
+    |RVDT speed| / 60 x the log step from the onset on; the same sum as the scalar
+    ``detection_travel_mm`` (case_run.py), so at the detection sample the two agree. With the nut locked
+    by a jam this is the axial walk of the screw through the compliant load path (eq. 7) that THSA-SAF-011
+    bounds at 5.5 mm. A model that does not give the lead cannot give the signal (KeyError: not applicable).
+    """
+    if getattr(res, "screw_lead_m", None) is None:
+        raise KeyError("screw_lead_m")
+    t0 = _first_fault(res)
+    t = res.t
+    if t0 is None or len(t) < 2:
+        return np.zeros_like(t, dtype=float)
+    after = t >= t0 - LOG_TIME_EPS_S
+    rev = np.where(after, np.abs(res["rvdt_speed_rpm"]) / 60.0, 0.0)
+    return np.cumsum(rev) * float(t[1] - t[0]) * float(res.screw_lead_m) * 1e3
+
+
 def _amplitude(case) -> float:
     return max(float(getattr(case, "amplitude_mm_s", 0.0) or 0.0), 1e-9)
 
@@ -159,6 +179,8 @@ def _catalogue() -> dict[str, Signal]:
         Signal("hold_drift_um", "um", FLOAT, "surface displacement from its position at the start of the hold window",
                _hold_drift_um),
         Signal("freeze_drift_mm", "mm", FLOAT, "surface displacement since both brakes engaged (0 before)", _freeze_drift_mm),
+        Signal("fault_travel_mm", "mm", FLOAT, "screw travel (nut-equivalent, from the RVDT and the screw lead) since the "
+               "first fault's onset (0 before)", _fault_travel_mm),
         Signal("speed_error_pct", "%", FLOAT, "trim speed tracking error v_cmd - v_trim, % of the command amplitude",
                _speed_error_pct),
         Signal("tracking", "", BOOL, "commanded to move (|v_cmd| >= 5 % of the amplitude) and not frozen",
