@@ -115,12 +115,14 @@ def test_cli_exits_1_when_falsified(tmp_path, capsys):
     assert status == 1 and "FALSIFIED  THSA-PER-001" in text and "replay: verify simulate --case" in text
 
 
-def test_cli_sampler_guided_falsifies_a_weak_noback_and_says_its_counterexample_is_not_shrunk(tmp_path, capsys):
+def test_cli_sampler_guided_falsifies_a_weak_noback_and_shrinks_its_counterexample(tmp_path, capsys):
     status = cli.main(["explore", "THSA-SAF-003", "--sampler", "guided", "--examples", "8", "--jobs", "1",
                        "--out", str(tmp_path), *[a for s in WEAK_NOBACK for a in ("--set", s)]])
     text = capsys.readouterr().out
     assert status == 1 and "FALSIFIED  THSA-SAF-003" in text and "guided, seed" in text, text
-    assert "shrunk" not in text and list(tmp_path.glob("*.yaml"))
+    assert "shrunk counterexample" in text
+    (found,) = tmp_path.glob("*.yaml")
+    assert yaml.safe_load(found.read_text())["description"].startswith("Shrunk scenario that breaks THSA-SAF-003")
     with pytest.raises(SystemExit) as exc:   # argparse: one line naming the choices, exit 2
         cli.main(["explore", "THSA-SAF-003", "--sampler", "annealing"])
     assert exc.value.code == 2 and "invalid choice: 'annealing'" in capsys.readouterr().err
@@ -214,4 +216,7 @@ def test_the_guided_sampler_falsifies_the_weak_noback_counting_every_simulation(
     assert g["falsified"] and g["sampler"] == "guided" and g["counterexample"] is None  # no out_dir: nothing written
     # within its start the guided search is the uniform sampler, draw for draw, and stops at its first failure
     assert g["simulations_to_falsify"] == u["simulations_to_falsify"] == g["simulations"] <= 5
-    assert g["steps"] == ["uniform"] * g["simulations"] and g["reasons"] == u["reasons"]
+    assert g["steps"] == ["uniform"] * g["simulations"]
+    # then the guided counterexample is shrunk (not counted in the search) and says why it fails and when
+    assert g["shrunk"] and not u["shrunk"] and 0 < g["shrink_examples"] <= 40 and g["shrink"]["moves_kept"] >= 1
+    assert g["reasons"] and all("violated at t = " in r or "required" in r for r in g["reasons"]), g["reasons"]

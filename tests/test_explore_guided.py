@@ -22,18 +22,24 @@ class FakeExplorer:
         self.objective, self.bodies = objective, []
         self.first_failure = None
         self.last_margins: list[float] = []
+        self.phase, self.shrink_examples, self.shrunk_bodies = "search", 0, []
 
     def run(self, body):
-        self.bodies.append(body)
         self.last_margins = list(self.objective(body))
         m = min(self.last_margins)
+        if self.phase == "shrink":
+            self.shrink_examples += 1
+            self.shrunk_bodies.append(body)
+            return m < 0, m, [f"objective {m:+.4f}"], None
+        self.bodies.append(body)
         if m < 0 and self.first_failure is None:
             self.first_failure = (body, m, ["objective below 0"])
         return m < 0, m, [], None
 
 
-def task(dom, seed, examples=30, criteria=1):
-    return SimpleNamespace(domain=dom, seed=seed, examples=examples, criteria=(None,) * criteria, continue_after_failure=False)
+def task(dom, seed, examples=30, criteria=1, max_shrinks=0):
+    return SimpleNamespace(domain=dom, seed=seed, examples=examples, criteria=(None,) * criteria, continue_after_failure=False,
+                           profile=SimpleNamespace(max_shrinks=max_shrinks, shrink_seconds=60))
 
 
 def uniform_bodies(dom, seed, n):
@@ -109,3 +115,42 @@ def test_an_unknown_sampler_is_an_input_error():
     req = next(r for r in load_requirements().requirements if r.id == "THSA-SAF-003")
     with pytest.raises(InputError, match="unknown sampler 'annealing'"):
         explore_task(replace(tasks_for([req])[0], sampler="annealing"))
+
+
+def test_a_guided_counterexample_is_shrunk_toward_the_simplest_scenario_that_still_fails():
+    """Only a heavy tensile load (> 20 kN) fails: the shrink keeps the failure, takes the values that do not
+    matter to their simplest (shortest duration, nominal tolerance), brings the load toward the boundary,
+    and stays within its simulation budget."""
+    dom = domain("tracking", load_shapes=("constant",))
+    objective = lambda body: [(20000.0 - body["load"]["value"]) / 29000.0]  # noqa: E731
+    for seed in range(40):
+        ex = FakeExplorer(objective)
+        found, _ = search_guided(task(dom, seed, max_shrinks=40), ex, BANDS)
+        if found is not None and ex.shrunk:
+            break
+    else:
+        pytest.fail("no seed falsified")
+    first = ex.first_failure[0]
+    assert found.body != first and objective(found.body)[0] < 0 and found.reasons == [f"objective {found.margin:+.4f}"]
+    assert 20000.0 < found.body["load"]["value"] <= first["load"]["value"]
+    assert found.body["duration_s"] == dom.duration_s[0] and found.body["sets"] == {"noback.mu_s": 0.007}  # nominal
+    # (a shape move re-reads the genes after it for the new shape's values, so it is kept only if that scenario fails too)
+    assert ex.shrunk["moves_kept"] >= 3 and ex.shrink_examples == len(ex.shrunk_bodies) <= 40
+    assert len(ex.bodies) == len(ex.guided_log)   # shrink simulations are not search simulations
+
+
+def test_the_shrink_keeps_a_move_only_when_a_criterion_the_first_failure_broke_still_fails():
+    """Two criteria: the first failure breaks only criterion 0 (load > 20 kN); a move that trades it for a
+    failure of criterion 1 (a short run) is not kept."""
+    dom = domain("tracking", load_shapes=("constant",))
+    objective = lambda body: [(20000.0 - body["load"]["value"]) / 29000.0,  # noqa: E731
+                              (body["duration_s"] - dom.duration_s[0] - 0.05) if body["load"]["value"] <= 20000 else 1.0]
+    for seed in range(40):
+        ex = FakeExplorer(objective)
+        found, _ = search_guided(task(dom, seed, criteria=2, max_shrinks=40), ex, BANDS)
+        if found is not None and ex.first_failure[0]["duration_s"] > dom.duration_s[0] + 0.1 and objective(ex.first_failure[0])[1] > 0:
+            break
+    else:
+        pytest.fail("no seed falsified")
+    assert objective(found.body)[0] < 0    # still criterion 0's failure, never criterion 1's alone
+    assert any(objective(b)[0] >= 0 and objective(b)[1] < 0 for b in ex.shrunk_bodies)  # that move was tried and refused

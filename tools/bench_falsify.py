@@ -20,8 +20,10 @@ falsifying one, invalid ones included; a trial whose first falsification comes a
 per requirement (no mutation) is the false-alarm check.
 
 Scenario domains: a requirement's own ``exploration:`` block where it has one (SAF-003, PER-001);
-SAF-001 and SAF-002 have none, so the benchmark declares fault domains for them below. Only the
-STL criteria not restricted to named cases are judged.
+SAF-001 and SAF-002 have none, so the benchmark declares fault domains for them below. A row judges
+the STL criteria not restricted to named cases; a row whose requirement is written ``ID/scope``
+judges the STL criteria restricted to named cases instead, on the domain narrowed to those cases'
+envelope (``verify explore``'s ``case_scope``: SAF-001's 0.45 s bound on SAF-011's 15 mm/s cases).
 
     nice -n 10 python tools/bench_falsify.py            # 10 trials x budget 30, guided vs uniform, one process
     python tools/bench_falsify.py --trials 3 --budget 20 --mutants late-brake,early-monitor
@@ -55,11 +57,16 @@ BENCH_DOMAINS = {
 # verify mutate's catalogue (verification/mutation/catalogue.yaml), resolved against the domain's configuration.
 MUTANTS = [
     ("nominal", "THSA-SAF-001", (), "shipped model (false-alarm check)"),
-    ("late-brake", "THSA-SAF-001", ("brake.t_engage_backup=0.5",), "backup POB engages 0.5 s after the command"),
-    ("late-brake-subtle", "THSA-SAF-001", ("brake.t_engage_backup=0.3",),
-     "backup POB engages 0.3 s late: fail-frozen too late only where detection is slow"),
-    ("jam-speed-threshold-x3", "THSA-SAF-001", None, "catalogue: jam monitor speed threshold 3 x nominal"),
     ("jam-thresholds-x3", "THSA-SAF-001", ("monitor.jam_speed_threshold=30", "monitor.jam_angle_threshold=6"),
+     "jam monitor speed and angle thresholds x3: detection slower, late at low speed or light load"),
+    # SAF-001's time bound (0.45 s, on SAF-011's 15 mm/s cases): a late brake adds no screw travel (the screw has
+    # stopped turning when the limiter slipped), so it breaks the time bound and not the travel bound.
+    ("nominal", "THSA-SAF-001/scope", (), "shipped model (false-alarm check)"),
+    ("late-brake", "THSA-SAF-001/scope", ("brake.t_engage_backup=0.5",), "backup POB engages 0.5 s after the command"),
+    ("late-brake-subtle", "THSA-SAF-001/scope", ("brake.t_engage_backup=0.3",),
+     "backup POB engages 0.3 s late: fail-frozen too late only where detection is slow"),
+    ("jam-speed-threshold-x3", "THSA-SAF-001/scope", None, "catalogue: jam monitor speed threshold 3 x nominal"),
+    ("jam-thresholds-x3", "THSA-SAF-001/scope", ("monitor.jam_speed_threshold=30", "monitor.jam_angle_threshold=6"),
      "jam monitor speed and angle thresholds x3: detection slower, late at low speed or light load"),
     ("nominal", "THSA-SAF-002", (), "shipped model (false-alarm check)"),
     ("early-monitor", "THSA-SAF-002", ("monitor.lvdt_threshold=0.5",),
@@ -102,14 +109,28 @@ def stl_criteria(req) -> tuple:
     return tuple(c for c in req.criteria if getattr(c, "compiled", None) is not None and not c.cases)
 
 
-def base_task(req, sets, budget) -> Task:
+def base_task(req, sets, budget, scoped: bool = False) -> Task:
+    """The bench task of one requirement: its unrestricted STL criteria on its domain, or (``scoped``) its
+    STL criteria restricted to named cases on the domain narrowed to those cases (explore.scoped_criteria)."""
     dom = domain_of(req)
     if dom is None:
         dom = parse_domain(BENCH_DOMAINS[req.id], req.id, f"tools/bench_falsify.py:BENCH_DOMAINS[{req.id}]")
-    crit = stl_criteria(req)
+    scope = ""
+    if scoped:
+        from thsa_verify.verification.evidence.cases import load_cases
+        from thsa_verify.verification.exploration.explore import scoped_criteria
+
+        groups = [(label, sdom, tuple(c for c in crit if getattr(c, "compiled", None) is not None))
+                  for label, sdom, crit in scoped_criteria(req, dom, load_cases())]
+        groups = [g for g in groups if g[2]]
+        if len(groups) != 1:
+            raise SystemExit(f"{req.id}/scope needs exactly one group of STL criteria restricted to named cases ({len(groups)})")
+        scope, dom, crit = groups[0]
+    else:
+        crit = stl_criteria(req)
     if not crit:
         raise SystemExit(f"{req.id} has no STL criterion that applies to generated scenarios")
-    return Task(req.id, req.title, dom, crit, BENCH_PROFILE, budget, 0, tuple(sets), None, "hypothesis", False)
+    return Task(req.id, req.title, dom, crit, BENCH_PROFILE, budget, 0, tuple(sets), None, "hypothesis", False, scope)
 
 
 def _trial(item):
@@ -129,7 +150,7 @@ def run(trials: int, budget: int, jobs: int, only=None, samplers=SAMPLERS, progr
     items = []
     resolved = {}
     for name, rid, sets, _why in mutants:
-        base = base_task(reqs[rid], (), budget)
+        base = base_task(reqs[rid.partition("/")[0]], (), budget, scoped=rid.endswith("/scope"))
         resolved[(name, rid)] = sets = resolved_sets(name, sets, base.domain.config)
         base = replace(base, sets=sets)
         for s in range(trials):

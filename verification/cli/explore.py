@@ -108,7 +108,7 @@ def _describe(r: dict) -> str:
             f"{sampler + ', ' if sampler != 'hypothesis' else ''}seed {r['seed']}]  "
             f"{r['examples']} examples, {r['invalid']} invalid, {r['wall_s']:.1f} s")
     lines = [head, f"           margin: worst {r['worst_margin']}, best {r['best_margin']}"
-                   + (f", {'shrunk ' if sampler == 'hypothesis' else ''}counterexample {r['counterexample_margin']:+.6g}"
+                   + (f", {'shrunk ' if r.get('shrunk') else ''}counterexample {r['counterexample_margin']:+.6g}"
                       if r["falsified"] else "")]
     q = ", ".join(f"{k} {v}" for k, v in r["quadrants"].items() if v)
     lines.append(f"           reached: {q or 'no quadrant'}")

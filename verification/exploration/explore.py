@@ -213,6 +213,7 @@ class Explorer:
     first_failure: tuple | None = None  # (body, margin, reasons) of the first failing scenario of the search
     phase: str = "search"               # 'shrink': re-runs while Hypothesis shrinks do not count in the statistics
     shrink_examples: int = 0
+    shrunk: dict | None = None          # guided sampler: {moves_kept, simulations} when its shrink kept a move
     quadrants: dict = field(default_factory=lambda: {q: 0 for q in QUADRANT_KEYS})
     fault_phases: dict = field(default_factory=dict)
 
@@ -399,6 +400,8 @@ def explore_task(task: Task) -> dict:
         "wall_s": round(time.perf_counter() - start, 3), "scope": task.scope,
         "criteria": [c.metric for c in task.criteria],
         "steps": list(getattr(ex, "guided_log", []) or []),  # guided sampler: 'uniform' / 'mutate:<criterion>' per scenario
+        "shrunk": found is not None and (task.sampler == "hypothesis" or ex.shrunk is not None),
+        "shrink": ex.shrunk,  # guided sampler: the moves toward the simplest values that kept the failure
     }
 
 
@@ -425,7 +428,7 @@ def write_counterexample(task: Task, ex: Explorer, found: Falsified, cfg, used_s
     extra = {
         "id": cid,
         "title": f"Counterexample to {task.requirement} found by verify explore ({task.profile.name} profile)",
-        "description": (f"{'Shrunk scenario' if task.sampler == 'hypothesis' else 'Scenario'} that breaks {task.requirement}: "
+        "description": (f"{'Shrunk scenario' if task.sampler == 'hypothesis' or ex.shrunk else 'Scenario'} that breaks {task.requirement}: "
                         + "; ".join(found.reasons)
                         + f". Normalised margin {found.margin:+.6g}; the worst margin seen in the search was "
                         f"{ex.worst_margin:+.6g}. Replay: verify simulate --case FILE."),

@@ -30,14 +30,22 @@ STL robustness and the threshold margins, normalised, as ``verify run`` gives th
   success rule like the ES 1/5 rule, shrinking faster, since the budget leaves a handful of
   mutations per criterion (tuned on synthetic narrow bands: tests/test_explore_guided.py).
 * Every scenario simulated counts against the budget, invalid ones included. The search stops at
-  the first falsification unless the task asks for the worst margin over the whole budget. There is
-  no shrinking: the counterexample is the falsifying scenario as drawn (the Hypothesis sampler
-  shrinks).
+  the first falsification unless the task asks for the worst margin over the whole budget.
+* Shrink (after the search, not counted in it, as Hypothesis' shrink phase): the first falsifying
+  scenario's genes are moved, one at a time and in order, toward the gene of their simplest value
+  (:class:`.strategies.VectorDraw`: a value toward the point of its range nearest zero, a tolerance
+  toward nominal, a choice or a count toward its first option): all the way, else half, else a quarter
+  of the way.
+  A move is kept when the scenario still breaks one of the criteria the first one broke. Passes
+  repeat until one keeps nothing, within ``profile.max_shrinks`` simulations and
+  ``profile.shrink_seconds``. The counterexample is the last kept scenario, with its own reasons
+  (the failing sub-formula and its time); written as a case, it replays to the same verdict.
 """
 from __future__ import annotations
 
 import math
 import random
+import time
 
 from thsa_verify.verification.exploration.strategies import UniformDraw, VectorDraw, scenario
 
@@ -49,6 +57,7 @@ SIGMA0, SIGMA_MIN, SIGMA_MAX = 0.1, 0.005, 0.5
 SUCCESS_UP, FAILURE_DOWN = 1.5, 0.6
 SHAPE_RATE = 0.1
 FLAT = 1e-9              # margins closer than this are the same margin
+SHRINK_STEPS = (1.0, 0.5, 0.25)  # a shrink move takes a gene this fraction of the way to its simplest value
 
 
 def uniform_draw(seed: int, i: int, domain, bands) -> tuple[dict, VectorDraw]:
@@ -137,14 +146,72 @@ class GuidedSearch:
             self.sigma[k] = min(SIGMA_MAX, max(SIGMA_MIN, self.sigma[k] * (SUCCESS_UP if better else FAILURE_DOWN)))
 
 
+def failing(margins) -> set[int]:
+    return {k for k, m in enumerate(margins) if m < 0}
+
+
+def shrink(task, ex, bands, genes: list[float], broke: set[int], rng: random.Random) -> tuple | None:
+    """Move the genes of a falsifying scenario toward their simplest values while it still breaks one of
+    the criteria ``broke`` (module docstring). Returns (body, margin, reasons, kept moves) of the last
+    kept scenario, None when no move was kept. Runs in the explorer's shrink phase (not counted in the
+    search); at most ``task.profile.max_shrinks`` simulations."""
+    budget, deadline = task.profile.max_shrinks, time.monotonic() + task.profile.shrink_seconds
+    prev_phase, ex.phase = ex.phase, "shrink"
+    best, kept, tried = None, 0, set()
+    cur = list(genes)
+    base = VectorDraw(cur, rng)
+    cur_body = scenario(base, task.domain, bands)
+    simplest = list(base.simplest)
+    cur = list(base.genes)
+    try:
+        progress = True
+        while progress and budget > 0 and time.monotonic() < deadline:
+            progress = False
+            i = 0
+            while i < len(cur) and budget > 0 and time.monotonic() < deadline:
+                target = simplest[i] if i < len(simplest) else 0.0
+                for frac in SHRINK_STEPS:
+                    u = cur[i] + frac * (target - cur[i])
+                    if abs(u - cur[i]) < 1e-12:
+                        break
+                    child = cur[:i] + [min(u, TOP)] + cur[i + 1:]
+                    d = VectorDraw(child, rng)
+                    body = scenario(d, task.domain, bands)
+                    key = repr(body)
+                    if body == cur_body or key in tried:
+                        continue  # the move changed no drawn value (quantisation) or was tried before
+                    tried.add(key)
+                    budget -= 1
+                    out = ex.run(body)
+                    if out is not None and out[0] and failing(ex.last_margins) & broke:
+                        cur, cur_body, simplest = list(d.genes), body, list(d.simplest)
+                        best, kept, progress = (body, out[1], out[2]), kept + 1, True
+                        break
+                i += 1
+    finally:
+        ex.phase = prev_phase
+    return None if best is None else best + (kept,)
+
+
 def search_guided(task, ex, bands):
     """The ``guided`` sampler of :func:`.explore.explore_task`: (Falsified or None, seed)."""
     from thsa_verify.verification.exploration.explore import Falsified
 
     g = GuidedSearch(task, ex, bands)
+    first = None
     for n in range(task.examples):
         g.step(n)
+        if ex.first_failure is not None and first is None:
+            first = (list(g.archive[-1][0][0]), failing(g.archive[-1][1]))  # the falsifying genes (the last recorded)
         if ex.first_failure is not None and not task.continue_after_failure:
             break
     ex.guided_log = g.log
-    return (Falsified(*ex.first_failure) if ex.first_failure is not None else None), g.seed
+    if ex.first_failure is None:
+        return None, g.seed
+    ex.shrunk = None
+    if first is not None and task.profile.max_shrinks > 0:
+        small = shrink(task, ex, bands, first[0], first[1], random.Random(g.seed * 31 + 7))
+        if small is not None:
+            ex.shrunk = {"moves_kept": small[3], "simulations": ex.shrink_examples}
+            return Falsified(*small[:3]), g.seed
+    return Falsified(*ex.first_failure), g.seed

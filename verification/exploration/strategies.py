@@ -85,16 +85,23 @@ class VectorDraw(Draw):
         self.fresh = fresh or self.rng.random   # () -> a new gene
         self.genes: list[float] = []
         self.kinds: list[str] = []              # per gene: 'f' a value in a range, 'c' a choice or a count (a shape)
+        self.simplest: list[float] = []         # per gene: the gene of the simplest value (see :meth:`_u`)
 
-    def _u(self, kind: str) -> float:
+    def _u(self, kind: str, simplest: float = 0.0) -> float:
+        """The next gene. ``simplest`` is the gene of the value a shrink moves toward (Hypothesis' order):
+        for a value, the point of its range nearest zero (a tolerance's nominal, no load, the low end of a
+        positive range); for a choice or a count, the first option."""
         i = len(self.genes)
         u = self.source[i] if i < len(self.source) else self.fresh()
         self.genes.append(u)
         self.kinds.append(kind)
+        self.simplest.append(simplest)
         return u
 
     def float(self, lo, hi, q=0.0):
-        return self.quantise(lo + self._u("f") * (hi - lo), lo, hi, q) if hi > lo else float(lo)
+        if hi <= lo:
+            return float(lo)
+        return self.quantise(lo + self._u("f", min(max(-lo / (hi - lo), 0.0), 1.0)) * (hi - lo), lo, hi, q)
 
     def choice(self, options):
         options = list(options)
