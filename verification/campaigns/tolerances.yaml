@@ -36,6 +36,10 @@ parameters:
   # measurement, no accepted unit exceeds +8 %. The lining process keeps its 10 % at 3 sigma (sigma 3.33 %); the screen cuts
   # the high tail, so mu_s is drawn normal, sigma 2.333e-4 m, truncated at [-10 %, +8 %]. T_tl cannot rise instead: 195 N*m
   # lets a jam deflect the primary path 2.38 mm, past the 2.3 mm LVDT threshold (THSA-SAF-011 needs the jam monitor).
+  # Result after both decisions (3000 samples, seed 20261212, 2026-12-15, 1311 s on 2 workers): SAF-004 demonstrated, 0/3000,
+  # P <= 0.000998 at 95 % (29 samples drew mu_s above +7 %, 7 of them with f_c above +15 %; max mu_s +7.99 %);
+  # PER-001 demonstrated, 0/3000 (worst: sample 484, d_ds 2.89e4, E_vmax 39.1 % on 5.1, margin +0.022; d_ds rho +0.93);
+  # SAF-003 demonstrated, 0/3000. No sample errored.
   noback.mu_s:     {distribution: normal, bounds: [6.3e-3, 7.56e-3], sigma: 2.333e-4, reason: "friction disk lining, static: process 3 sigma = 10 % after run-in; breakaway torque screened at acceptance to <= +7 % (+1 % measurement), so truncated at -10 % / +8 % (THSA-SAF-004)"}
   noback.mu_c:     {distribution: normal, tolerance: 10%, reason: "friction disk lining, kinetic; 3 sigma = 10 % (same specification)"}
   noback.F_p:      {distribution: uniform, tolerance: 10%, reason: "disk spring preload, set at assembly"}
