@@ -221,6 +221,9 @@ def test_diagnosis_report_is_self_contained_and_escapes_what_it_shows():
                                                 "fit_flag": "the channel varies by 1e-05 (std) against an error of 0.4 RMS"}},
              "heldout_noise_units": {"motor_current_A": 1.1}, "heldout_error": 2.0, "indexes": {}}
     result = {"causes": [{"effect": "<script>alert(1)</script>", "parameters": {"x": 1.0}, "intervals": {"x": [0.9, 1.1]},
+                          "interval_method": "profile <i>widened</i>",
+                          "interval_parts": {"x": {"profile": [0.95, 1.05], "allowance": 0.05,
+                                                   "model_form_shifts": {"screw.v_slide x1/2 .. x2": 0.05}}},
                           "evidence": {"physics": "a & b", "delta_bic": 50.0, "null_threshold": 1.0, "cv_gain": 0.5,
                                        "signature": {"share_in_expected": 0.9, "expected_windows": ["steady"], "enrichment": 2.0},
                                        "ambiguous_with": [], "kind": "physical effect"}}],
@@ -251,4 +254,62 @@ def test_diagnosis_report_is_self_contained_and_escapes_what_it_shows():
     assert "Unexplained discrepancy: 3 noise units" in html and "load_reversal" in html
     assert "verify run --config" in html and "verify diff" in html
     assert "0.625" in html and "[0.69, 0.71]" in html                # calibrated beside the file value
+    assert "profile &lt;i&gt;widened&lt;/i&gt;" in html               # the interval method, escaped
+    assert "profile [0.95, 1.05], model form +-0.05" in html          # and each interval's parts
     assert "suspect" in html and "<b>speed_reversal 1</b>" in html   # gain per window, own windows marked
+
+
+def test_model_form_constants_are_declared_with_a_factor_and_a_bad_factor_names_the_field(tmp_path):
+    from thsa_verify.model.params import load_config
+    from thsa_verify.verification.diagnosis.calibration import declared
+
+    form = {f.key: f for f in declared(resolve("baseline")).model_form}
+    assert set(form) == {"screw.v_slide", "noback.k_stick", "brake.k_stick"}
+    assert form["screw.v_slide"].values() == pytest.approx((0.5, 2.0))            # 1 mm/s, factor 2 either way
+    assert form["noback.k_stick"].values() == pytest.approx((1.0e5, 4.0e5))
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("inherits: baseline\ncalibration:\n  model_form:\n"
+                   "    screw.v_slide: {factor: 0.5, unit: mm/s, reason: x}\n")
+    with pytest.raises(InputError, match=r"bad\.yaml.*model_form\.screw\.v_slide: factor 0\.5 must be above 1"):
+        declared(load_config(bad))
+    bad.write_text("inherits: baseline\ncalibration:\n  model_form:\n"
+                   "    screw.v_slide: {factor: 2, unit: m/s, reason: x}\n")
+    with pytest.raises(InputError, match=r"unit 'm/s' differs"):
+        declared(load_config(bad))
+
+
+class _LinearProblem:
+    """A stand-in for fitting.Problem: outputs linear in two parameters, no sensor terms."""
+
+    def __init__(self, X: np.ndarray, y: np.ndarray):
+        self.X, self.meas, self.sensor_bounds = X, y, {}
+
+    def predict(self, assignment: dict) -> np.ndarray:
+        th = np.array([assignment["e"]["a"], assignment["e"]["b"]])
+        return (self.X @ th).reshape(self.meas.shape)
+
+
+def test_simulated_fold_refits_equal_the_linear_prediction_on_a_linear_model_and_take_no_step_raising_the_training_ssr():
+    from thsa_verify.verification.diagnosis.candidates import ParamSpec
+    from thsa_verify.verification.diagnosis.fitting import simulated_folds
+    from thsa_verify.verification.diagnosis.noise import NoiseModel
+
+    rng = np.random.default_rng(4)
+    n = 3000
+    X = rng.normal(size=(2 * n, 2))
+    y = (X @ np.array([1.0, -2.0]) + rng.normal(size=2 * n)).reshape(2, n)
+    P = _LinearProblem(X, y)
+    noise = NoiseModel(sigma={"trim_speed_mm_s": 1.0, "motor_current_A": 1.0})
+    specs = [ParamSpec("e", "a", "-", -10.0, 10.0, None, ()), ParamSpec("e", "b", "-", -10.0, 10.0, None, ())]
+    theta = np.linalg.lstsq(X, y.ravel(), rcond=None)[0]
+    e = y.ravel() - X @ theta
+    J = -X                                        # d residual / d parameter
+    blocks = D.block_ids(n, 2, 0.001)
+    r = simulated_folds(P, noise, specs, list(theta), J, blocks, D.N_FOLDS, D.CV_DAMPING)
+    linear = D.linear_cv(e, J, blocks)
+    assert [float(r[blocks == j] @ r[blocks == j]) for j in range(D.N_FOLDS)] == pytest.approx(linear, rel=1e-9)
+    # with a Jacobian that points the wrong way (a linearisation far off), every fold's step raises the
+    # training SSR (it climbs away from the training folds' optimum): none is taken, the held-out residual is
+    # that of the full-record values
+    r = simulated_folds(P, noise, specs, list(theta), X, blocks, D.N_FOLDS, D.CV_DAMPING)
+    assert np.allclose(r, e)

@@ -62,11 +62,11 @@ def physical(result: dict) -> list[dict]:
     return [c for c in result["causes"] if c["effect"] in PHYSICAL]
 
 
-KNOWN_OPEN = {  # a documented failure, kept visible (strict: it must start passing to be removed from here)
-    "load_path_backlash": "on this drawn rig the load-path backlash fit lowers the SSR but its linearised "
-                          "held-out check fails (cv gain -1.4): the rig's trim-speed spikes at the load "
-                          "reversal are not matched; open in issue 10",
-}
+# A documented failure is kept visible here (strict xfail: it must start passing to be removed). The load-path
+# backlash was one until the fold refits of a candidate failing only the linearised cross-validation were
+# simulated and the selected model re-fitted along a ladder of its own parameter (pipeline.refine_selected):
+# 0.269 mm for 0.441 with cv -1.39 before, 0.441 [0.439, 0.445] mm after.
+KNOWN_OPEN: dict[str, str] = {}
 
 
 # One diagnosis on a drawn rig takes 1-3 min on this machine: the default suite hides the pawl clearance (the

@@ -119,3 +119,7 @@ calibration:
     speed_gain:       {lo: 0.85, hi: 1.15, unit: "-", reason: "trim-speed sensor scale (LVDT/encoder differentiation and scaling)"}
     speed_offset:     {lo: -0.3, hi: 0.3, unit: mm/s, reason: "trim-speed sensor offset"}
     speed_drift:      {lo: -0.3, hi: 0.3, unit: mm/s, reason: "slow drift of the trim-speed sensor over the record: linear and quadratic term"}
+  model_form:
+    screw.v_slide:    {factor: 2.0, unit: mm/s, reason: "sliding-speed band of the regularised ball-contact Coulomb friction: a numerical choice (assumed 1 mm/s), no measurement fixes it; a factor 2 either way keeps it well below the trim speeds and above the solver's resolution"}
+    noback.k_stick:   {factor: 2.0, unit: N*m/rad, reason: "presliding stiffness of the no-back friction disks: a numerical choice (assumed 2e5 N*m/rad, 0.65 mrad at 130 N*m); a factor 2 either way keeps the presliding angle sub-milliradian"}
+    brake.k_stick:    {factor: 2.0, unit: N*m/rad, reason: "presliding stiffness of the POB friction on the motor shaft: a numerical choice (assumed 500 N*m/rad, 10 mrad of motor at 5 N*m); a factor 2 either way"}

@@ -9,7 +9,11 @@ physical bounds, unit and reason, in three groups:
   applied to the replayed inputs, fitted by re-simulating;
 - ``sensor``: gain, offset and slow drift (linear and quadratic in time) of the current and
   trim-speed measurements; linear in the outputs, solved within their bounds in closed form
-  inside every evaluation (bounded variable projection).
+  inside every evaluation (bounded variable projection);
+- ``model_form``: numerical constants of the model's contact regularisation (sliding bands,
+  presliding stiffnesses) that no rig measurement fixes, each with a ``factor`` by which it is
+  uncertain. They are not fitted: the diagnosis widens the intervals of the named causes by how far
+  the estimates move when each is set to value / factor and value * factor (pipeline.model_form_shifts).
 
 The diagnosis fits them first (bounded, robust, multi-start) and fits every structural candidate
 jointly with them, so an efficiency error cannot pass for a backlash, nor a backlash be absorbed by
@@ -49,9 +53,24 @@ class CalEntry:
 
 
 @dataclass(frozen=True)
+class FormEntry:
+    """A model-form constant: a numerical choice of the model, uncertain by ``factor`` either way."""
+
+    key: str          # a parameter of the file ("screw.v_slide")
+    factor: float
+    unit: str
+    reason: str
+    file_value: float
+
+    def values(self) -> tuple[float, float]:
+        return self.file_value / self.factor, self.file_value * self.factor
+
+
+@dataclass(frozen=True)
 class Calibration:
     entries: tuple[CalEntry, ...]
     source: str
+    model_form: tuple[FormEntry, ...] = ()
 
     @property
     def fitted(self) -> list[CalEntry]:
@@ -116,7 +135,28 @@ def _entry(group: str, name: str, spec, where: str, base: Config) -> CalEntry:
         if ch not in SENSOR_CHANNELS or term not in SENSOR_TERMS:
             raise InputError(f"{where}: calibration.sensor.{name}: expected current|speed _ gain|offset|drift")
         return CalEntry(f"sensor.{name}", group, lo, hi, unit, str(spec["reason"]), 1.0 if term == "gain" else 0.0)
-    raise InputError(f"{where}: calibration.{group}: groups are parameters, replay, sensor")
+    raise InputError(f"{where}: calibration.{group}: groups are parameters, replay, sensor, model_form")
+
+
+def _form_entry(name: str, spec, where: str, base: Config) -> FormEntry:
+    if not isinstance(spec, dict) or not {"factor", "unit", "reason"} <= set(spec):
+        raise InputError(f"{where}: calibration.model_form.{name} needs factor, unit and reason")
+    try:
+        factor = float(spec["factor"])
+    except (TypeError, ValueError):
+        raise InputError(f"{where}: calibration.model_form.{name}: factor must be a number") from None
+    if not factor > 1.0:
+        raise InputError(f"{where}: calibration.model_form.{name}: factor {factor:g} must be above 1")
+    if name not in base.params:
+        raise InputError(f"{where}: calibration.model_form.{name}: not a parameter of configuration '{base.name}'")
+    unit = str(spec["unit"])
+    if base.params[name].unit != unit:
+        raise InputError(f"{where}: calibration.model_form.{name}: unit '{unit}' differs from the file's "
+                         f"'{base.params[name].unit}'")
+    value = base.effective(name) / units.TO_SI[unit]
+    if not value > 0.0:
+        raise InputError(f"{where}: calibration.model_form.{name}: the file's value {value:g} must be positive")
+    return FormEntry(name, factor, unit, str(spec["reason"]), value)
 
 
 def declared(base: Config) -> Calibration:
@@ -127,8 +167,9 @@ def declared(base: Config) -> Calibration:
         for group, items in (block or {}).items():
             for name, spec in (items or {}).items():
                 merged[(group, name)] = spec
-    entries = tuple(_entry(g, n, s, str(path), base) for (g, n), s in merged.items())
-    return Calibration(entries, str(path))
+    entries = tuple(_entry(g, n, s, str(path), base) for (g, n), s in merged.items() if g != "model_form")
+    form = tuple(_form_entry(n, s, str(path), base) for (g, n), s in merged.items() if g == "model_form")
+    return Calibration(entries, str(path), form)
 
 
 def to_si_delay(entry_value: float, unit: str) -> float:

@@ -223,6 +223,9 @@ class Verdict:
     confirmation: "Verdict | None" = None   # the final re-test against the rest of the model
     dispersion: float = 1.0                 # residual SSR / N after the fit (1 = at the noise level)
     dropped_because: str = ""               # why a cause accepted earlier left the final model
+    interval_parts: dict = field(default_factory=dict)  # final causes: how the intervals were built (method, parts)
+    cv_method: str = "linearised"           # or "simulated": folds re-fitted by simulation (fitting.simulated_cv)
+    cv_linear: float | None = None          # the linearised cv gain, when the simulated one replaced it
 
     @property
     def significant(self) -> bool:
@@ -244,7 +247,8 @@ class Verdict:
         if not self.significant:
             out.append(f"BIC gain {self.delta_bic:.1f} (misfit-scaled) under the null threshold {self.null_threshold:.1f}")
         if not self.cv_gain > CV_MIN:
-            out.append(f"held-out blocks not improved enough (cv gain {self.cv_gain:+.4f}, needs > {CV_MIN:g})")
+            how = "" if self.cv_method == "linearised" else f", {self.cv_method} fold refits; linearised {self.cv_linear:+.4f}"
+            out.append(f"held-out blocks not improved enough (cv gain {self.cv_gain:+.4f}{how}, needs > {CV_MIN:g})")
         if not self.away_from_bounds or not self.excludes_no_effect:
             out.extend(self.reasons)
         if not self.signature.get("matches", False):

@@ -380,6 +380,57 @@ def refit_from_start(problem: Problem, noise: NoiseModel, specs: list[ParamSpec]
     return gauss_newton(problem, noise, list(specs) + list(own), fit.theta, iters)
 
 
+CV_HALVINGS = 3   # a fold's simulated refit step is halved at most this often before it counts as no step
+
+
+def simulated_folds(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], theta: list[float], J: np.ndarray,
+                    blocks: np.ndarray, folds: int, damping: float) -> np.ndarray:
+    """Held-out whitened residual of every fold (stacked like the record), the model refitted without the
+    fold by a simulated, step-controlled refit.
+
+    The linearised check (decision.linear_cv) predicts each fold's held-out residual from one Gauss-Newton
+    step on the full record's Jacobian. Where a parameter acts only inside one event (a contact's damping
+    inside a backlash band at the record's single load reversal) that step can swing it far along a
+    direction the training folds barely see, and its linear prediction on the held-out event is then
+    meaningless. Here each fold's step (the same damped step, relative to the step the whole record would
+    still take) is simulated and accepted as a Levenberg-Marquardt iteration would be, only if it lowers
+    the training folds' SSR, else halved (at most CV_HALVINGS times; none accepted: the full-record values
+    stand); the held-out residual is then that of the simulation. The sensor terms are fitted on the
+    training folds only (bounded variable projection over the mask)."""
+    from thsa_verify.verification.diagnosis.decision import gn_step   # (decision knows nothing of fitting)
+
+    z = noise.stack(problem.meas)
+    lo = np.array([p.lo for p in specs])
+    hi = np.array([p.hi for p in specs])
+    th0 = np.array(theta, dtype=float)
+    Y0 = problem.predict(assignment_from(specs, list(th0)))
+    e_full, _ = project(problem, noise, Y0, z)
+    d_all = gn_step(J, e_full, damping) if J.shape[1] else np.zeros(0)
+    r = np.zeros_like(e_full)
+    for j in range(folds):
+        ho = blocks == j
+        train = ~ho
+        best, _ = project(problem, noise, Y0, z, train)
+        best_train = float(best[train] @ best[train])
+        if J.shape[1]:
+            d = gn_step(J[train], e_full[train], damping) - d_all
+            for h in range(CV_HALVINGS + 1):
+                th = np.clip(th0 + d * 0.5 ** h, lo, hi)
+                e, _ = project(problem, noise, problem.predict(assignment_from(specs, list(th))), z, train)
+                if float(e[train] @ e[train]) < best_train:
+                    best, best_train = e, float(e[train] @ e[train])
+                    break
+        r[ho] = best[ho]
+    return r
+
+
+def simulated_cv(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], theta: list[float], J: np.ndarray,
+                 blocks: np.ndarray, folds: int, damping: float) -> list[float]:
+    """Held-out SSR of each fold under :func:`simulated_folds`."""
+    r = simulated_folds(problem, noise, specs, theta, J, blocks, folds, damping)
+    return [float(r[blocks == j] @ r[blocks == j]) for j in range(folds)]
+
+
 # ---------------------------------------------------------------- worker processes
 _PROBLEM: Problem | None = None
 
@@ -441,6 +492,14 @@ def _candidate_task(args):
     return fit_candidate(_PROBLEM, noise, specs, theta0, J0, own, start, gate)
 
 
+def _simcv_task(args):
+    return simulated_cv(_PROBLEM, *args)
+
+
+def _simfolds_task(args):
+    return simulated_folds(_PROBLEM, *args)
+
+
 def _jac_task(args):
     noise, specs, fit = args
     return jacobian(_PROBLEM, noise, specs, fit, {}, central=False)
@@ -489,6 +548,12 @@ class Engine:
 
     def candidates_many(self, tasks: list[tuple]) -> list[tuple]:
         return self._map(_candidate_task, tasks)
+
+    def simulated_cv_many(self, tasks: list[tuple]) -> list[list[float]]:
+        return self._map(_simcv_task, tasks)
+
+    def simulated_folds_many(self, tasks: list[tuple]) -> list[np.ndarray]:
+        return self._map(_simfolds_task, tasks)
 
     def jacobian_many(self, tasks: list[tuple]) -> list[np.ndarray]:
         return self._map(_jac_task, tasks)

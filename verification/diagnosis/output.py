@@ -43,13 +43,17 @@ def cause_record(v) -> dict:
         "effect": v.candidate.id,
         "parameters": v.parameters,
         "intervals": v.intervals,
-        "values": "final: the extended model's values after the final re-test (step 3), intervals by profile likelihood",
+        "values": "final: the extended model's values after the final re-test (step 3)",
+        "interval_method": v.interval_parts.get("method"),
+        "interval_parts": {k: x for k, x in v.interval_parts.items() if k != "method"},
         "evidence": {
             "physics": v.candidate.physics,
             "step": v.step,
             "delta_bic": v.delta_bic,
             "null_threshold": v.null_threshold,
             "cv_gain": v.cv_gain,
+            "cv_method": v.cv_method,
+            "cv_linearised": v.cv_linear,
             "dispersion": v.dispersion,
             "signature": v.signature,
             "away_from_bounds": v.away_from_bounds,
@@ -75,7 +79,7 @@ def as_json(d: Diagnosis) -> dict:
         "dropped": dropped,
         "calibration": d.cal_table,
         "candidates": [{"effect": v.candidate.id, "delta_bic": v.delta_bic, "null_threshold": v.null_threshold,
-                        "cv_gain": v.cv_gain, "accepted": v.accepted, "suspect": v.suspect, "step": v.step,
+                        "cv_gain": v.cv_gain, "cv_method": v.cv_method, "accepted": v.accepted, "suspect": v.suspect, "step": v.step,
                         "with": _with(v), "parameters": v.parameters, "dispersion": v.dispersion,
                         "gain_by_window": v.signature.get("gain_by_window", {}),
                         "gain_outside_expected": v.signature.get("gain_outside_expected"),
@@ -130,12 +134,18 @@ def summary(d: Diagnosis, data_path: str) -> str:
         L.append(f"  {v.step} {v.candidate.id:<24} {v.delta_bic:10.1f} vs {v.null_threshold:7.1f}  "
                  f"cv {v.cv_gain:+.3f}  own windows {own:4.0%}  {verdict}")
     if d.causes:
-        L.append("named causes (final values: the extended model after the step-3 re-test; profile-likelihood intervals):")
+        L.append("named causes (final values: the extended model after the step-3 re-test; 95 % profile-likelihood "
+                 "intervals widened by the model-form allowance):")
         for v in d.causes:
             pars = ", ".join(f"{k} = {_fmt(val)} [{_fmt(v.intervals[k][0])}, {_fmt(v.intervals[k][1])}]"
                              for k, val in v.parameters.items())
             amb = f"  AMBIGUOUS with {', '.join(v.ambiguous_with)}" if v.ambiguous_with else ""
             L.append(f"  {v.candidate.id}: {pars}{amb}")
+            for k in v.parameters:
+                part = v.interval_parts.get(k)
+                if part:
+                    L.append(f"    {k}: profile [{_fmt(part['profile'][0])}, {_fmt(part['profile'][1])}], model-form "
+                             f"allowance +-{_fmt(part['allowance'])}")
             L.append(f"    {v.candidate.physics}")
     for v in d.verdicts:
         if v.dropped_because:

@@ -11,12 +11,17 @@
    parameters (grid profile with the calibration held, then a joint robust refit); tests: a
    misfit-scaled BIC gain against its null distribution, linearised blocked cross-validation,
    parameters away from bounds with an interval excluding "no effect", and its signature: the
-   gain must lie in its own windows (a candidate whose gain lies elsewhere is SUSPECT);
+   gain must lie in its own windows (a candidate whose gain lies elsewhere is SUSPECT); a candidate
+   that passes everything but the linearised cross-validation has its folds re-fitted by simulation
+   (and the reference too) before it is judged;
 3. step 2: the best accepted candidate with each of the next ones (pairs), jointly;
 4. step 3: each member of the final model re-tested against the others with the noise model of the
    final residual taken whole (slow noise included); a member that fails is dropped, and says why;
 5. intervals of the final causes: profile likelihood, the threshold scaled by the time-block
-   sandwich (what a block bootstrap converges to); calibration intervals from that sandwich;
+   sandwich (what a block bootstrap converges to), widened by the model-form allowance (the
+   estimates' shift under a finer replay step and under each declared regularisation constant at
+   value / factor and value * factor, root sum of squares: a rig is not our numerics, and noise-sized
+   intervals would not cover the bias that difference gives); calibration intervals from that sandwich;
 6. gain and verdict: held-out error (noise units) of the file model, the calibrated model and the
    extended one; "unexplained discrepancy" when the extended model's held-out error stays above
    the null-calibrated noise level, "no significant discrepancy" only when the file model's does not.
@@ -48,9 +53,6 @@ JOINT_NFEV = 2         # Levenberg-Marquardt iterations of the current model at 
 CONFIRM_NFEV = 2
 FINAL_LM = 4
 FINE_DT = 2e-5          # s: the solver's own step (model/parameters/full.yaml solver.dt)
-# Intervals are widened by this multiple of the parameter shift a finer replay step gives: the step is
-# one numerical choice, contact regularisation another of the same order (a rig is not our numerics).
-NUMERICAL_ALLOWANCE = 2.0
 # Held-out error (whitened RMS, noise units) above which a discrepancy is significant. Null records
 # (tools/diagnose_null_sweep.py: our model and the test rig, calibrated, nothing hidden) stay at
 # 1.0-1.25 with AR-coloured noise and slow drift; 1.5 leaves a margin.
@@ -223,6 +225,20 @@ def evaluate_step(eng: Engine, noise: NoiseModel, current: ModelState, cands: li
                       away_from_bounds=away, excludes_no_effect=excl, signature=sig, reasons=reasons,
                       fit=(fit, J), specs=specs, dispersion=round(disp, 4))
         verdicts.append(v)
+    # A candidate that passes every test but the linearised cross-validation gets its folds re-fitted by
+    # simulation (fitting.simulated_cv), and so does the reference it is compared with: the linear
+    # prediction of a fold's refit fails where a parameter acts only inside one event of the record.
+    recheck = [v for v in verdicts if v.fit[1] is not None and v.significant and v.away_from_bounds
+               and v.excludes_no_effect and v.signature.get("matches", False) and not v.cv_gain > D.CV_MIN]
+    if recheck:
+        tasks = [(noise, current.specs, ref_fit.theta, ref_J, blocks, D.N_FOLDS, D.CV_DAMPING)]
+        tasks += [(noise, v.specs, v.fit[0].theta, v.fit[1], blocks, D.N_FOLDS, D.CV_DAMPING) for v in recheck]
+        ref_cv, *cand_cv = eng.simulated_cv_many(tasks)
+        h0 = float(np.sum(ref_cv))
+        for v, folds in zip(recheck, cand_cv):
+            v.cv_linear = v.cv_gain
+            v.cv_gain = float(1.0 - float(np.sum(folds)) / h0) if h0 > 0 else 0.0
+            v.cv_method = "simulated"
     return verdicts
 
 
@@ -272,7 +288,8 @@ def refine_selected(eng: Engine, noise: NoiseModel, cal: Calibration, robust: Mo
     robust calibration (before the Gaussian polish, which a structural error can pull into a
     compensating basin, e.g. efficiency against sensor gain) with the effects' values; and each of the
     calibration's own starts (the file's values, a spread point of the box) with the effects' parameters
-    line-searched there afresh (fitting.refit_from_start)."""
+    line-searched there afresh (fitting.refit_from_start); and a ladder of each effect parameter's value
+    (x0.5 .. x2), the calibration re-fitted in full at each point, the best two refitted jointly."""
     names = [q.name for q in robust.specs]
     alt = [robust.theta[names.index(p.name)] if p.effect == CAL and p.name in names else v
            for p, v in zip(sel.specs, sel.theta)]
@@ -283,8 +300,45 @@ def refine_selected(eng: Engine, noise: NoiseModel, cal: Calibration, robust: Mo
                  FINAL_LM) for s in _spread_starts(cal, CAL_STARTS)]
     runs = [(sel.specs, r) for r in eng.gn_many([(noise, sel.specs, sel.theta, FINAL_LM), (noise, sel.specs, alt, FINAL_LM)])]
     runs += [(cal_specs + [p for p, _ in own], r) for r in eng.refit_many(restarts)]
+    runs += _ladder_runs(eng, noise, cal, cal_specs, own)
     specs, (fit, J) = min(runs, key=lambda r: r[1][0].ssr)
     return ModelState(list(specs), list(fit.theta), fit.beta, list(sel.members), fit.ssr, J)
+
+
+# Factors applied to each selected effect parameter for a nonlinear profile with the calibration re-fitted
+# in full at every point (refine_selected): a contact effect can share a narrow valley with a delay and a
+# damping (load-path backlash, disk-spring damping and load delay on a record with one load reversal:
+# SSR 16.1 k at the rig's values, 26.1 k at the basin the linearised steps reach, 68-70 k along the way),
+# which no local step from the absorbed basin crosses.
+LADDER = (0.5, 0.7, 1.4, 2.0)
+LADDER_REFITS = 2       # the best points of the ladder carried on to a joint refit
+
+
+def _ladder_runs(eng: Engine, noise: NoiseModel, cal: Calibration, cal_specs: list, own: list) -> list:
+    """Each own parameter of the selected model set to LADDER multiples of its value (the others held),
+    the calibration fitted afresh there (robust, from its own starts: calibrate()); the best points
+    then refitted jointly (fitting.refit_from_start: own parameters line-searched, then
+    Levenberg-Marquardt on everything). [(specs, (fit, J))]."""
+    if not own or not cal_specs:
+        return []
+    own_specs = [p for p, _ in own]
+    keys = [e.key for e in cal.fitted]
+    starts = [[s[keys.index(p.name)] for p in cal_specs] for s in _spread_starts(cal, CAL_STARTS)]
+    points = []
+    for k, (p, v) in enumerate(own):
+        for f in LADDER:
+            x = min(max(v * f, p.lo + D.BOUND_MARGIN * p.span), p.hi - D.BOUND_MARGIN * p.span)
+            if abs(x - v) <= 1e-3 * p.span:
+                continue
+            vals = [x if i == k else w for i, (_q, w) in enumerate(own)]
+            points.append(vals)
+    if not points:
+        return []
+    tasks = [(noise, cal_specs, assignment_from(own_specs, vals), starts, None, CAL_NFEV, False) for vals in points]
+    fits = [f for f, _J in eng.refine_many(tasks)]
+    best = sorted(range(len(points)), key=lambda i: fits[i].ssr)[:LADDER_REFITS]
+    refits = [(noise, cal_specs, list(fits[i].theta), own_specs, points[i], FINAL_LM) for i in best]
+    return [(cal_specs + own_specs, r) for r in eng.refit_many(refits)]
 
 
 def _without(state: ModelState, effect: str) -> ModelState:
@@ -367,50 +421,95 @@ def profile_interval(eng: Engine, noise: NoiseModel, state: ModelState, j: int) 
     return [min(out), max(out)]
 
 
-def numerical_shift(eng: Engine, noise: NoiseModel, state: ModelState) -> np.ndarray:
-    """How far the fitted parameters move when the replay's step is refined (FIT_DT -> FINE_DT): one
-    simulation at the fine step, the shift from a damped Gauss-Newton step on the fit's Jacobian."""
+CHORD_STEPS = 2   # Gauss-Newton steps on the fit's Jacobian (one simulation each) per model-form variant
+
+
+def _shifted(eng: Engine, noise: NoiseModel, state: ModelState, dt: float, extra: dict) -> np.ndarray | None:
+    """How far the fitted parameters move when the replay model is changed (step ``dt``, constants
+    ``extra`` {parameter: value}): chord iterations (Gauss-Newton steps on the fit's own Jacobian, a
+    simulation of the changed model at each), relative to the step the unchanged model would still take."""
     P = eng.problem
     z = noise.stack(P.meas)
-    e, _ = residual(P, noise, state.assign, None, z)
-    delays = delays_of(state.assign)
-    try:
-        rep = replay(configure(P.base, state.assign), P.measured, scenario_for(P.measured, delays), FINE_DT)
-    except SimulationDiverged:  # a finer step that diverges gives no allowance figure; the profile interval stands
-        return np.zeros(len(state.specs))
-    Yf = np.vstack([rep.outputs[ch] for ch in FIT_CHANNELS])
-    ef, _ = project(P, noise, Yf, z)
-    return D.gn_step(state.J, ef) - D.gn_step(state.J, e)
+    lo = np.array([p.lo for p in state.specs])
+    hi = np.array([p.hi for p in state.specs])
+    th0 = np.array(state.theta, dtype=float)
+    th = th0.copy()
+    for _ in range(CHORD_STEPS):
+        a = assignment_from(state.specs, list(th))
+        if extra:
+            a = merge(a, {CAL: {**a.get(CAL, {}), **extra}})
+        try:
+            rep = replay(configure(P.base, a), P.measured, scenario_for(P.measured, delays_of(a)), dt)
+        except SimulationDiverged:  # a variant that diverges gives no figure; the others stand
+            return None
+        Yv = np.vstack([rep.outputs[ch] for ch in FIT_CHANNELS])
+        ev, _ = project(P, noise, Yv, z)
+        th = np.clip(th + D.gn_step(state.J, ev), lo, hi)
+    return th - th0
 
 
-def _heldout(eng: Engine, noise: NoiseModel, state: ModelState | None) -> dict:
-    """Held-out error over time blocks (refitted without each block, linearised), in noise units:
-    RMS of the held-out residual over the noise model's standard deviation, 1 = the noise level; per
-    channel and overall."""
+def _chord_reference(eng: Engine, noise: NoiseModel, state: ModelState) -> np.ndarray:
+    """The same chord iterations on the unchanged replay model (what they move at a fit not fully converged)."""
+    return _shifted(eng, noise, state, eng.problem.dt, {})
+
+
+def model_form_shifts(eng: Engine, noise: NoiseModel, cal: Calibration, state: ModelState) -> dict[str, np.ndarray]:
+    """The estimates' shift under each model-form change the data cannot decide: the replay step refined
+    (FIT_DT -> FINE_DT), and each declared regularisation constant (calibration.model_form) at
+    value / factor and value * factor (the larger shift of the two, per parameter). {source: |shift|}."""
+    out = {}
+    ref = _chord_reference(eng, noise, state)
+    if ref is None:
+        return out
+    s = _shifted(eng, noise, state, FINE_DT, {})
+    if s is not None:
+        out[f"replay step {eng.problem.dt * 1e6:g} -> {FINE_DT * 1e6:g} us"] = np.abs(s - ref)
+    for f in cal.model_form:
+        both = [_shifted(eng, noise, state, eng.problem.dt, {f.key: v}) for v in f.values()]
+        both = [np.abs(b - ref) for b in both if b is not None]
+        if both:
+            out[f"{f.key} x1/{f.factor:g} .. x{f.factor:g}"] = np.max(both, axis=0)
+    return out
+
+
+INTERVAL_METHOD = ("95 % profile likelihood (other parameters re-fitted), its threshold scaled by the time-block "
+                   "sandwich's variance inflation (what a block bootstrap over time blocks converges to), each end "
+                   "then moved out by the model-form allowance: the root sum of squares of the estimate's shifts "
+                   "when the replay step is refined and when each declared regularisation constant "
+                   "(calibration.model_form) is set to value / factor and value * factor")
+
+
+def _heldout_many(eng: Engine, noise: NoiseModel, states: list) -> list[dict]:
+    """Held-out error over time blocks, in noise units, of each state (None: the file's model as it is, no
+    calibration, no sensor terms): each fold predicted by the model refitted without it (a simulated,
+    step-controlled refit, fitting.simulated_folds: a linear prediction of the refit is meaningless where a
+    parameter acts inside one event only). RMS of the held-out residual over the noise model's standard
+    deviation, 1 = the noise level; per channel and overall."""
     P = eng.problem
     n = P.n
     z = noise.stack(P.meas)
     blocks = D.block_ids(n, len(FIT_CHANNELS), P.measured.dt)
-    if state is None:  # the file's model as it is: no calibration, no sensor terms
-        e = z - noise.stack(P.predict({}))
-        J = np.zeros((e.size, 0))
-    else:
-        e, _ = residual(P, noise, state.assign, None, z)
-        J = state.J if state.J is not None else np.zeros((e.size, 0))
-    r = np.zeros_like(e)
-    for j in range(D.N_FOLDS):
-        ho = blocks == j
-        if J.shape[1]:
-            r[ho] = e[ho] + J[ho] @ D.gn_step(J[~ho], e[~ho])
+    tasks, where = [], []
+    rs: list = [None] * len(states)
+    for i, state in enumerate(states):
+        if state is None:
+            rs[i] = z - noise.stack(P.predict({}))
         else:
-            r[ho] = e[ho]
-    # back in each channel's unit (un-whitened), over the noise's own standard deviation: a slow
-    # discrepancy counts in full here, where whitening would have shrunk it to its edges
-    raw = np.concatenate([noise.unwhiten(ch, r[i * n:(i + 1) * n]) / noise.marginal_sigma(ch)
-                          for i, ch in enumerate(FIT_CHANNELS)])
-    per = {ch: float(np.sqrt(np.mean(raw[i * n:(i + 1) * n] ** 2))) for i, ch in enumerate(FIT_CHANNELS)}
-    return {"heldout_noise_units": {ch: round(v, 4) for ch, v in per.items()},
-            "heldout_error": round(float(np.sqrt(np.mean(raw ** 2))), 4), "_r": raw}
+            J = state.J if state.J is not None else np.zeros((z.size, 0))
+            tasks.append((noise, state.specs, state.theta, J, blocks, D.N_FOLDS, D.LM_DAMPING))
+            where.append(i)
+    for i, r in zip(where, eng.simulated_folds_many(tasks)):
+        rs[i] = r
+    out = []
+    for r in rs:
+        # back in each channel's unit (un-whitened), over the noise's own standard deviation: a slow
+        # discrepancy counts in full here, where whitening would have shrunk it to its edges
+        raw = np.concatenate([noise.unwhiten(ch, r[i * n:(i + 1) * n]) / noise.marginal_sigma(ch)
+                              for i, ch in enumerate(FIT_CHANNELS)])
+        per = {ch: float(np.sqrt(np.mean(raw[i * n:(i + 1) * n] ** 2))) for i, ch in enumerate(FIT_CHANNELS)}
+        out.append({"heldout_noise_units": {ch: round(v, 4) for ch, v in per.items()},
+                    "heldout_error": round(float(np.sqrt(np.mean(raw ** 2))), 4), "_r": raw})
+    return out
 
 
 def _prediction(eng: Engine, state: ModelState | None, channels) -> tuple[dict, object]:
@@ -514,26 +613,31 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
             verdicts.extend(checks)
             if final.J is None:
                 final = polish(eng, noise, final, 0)
-        # final values and profile intervals of the named causes, widened by the numerical allowance
-        shift = numerical_shift(eng, noise, final) if causes else None
+        # final values and profile intervals of the named causes, widened by the model-form allowance
+        shifts = model_form_shifts(eng, noise, cal, final) if causes else {}
         for c in causes:
             if c.candidate.id in final.members:
                 idx = [j for j, p in enumerate(final.specs) if p.effect == c.candidate.id]
                 c.parameters = {final.specs[j].name: float(final.theta[j]) for j in idx}
                 c.intervals = {}
+                c.interval_parts = {"method": INTERVAL_METHOD}
                 for j in idx:
                     lo, hi = profile_interval(eng, noise, final, j)
-                    a = NUMERICAL_ALLOWANCE * abs(float(shift[j]))
+                    parts = {src: float(v[j]) for src, v in shifts.items()}
+                    a = math.sqrt(sum(v * v for v in parts.values()))
                     p = final.specs[j]
                     c.intervals[p.name] = [max(p.lo, lo - a), min(p.hi, hi + a)]
+                    c.interval_parts[p.name] = {"profile": [lo, hi], "model_form_shifts": parts, "allowance": a}
         t_sel = time.perf_counter()
         all_ch = FIT_CHANNELS + REPORT_CHANNELS
         base_pred, base_res = _prediction(eng, None, all_ch)
         cal_pred, cal_res = _prediction(eng, state0, all_ch)
         ext_pred, ext_res = _prediction(eng, final, all_ch)
-        held_base = _heldout(eng, noise, None)
-        held_cal = _heldout(eng, noise, state0)
-        held_ext = _heldout(eng, noise, final) if causes else held_cal
+        if causes:
+            held_base, held_cal, held_ext = _heldout_many(eng, noise, [None, state0, final])
+        else:
+            held_base, held_cal = _heldout_many(eng, noise, [None, state0])
+            held_ext = held_cal
         cal_table = _calibration_table(cal, final if causes else state0, eng, noise)
         n_sims = P.n_sims
     gain = {

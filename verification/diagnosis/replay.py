@@ -7,6 +7,8 @@ behaviour, and a monitor tripping on a model mismatch would freeze the replay an
 """
 from __future__ import annotations
 
+import hashlib
+from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
@@ -52,9 +54,21 @@ def breakpoints(t: np.ndarray, y: np.ndarray, tol: float) -> np.ndarray:
     return np.flatnonzero(keep)
 
 
+_POINTS: OrderedDict = OrderedDict()   # (digest of t and y) -> points: a fit replays one record hundreds of times
+_POINTS_KEPT = 16
+
+
 def _points(t: np.ndarray, y: np.ndarray) -> list[list[float]]:
+    k = hashlib.blake2b(np.ascontiguousarray(t).tobytes() + np.ascontiguousarray(y).tobytes(), digest_size=16).digest()
+    if k in _POINTS:
+        _POINTS.move_to_end(k)
+        return _POINTS[k]   # shared, read only: profiles.validate and sample read the rows, never write them
     idx = breakpoints(t, y, POINT_TOL * max(float(np.max(np.abs(y))), 1e-12))
-    return np.column_stack([t[idx], y[idx]]).tolist()
+    pts = np.column_stack([t[idx], y[idx]]).tolist()
+    _POINTS[k] = pts
+    while len(_POINTS) > _POINTS_KEPT:
+        _POINTS.popitem(last=False)
+    return pts
 
 
 def scenario_for(measured: Measured, delays: dict[str, float] | None = None) -> Scenario:
