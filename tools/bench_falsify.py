@@ -26,6 +26,7 @@ judges the STL criteria restricted to named cases instead, on the domain narrowe
 envelope (``verify explore``'s ``case_scope``: SAF-001's 0.45 s bound on SAF-011's 15 mm/s cases).
 
     nice -n 10 python tools/bench_falsify.py            # 10 trials x budget 30, guided vs uniform, one process
+    nice -n 10 python tools/bench_falsify.py --draw-rate 100   # and each mutant's subtlety (uniform's per-draw rate)
     python tools/bench_falsify.py --trials 3 --budget 20 --mutants late-brake,early-monitor
     python tools/bench_falsify.py --json
 """
@@ -79,6 +80,10 @@ MUTANTS = [
      "no-back stick friction far below the screw-lead torque: back-driven at any load"),
     ("weak-noback-subtle", "THSA-SAF-003", ("noback.mu_s=0.0021", "noback.mu_c=0.00168"),
      "no-back friction just above the limit: drifts only with a low tolerance draw under heavy load"),
+    # Subtle by uniform's rate (--draw-rate): 6 of 300 uniform draws (2.0 %) on seeds 5000-5009, apart from the
+    # trial seeds, against 36/300 for mu_s = 0.0022 and 0/300 for 0.0024; weak-noback-subtle above is 18/100.
+    ("weak-noback-rare", "THSA-SAF-003", ("noback.mu_s=0.0023", "noback.mu_c=0.00184"),
+     "no-back friction nearer the limit: drifts only at the bottom of the mu_s tolerance band, 2 % of uniform draws"),
     ("nominal", "THSA-PER-001", (), "shipped model (false-alarm check)"),
     ("speed-gain-third", "THSA-PER-001", None, "catalogue: speed-loop gain a third of the design"),
     ("slow-speed-loop-subtle", "THSA-PER-001", ("control.omega_c=22",),
@@ -138,21 +143,49 @@ def _trial(item):
     return key, sampler, trial, explore_task(task)
 
 
+SUBTLE_DRAW_RATE = 0.05  # a mutant is subtle when some but fewer than 5 % of uniform draws falsify it (--draw-rate)
+DRAW_RATE_SEEDS = range(5000, 5010)  # the draw rate is measured apart from the trial seeds (2000 + trial)
+
+
+def draw_rate(task: Task, n: int) -> float:
+    """Fraction of ``n`` uniform draws of the task's domain that falsify it (n // 10 draws on each of
+    DRAW_RATE_SEEDS): the per-simulation chance p of uniform random, which defines how subtle a mutant is.
+    A uniform trial of budget B then finds it with probability 1 - (1 - p)^B."""
+    from thsa_verify.model.params import resolve
+    from thsa_verify.verification.exploration.explore import Explorer, check_tolerances
+    from thsa_verify.verification.exploration.strategies import UniformDraw, scenario
+
+    cfg = resolve(task.domain.config, sets=list(task.sets))
+    bands = check_tolerances(task.domain, cfg)
+    ex = Explorer(task, cfg)
+    hits = runs = 0
+    for seed in DRAW_RATE_SEEDS:
+        for i in range(max(1, n // len(DRAW_RATE_SEEDS))):
+            out = ex.run(scenario(UniformDraw(seed * 1_000_003 + i), task.domain, bands))
+            runs += 1
+            hits += bool(out and out[0])
+    return hits / runs
+
+
 def falsified_within(r: dict, budget: int) -> int | None:
     """Simulations to the first falsification, None if none within the budget."""
     n = r.get("simulations_to_falsify")
     return n if r["falsified"] and n is not None and n <= budget else None
 
 
-def run(trials: int, budget: int, jobs: int, only=None, samplers=SAMPLERS, progress=None) -> list[dict]:
+def run(trials: int, budget: int, jobs: int, only=None, samplers=SAMPLERS, progress=None, rate_draws: int = 0) -> list[dict]:
     reqs = {r.id: r for r in load_requirements().requirements}
     mutants = [m for m in MUTANTS if not only or m[0] in only or f"{m[0]}@{m[1]}" in only]
     items = []
-    resolved = {}
+    resolved, rates = {}, {}
     for name, rid, sets, _why in mutants:
         base = base_task(reqs[rid.partition("/")[0]], (), budget, scoped=rid.endswith("/scope"))
         resolved[(name, rid)] = sets = resolved_sets(name, sets, base.domain.config)
         base = replace(base, sets=sets)
+        if rate_draws:
+            rates[(name, rid)] = draw_rate(base, rate_draws)
+            if progress:
+                progress(f"{name}@{rid}: uniform draw rate {rates[(name, rid)]:.3f}")
         for s in range(trials):
             for sampler in samplers:
                 items.append(((name, rid), sampler, s, replace(base, seed=2000 + s, sampler=sampler)))
@@ -187,15 +220,23 @@ def run(trials: int, budget: int, jobs: int, only=None, samplers=SAMPLERS, progr
                 "median_worst_robustness": statistics.median(worst) if worst else None,
                 "example_reason": hits[0]["reasons"][0] if hits and hits[0]["reasons"] else "",
                 "median_wall_s": statistics.median([r["wall_s"] for r in rs]),
+                "uniform_draw_rate": rates.get((name, rid)),
+                "subtle": None if (name, rid) not in rates else 0 < rates[(name, rid)] < SUBTLE_DRAW_RATE,
             })
     return rows
 
 
 def table(rows, trials, budget, wall, samplers=SAMPLERS) -> str:
     head = "".join(f" {LABELS[s]}: rate | mean / median sims |" for s in samplers)
+    rated = any(r.get("uniform_draw_rate") is not None for r in rows)
     out = [f"STL falsification, ARCH-COMP protocol: {trials} trials x budget {budget} simulations per mutant and sampler "
-           f"({wall:.0f} s)", "",
-           "| mutant | requirement |" + head, "|---|---|" + "---|---|" * len(samplers)]
+           f"({wall:.0f} s)", ""]
+    if rated:
+        out[-1:] = ["", f"p: fraction of uniform draws that falsify (seeds {DRAW_RATE_SEEDS.start}-{DRAW_RATE_SEEDS.stop - 1}); "
+                        f"subtle: 0 < p < {SUBTLE_DRAW_RATE:g}, so that a uniform trial of {budget} finds it with probability "
+                        f"1 - (1 - p)^{budget} (given in brackets)", ""]
+    out += ["| mutant | requirement |" + (" p (uniform per draw) |" if rated else "") + head,
+            "|---|---|" + ("---|" if rated else "") + "---|---|" * len(samplers)]
     by = {(r["mutant"], r["requirement"], r["sampler"]): r for r in rows}
     seen = []
     for r in rows:
@@ -208,6 +249,10 @@ def table(rows, trials, budget, wall, samplers=SAMPLERS) -> str:
             x = by[k + (sampler,)]
             sims = "-" if x["mean_sims_to_falsify"] is None else f"{x['mean_sims_to_falsify']:g} / {x['median_sims_to_falsify']:g}"
             cells += [f"{x['falsified']}/{x['trials']}", sims]
+        if rated:
+            p = r.get("uniform_draw_rate")
+            cells.insert(0, "-" if p is None else f"{p:.3f}{' subtle' if r.get('subtle') else ''} "
+                                                   f"[{1 - (1 - p) ** budget:.2f}]")
         out.append(f"| {k[0]} | {k[1]} | " + " | ".join(cells) + " |")
     return "\n".join(out)
 
@@ -221,6 +266,8 @@ def main(argv=None) -> int:
                     help=f"samplers side by side (of {', '.join(LABELS)}; default {','.join(SAMPLERS)})")
     ap.add_argument("--progress", action="store_true", help="one line per trial on stderr")
     ap.add_argument("--mutants", default=None, metavar="NAME,...", help="only these mutants (NAME or NAME@REQUIREMENT)")
+    ap.add_argument("--draw-rate", type=int, default=0, metavar="N",
+                    help="also measure each mutant's subtlety: the fraction of N uniform draws (other seeds) that falsify it")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
     only = set(args.mutants.split(",")) if args.mutants else None
@@ -233,7 +280,7 @@ def main(argv=None) -> int:
         ap.error(f"unknown sampler(s): {', '.join(sorted(set(samplers) - set(LABELS)))}; samplers: {', '.join(LABELS)}")
     t0 = time.perf_counter()
     progress = (lambda m: print(m, file=sys.stderr, flush=True)) if args.progress else None
-    rows = run(args.trials, args.budget, args.jobs, only, samplers, progress)
+    rows = run(args.trials, args.budget, args.jobs, only, samplers, progress, args.draw_rate)
     wall = time.perf_counter() - t0
     if args.json:
         print(json.dumps({"trials": args.trials, "budget": args.budget, "samplers": list(samplers), "wall_s": round(wall, 1),

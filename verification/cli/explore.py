@@ -45,7 +45,7 @@ def register(sub) -> None:
     p.add_argument("--sampler", default="hypothesis", choices=("hypothesis", "guided", "uniform"),
                    help="how scenarios are drawn: hypothesis (targets the margin, shrinks the counterexample; default), "
                         "guided (robustness-guided search, S-TaLiRo/Breach style: uniform start, then mutation of the "
-                        "lowest-margin scenarios; no shrinking), uniform (random baseline)")
+                        "lowest-margin scenarios, then a shrink toward the simplest values), uniform (random baseline, no shrinking)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--promote", type=Path, default=None, metavar="FILE",
                    help="copy a found case into verification/cases/ as a regression case linked to its requirement")

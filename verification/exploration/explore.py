@@ -11,7 +11,8 @@ the threshold) and the worst margin seen (how bad it gets) are reported.
 
 Samplers: ``hypothesis`` (the default: generation, ``target()``, shrinking), ``uniform`` (the
 ARCH-COMP random baseline) and ``guided`` (:mod:`.guided`: the uniform sampler's first draws, then
-mutation of the lowest-margin scenarios; no shrinking). Every scenario simulated in the search is
+mutation of the lowest-margin scenarios, then its own shrink toward the simplest values within the
+profile's shrink budget). Every scenario simulated in the search is
 counted (``simulations``, ``simulations_to_falsify``), invalid ones included; ``examples`` counts
 the valid ones, shrinking runs included.
 
