@@ -141,8 +141,7 @@ def test_resume_completes_a_killed_campaign_without_recomputing(spec_file, refer
     kept = lines_of(samples)[:before]
 
     done = subprocess.run(args + ["--resume", "--json"], cwd=ROOT, capture_output=True, text=True, timeout=180)
-    verdicts = [st["verdict"]["status"] for st in reference["statistics"]["requirements"].values() if st["verdict"]]
-    assert done.returncode == exit_status(verdicts), done.stderr[-2000:]  # as uninterrupted
+    assert done.returncode == exit_status(reference["statistics"]["requirements"].values()), done.stderr[-2000:]
     res = json.loads(done.stdout)
     idx = lines_of(samples)
     assert sorted(idx) == list(range(SAMPLES)) and max(Counter(idx).values()) == 1

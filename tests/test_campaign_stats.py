@@ -113,9 +113,12 @@ def test_saltelli_design_gives_sobol_indices_of_the_margin():
 def test_campaign_exit_status_tells_a_shown_violation_from_a_target_not_yet_demonstrated():
     from thsa_verify.verification.cli.campaign import exit_status
 
-    shown = statistical_verdict(30, 100, 0.1, 0.95)["status"]       # lower bound ~0.22 > 0.1
-    pending = statistical_verdict(0, 20, 0.1, 0.95)["status"]       # upper bound ~0.14 > 0.1
-    done = statistical_verdict(0, 100, 0.1, 0.95)["status"]
-    assert (shown, pending, done) == ("fail", "inconclusive", "pass")
-    assert exit_status([done, pending]) == 3 and exit_status([pending, shown]) == 1 and exit_status([done]) == 0
-    assert exit_status([]) == 0
+    shown, pending, done = (statistical_verdict(30, 100, 0.1, 0.95), statistical_verdict(0, 20, 0.1, 0.95),
+                            statistical_verdict(0, 100, 0.1, 0.95))   # lower ~0.22 > 0.1; upper ~0.14 > 0.1; upper < 0.1
+    assert (shown["status"], pending["status"], done["status"]) == ("fail", "inconclusive", "pass")
+    ok = {"verdict": done, "errors": 0}
+    assert exit_status([ok, {"verdict": pending, "errors": 0}]) == 3
+    assert exit_status([{"verdict": pending, "errors": 0}, {"verdict": shown, "errors": 0}]) == 1
+    assert exit_status([ok, {"verdict": dict(pending, status="inconclusive"), "errors": 2}]) == 4  # diverged samples
+    assert exit_status([{"verdict": shown, "errors": 2}]) == 1  # a shown violation stays a fail
+    assert exit_status([ok, {"verdict": None, "errors": 0}]) == 0 and exit_status([]) == 0

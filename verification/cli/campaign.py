@@ -82,17 +82,19 @@ def run(args) -> int:
 
 
 def _status(results) -> int:
-    """`verify run`'s scheme: 1 when a declared target is shown violated (even the lower confidence bound is
-    above it), 3 when nothing is violated but some target is not yet demonstrated, 0 when every one is."""
-    return exit_status([st["verdict"]["status"] for st in results["statistics"]["requirements"].values()
-                        if st["verdict"]])
+    """`verify run`'s exit scheme (evaluate.EXIT) over the declared targets: 1 a target shown violated (even the
+    lower confidence bound is above it), 4 none violated but samples diverged (more samples would not fix that),
+    3 some target not yet demonstrated, 0 every one demonstrated."""
+    return exit_status(results["statistics"]["requirements"].values())
 
 
-def exit_status(statuses) -> int:
-    statuses = list(statuses)
-    if "fail" in statuses:
-        return 1
-    return 3 if any(s != "pass" for s in statuses) else 0
+def exit_status(per_requirement) -> int:
+    """Exit status from each requirement's campaign statistics (``verdict`` and ``errors``, stats.py)."""
+    from thsa_verify.verification.evidence.evaluate import ERROR, EXIT, FAIL, PASS, worst
+
+    statuses = [ERROR if st.get("errors") and st["verdict"]["status"] != FAIL else st["verdict"]["status"]
+                for st in per_requirement if st["verdict"]]
+    return EXIT[worst(statuses)] if statuses else EXIT[PASS]
 
 
 # ---------------------------------------------------------------- `verify run` side
