@@ -22,11 +22,17 @@ rationale: >-
   deg, no alarm; 1.3 points of mu_s short of the alarm). The lining process itself stays at 10 %
   (3 sigma): the screen, not a tighter lining, takes the high tail (about 2 % of units, z > 2.1, on
   the high side). Not chosen: raising T_tl (195 N*m would put the 5.2 alarm at mu_s +14.5 % but lets a jam
-  thrust deflect the primary path 2.38 mm, past the 2.3 mm LVDT threshold, and at 200 N*m the tie bar
+  thrust deflect the primary path 2.38 mm, past the 2.3 mm LVDT threshold that 185 N*m already
+  touches (2.30 mm in paper-5.3-jam, for less than its 0.05 s persistence), and at 200 N*m the tie bar
   starts to carry the jam thrust, so a jam would be attributed to the load path, against
   THSA-SAF-011); tightening f_c (wear and lubrication, it cannot be screened at acceptance, and
   f_c +20 % moves the alarm by only 1.7 points of mu_s). The limiter setting is taken at its nominal
-  value: its own setting tolerance is not in the campaign and would come out of the same budget.
+  value, and that is the open end of this budget: at the screened corner (mu_s +8 %, f_c +20 %) a
+  setting 1.6 % low (182 N*m) already slips 1.71 deg and fires the alarm (183 N*m slips 0.38 deg
+  without one), while 195 N*m is too high for the jam side. A friction limiter set to about -1 % is
+  not a realistic tolerance; closing it needs more room between the breakaway and the jam thrust
+  (a lower no-back breakaway, a larger tie-bar clearance, or a jam criterion that tells one bounded
+  slip from a jam), so T_tl's own tolerance is not in the campaign yet (issue 11).
 type: safety
 level: system
 method: test
