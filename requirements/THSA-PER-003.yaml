@@ -2,9 +2,9 @@ id: THSA-PER-003
 title: Damping of the disk-spring stacks of the primary load path
 text: >-
   Each preload disk-spring stack of the no-back (upper and lower) shall have an equivalent viscous
-  damping of at least 3.0e4 N*s/m, so that the primary load path, with both stacks in parallel
-  inside the preload zone, dissipates at least that of 6.0e4 N*s/m in a sinusoidal load test at the
-  axial mode (15 Hz, +/-500 N, drive held by the power-off brakes).
+  damping of at least 3.0e4 N*s/m: the primary load path, both stacks in parallel inside the preload
+  zone, shall show an equivalent viscous damping of at least 6.0e4 N*s/m in a sinusoidal load test at
+  the axial mode (15 Hz, +/-500 N, drive held by the power-off brakes).
 rationale: >-
   Derived requirement: a design decision, not a requirement of the aircraft. THSA-PER-001's E_vmax on
   the paper's section 5.1 scenario is decided by the damping of the disk-spring stacks: in the
@@ -41,4 +41,4 @@ criteria:
 verified_by:
   - load-path-damping-test
 depends_on: [load_path.d_ds, load_path.k_ds, noback.F_p]
-reviewed: "f69adb3360a4d326"
+reviewed: "88ac6fee27d27136"
