@@ -3,8 +3,9 @@ title: Fail-frozen on jamming
 text: >-
   The THSA shall detect a jam of the control surface or of its own drive train and shall hold the
   surface fail-frozen (both power-off brakes engaged, both channels in fail/frozen state): both brakes
-  engaged before the screw has travelled 5.5 mm (nut-equivalent) beyond the jam, and within 0.45 s of
-  the jam at the 15 mm/s trim speed, and staying engaged with a surface motion of at most 0.1 mm.
+  engaged before the screw has travelled 5.5 mm (nut-equivalent) beyond the jam, within 0.05 s of the
+  jam monitor's detection, and within 0.45 s of the jam at the 15 mm/s trim speed, and staying engaged
+  with a surface motion of at most 0.1 mm.
 rationale: >-
   A jam that is not detected leaves the drive fighting the jam (motor at the current limit, torque
   limiter slipping) and the surface position uncontrolled once the jam clears; a THSA runaway is
@@ -40,6 +41,18 @@ criteria:
       brakes_both: brakes_both
       drift: {channel: freeze_drift_mm, unit: mm, scale: 0.1}
     cases: [paper-5.3-jam, jam-up-tension, jam-down-tension, jam-up-compression, jam-down-compression]
+  # The time bound that holds at every speed: from the jam monitor's decision to the fail-frozen state. The
+  # travel bound cannot see a late brake (the screw has stopped turning when the limiter slips) and the 0.45 s
+  # bound is judged only at 15 mm/s, so without this a brake seconds late would pass on every other case.
+  # 50 ms = the 20 ms POB response (brake.t_engage, brake.t_engage_backup; assumed) plus 30 ms to spare, the
+  # allocation the 0.45 s bound above also makes after SAF-011's 0.4 s.
+  - name: fail-frozen-after-detection
+    stl: >-
+      always(rise(fired) implies eventually[0:0.05](always(brakes_both and abs(drift) <= 0.1)))
+    signals:
+      fired: jam_monitor_fired
+      brakes_both: brakes_both
+      drift: {channel: freeze_drift_mm, unit: mm, scale: 0.1}
 verified_by:
   - jam-up-tension
   - jam-down-tension
@@ -61,4 +74,4 @@ scope_decision:
       time bound plus the brake response, applied at every speed, so the parent claimed more than its child; it now
       states SAF-011's bounds, a travel at every speed and the time on the 15 mm/s cases, and runs the counterexample
       as a case (1.18 mm of travel margin).
-reviewed: "0b8fa439003fb92f"
+reviewed: "8a6b177e10b92517"

@@ -290,12 +290,34 @@ def test_verify_run_on_a_late_brake_turns_the_stl_verdict_red_with_the_time_in_t
     # The travel bound passes: the screw has stopped turning when the late brake engages (THSA-SAF-001's scope decision).
     travel = [c for c in saf1["criteria"] if c["metric"] == "stl:fail-frozen-within-travel"]
     assert len(travel) == 7 and {c["status"] for c in travel} == {PASS}
+    # ... and the bound from the jam monitor's decision catches it on every case, the slow-trim counterexample too.
+    after = {c["case"]: c for c in saf1["criteria"] if c["metric"] == "stl:fail-frozen-after-detection"}
+    assert len(after) == 7 and {c["status"] for c in after.values()} == {FAIL}
+    assert after["found-thsa-saf-001-91bd4005"]["stl"]["t_worst"] == pytest.approx(2.538, abs=2e-3)
     jam = next(c for c in rows if c["case"] == "jam-up-tension")
     assert jam["stl"]["t_worst"] == pytest.approx(3.0, abs=1e-3) and jam["normalised_margin"] == -1.0
     assert len(jam["stl"]["series"]["t"]) <= 300 and min(jam["stl"]["series"]["robustness"]) == -1.0
     html = (tmp_path / "traceability.html").read_text()
     assert "Temporal criteria (STL" in html and "worst at t = 3.0000 s" in html and "failing sub-formula" in html
     assert json.loads((tmp_path / "results.json").read_text())["summary"]["failed"] >= 1
+
+
+def test_both_brakes_late_pass_the_skew_and_the_15_mm_s_bound_but_not_the_bound_from_detection(tmp_path):
+    """Both POBs 50 ms slower than their 20 ms: no skew (THSA-SAF-006 passes), and at 15 mm/s the jam is
+    detected early enough for the 0.45 s bound, so only the 50 ms from the monitor's decision can see it."""
+    import functools
+
+    from thsa_verify.verification.evidence.case_run import run_case
+    from thsa_verify.verification.evidence.runner import run_requirements, write_artifacts
+
+    checked = check()
+    slow = functools.partial(run_case, sets=("brake.t_engage=0.07", "brake.t_engage_backup=0.07"))
+    ev = run_requirements(checked, evidence=slow, jobs=1, only=["THSA-SAF-001"])
+    results = {r["id"]: r for r in write_artifacts(tmp_path, ev, checked, generated_at="fixed")["requirements"]}
+    by = lambda name: {c["status"] for c in results["THSA-SAF-001"]["criteria"] if c["metric"] == f"stl:{name}"}
+    assert results["THSA-SAF-006"]["status"] == PASS
+    assert by("fail-frozen-after-jam") == by("fail-frozen-within-travel") == {PASS}
+    assert by("fail-frozen-after-detection") == {FAIL} and results["THSA-SAF-001"]["status"] == FAIL
 
 
 def test_exploration_targets_stl_robustness_and_the_shrunk_counterexample_names_the_failing_sub_formula(tmp_path):
