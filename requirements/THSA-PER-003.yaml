@@ -12,12 +12,16 @@ rationale: >-
   speed or the load steps ("this poor stiffness ... leads to the oscillation of surface speed",
   section 5.1), and eq. 7 gives the spring branch no damping. The model carries it as the stand-in
   load_path.d_ds (interleaf friction of the stacks; 4e4 N*s/m per stack fitted to Table 3's 31.8 %),
-  and E_vmax on 5.1 depends on it alone: 70.5 % with none, 39.9 % at 2.6e4, 38.1 % at 3.0e4, 35.1 %
-  at 4e4, while the other tolerances move it by 0.02 points (friction +/-10 %, preload +/-10 %,
-  backlash, f_c +20 %). The 3000-sample campaign over the stand-in's declared range [2e4, 8e4]
+  and E_vmax on 5.1 depends on it most: 70.5 % with none, 39.9 % at 2.6e4, 38.1 % at 3.0e4, 35.1 %
+  at 4e4, while the tolerances move it by 0.02 points (friction +/-10 %, preload +/-10 %, backlash,
+  f_c +20 %). The load generator's lag (the 5.1 case's stand-in delay, drawn over [0, 1.5] s) adds up
+  to 0.75 points in a narrow window where the load's apex meets the speed reversal (dt 5e-5: 38.87 % at
+  3.0e4 with 0.4075 s, 39.24 % at 2.85e4; 38.12 % and 38.76 % at the fitted 0.75 s); the campaign's
+  Spearman rho (-0.01) cannot see an effect that is not monotonic. The 3000-sample campaign over the stand-in's declared range [2e4, 8e4]
   failed PER-001 in 294/3000 samples, every one below ~2.6e4. Rather than let one fitted number
   carry the verdict, the stacks' damping becomes a specified property of the component: at least
-  3.0e4 per stack (E_vmax 38.1 % on 5.1, 1.9 points under PER-001's 40 %), measured on each stack
+  3.0e4 per stack (E_vmax 38.1 % on 5.1 at the fitted lag, 38.9 % at the worst lag: 1.1 points under
+  PER-001's 40 %; 39.2 %, 0.8 points, at the admitted 2.85e4), measured on each stack
   pair at acceptance with this test; the campaign draws d_ds from what the specification admits,
   2.85e4 (the minimum less 5 % for the uncertainty of the hysteresis-loop measurement) to 8e4 (the
   top of the stand-in's declared range; more damping only lowers E_vmax). On the model the test

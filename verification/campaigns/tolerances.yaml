@@ -49,8 +49,9 @@ parameters:
   screw.f_c:       {distribution: uniform, tolerance: 20%, reason: "ball screw-nut Coulomb friction, lubrication and wear"}
   # Design decision (THSA-PER-003, derived from THSA-PER-001, issue 11): the disk-spring stack damping, a stand-in eq. 7 does
   # not have (full.yaml: calibrated to Table 3's 31.8 %), decides PER-001 on 5.1 alone (E_vmax 39.9 % at 2.6e4, 38.1 % at 3e4;
-  # the other tolerances move it by 0.02 points). Over its declared range [2e4, 8e4] the 3000-sample run failed PER-001 in
-  # 294/3000 samples (every one below ~2.6e4; SAF-003 0/3000 demonstrated; the load delay moved nothing, rho -0.01). It is now
+  # the other tolerances move it by 0.02 points; the load delay below adds up to 0.75 points in a narrow window near 0.40 s,
+  # which its rho -0.01 cannot show: 38.87 % at 3e4, 39.24 % at 2.85e4, dt 5e-5). Over its declared range [2e4, 8e4] the
+  # 3000-sample run failed PER-001 in 294/3000 samples (every one below ~2.6e4; SAF-003 0/3000 demonstrated). It is now
   # a specified property of the stacks: >= 3.0e4 per stack, measured at acceptance by the sinusoidal load test of PER-003
   # (case load-path-damping-test). Drawn over what the specification admits: the minimum less 5 % for the measurement, up to
   # the top of the declared range (more damping only lowers E_vmax).
