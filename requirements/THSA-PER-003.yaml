@@ -44,5 +44,5 @@ criteria:
     unit: N*s/m
 verified_by:
   - load-path-damping-test
-depends_on: [load_path.d_ds, load_path.k_ds, noback.F_p]
-reviewed: "88ac6fee27d27136"
+depends_on: [load_path.d_ds, load_path.k_ds, noback.F_p, control.a_cmd]
+reviewed: "d6eb6ecb07a7cfa7"

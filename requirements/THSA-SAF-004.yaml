@@ -49,8 +49,8 @@ verified_by:
   - track-down-tension
   - track-up-compression
   - track-down-compression
-depends_on: [gearbox.T_tl, noback.mu_s, screw.f_c, monitor.jam_angle_threshold, monitor.jam_speed_threshold, monitor.lvdt_threshold]
-reviewed: "74c3772b98f8afab"
+depends_on: [gearbox.T_tl, noback.mu_s, screw.f_c, load_path.b_tb, monitor.jam_angle_threshold, monitor.jam_speed_threshold, monitor.lvdt_threshold]
+reviewed: "e51c42c969cb6f4e"
 exploration:
   strategy: nominal
   duration_s: [5, 10]

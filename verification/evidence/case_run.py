@@ -166,10 +166,10 @@ def simulation_metrics(case: Case, cfg: Config, res: SimResult) -> dict:
     # Screw travel (nut-equivalent, from the RVDT) between the fault and its detection: with the nut
     # locked, the screw walks axially through the compliant load path until its thrust makes the
     # torque limiter slip; the tie-bar clearance bounds that walk at 2 b_tb.
-    if detected and t_fault is not None:
-        w = (res.t >= t_fault) & (res.t <= s["det_time"])
-        rev_per_s = np.abs(res["rvdt_speed_rpm"][w]) / 60.0
-        out["detection_travel_mm"] = _r(float(np.sum(rev_per_s)) * (res.t[1] - res.t[0]) * cfg.si("screw.l_s") * 1e3)
+    if detected and t_fault is not None and s["det_time"] >= t_fault:
+        travel = M.screw_travel_since_mm(res, t_fault, cfg.si("screw.l_s"))
+        k = int(np.searchsorted(res.t, s["det_time"] + M.LOG_TIME_EPS_S, side="right")) - 1
+        out["detection_travel_mm"] = _r(float(travel[k]))
     else:
         out["detection_travel_mm"] = None
     early = detected and (t_fault is None or s["det_time"] < t_fault)

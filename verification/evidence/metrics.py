@@ -20,6 +20,18 @@ def in_window(t: np.ndarray, t0: float, t1: float) -> np.ndarray:
     return (t >= t0 - LOG_TIME_EPS_S) & (t <= t1 + LOG_TIME_EPS_S)
 
 
+def screw_travel_since_mm(result: SimResult, t0: float, lead_m: float) -> np.ndarray:
+    """Screw travel from ``t0`` on, nut-equivalent (mm), 0 before it: lead l_s (Table 2) x the sum of
+    |RVDT speed| / 60 x the log step. With the nut locked by a jam this is the screw's axial walk through the
+    compliant load path (eq. 7) that THSA-SAF-011 bounds; the scalar ``detection_travel_mm`` and the STL
+    signal ``fault_travel_mm`` are both read from it."""
+    t = result.t
+    if len(t) < 2:
+        return np.zeros_like(t, dtype=float)
+    rev_per_s = np.where(t >= t0 - LOG_TIME_EPS_S, np.abs(result["rvdt_speed_rpm"]) / 60.0, 0.0)
+    return np.cumsum(rev_per_s) * float(t[1] - t[0]) * float(lead_m) * 1e3
+
+
 def _active(result: SimResult) -> np.ndarray:
     """Samples before any freeze (after it the actuator is not tracking)."""
     return result["frozen"] < 0.5

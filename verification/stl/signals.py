@@ -16,7 +16,7 @@ from typing import Callable
 
 import numpy as np
 
-from thsa_verify.verification.evidence.metrics import LOG_TIME_EPS_S, MIN_SPEED_FRACTION, in_window
+from thsa_verify.verification.evidence.metrics import LOG_TIME_EPS_S, MIN_SPEED_FRACTION, in_window, screw_travel_since_mm
 
 BOOL, FLOAT = "bool", "float"
 STEADY_ACCEL_MM_S2 = 0.5  # |d v_cmd / dt| below this (mm/s^2) counts as a constant command ('cruising')
@@ -91,12 +91,9 @@ def _fault_travel_mm(res, _case) -> np.ndarray:
     if getattr(res, "screw_lead_m", None) is None:
         raise KeyError("screw_lead_m")
     t0 = _first_fault(res)
-    t = res.t
-    if t0 is None or len(t) < 2:
-        return np.zeros_like(t, dtype=float)
-    after = t >= t0 - LOG_TIME_EPS_S
-    rev = np.where(after, np.abs(res["rvdt_speed_rpm"]) / 60.0, 0.0)
-    return np.cumsum(rev) * float(t[1] - t[0]) * float(res.screw_lead_m) * 1e3
+    if t0 is None:
+        return np.zeros_like(res.t, dtype=float)
+    return screw_travel_since_mm(res, t0, res.screw_lead_m)
 
 
 def _amplitude(case) -> float:
