@@ -1,40 +1,68 @@
-"""A compiled variable-step integrator for the drive train of model/drivetrain.py (issue 14).
+"""A compiled variable-step, multirate integrator for the drive train of model/drivetrain.py (issue 14).
 
 Same equations, same component functions, same EMCU: this module holds no physics of its own. One
-plant step of length ``h`` is the fixed kernel's step (model/drivetrain.py: every force from the
-current state, each body's own damping implicit, the balls by backward Euler, elasto-plastic
-stick-slip) with ``p.run.dt = h``; what is new is how ``h`` is chosen.
+mechanical step of length ``h`` is the fixed kernel's plant step (model/drivetrain.py: every force from
+the current state, each body's own damping implicit, the balls by backward Euler, elasto-plastic
+stick-slip) with ``p.run.dt = h``; what is new is how ``h`` is chosen and how the EMCU is coupled.
 
-- EMCU exact: the EMCU tick (fault schedule, monitors, brakes, speed and current loops, section 3.4
-  and section 2) runs at every ``dt_ctrl`` sample as in the kernel, from the state at that sample; the
-  plant steps never cross a sample (the inverter voltage is held between samples), so ``h <= dt_ctrl``.
-- Error control by step doubling with local (Richardson) extrapolation: from the same state one step
-  of ``h`` and two of ``h/2``; their difference estimates the first-order step's local error, and
-  ``2 * y(h/2, h/2) - y(h)`` is kept (second order; for the stiff decaying modes, which the kernel takes
-  implicitly, the extrapolation 2 R(z/2)^2 - R(z) of implicit Euler's R(z) = 1/(1 - z) is L-stable).
-  The error is weighed per coordinate against ``ERROR_COORDINATES`` (what each force resolves) times ``tol``.
-- Events: each plant step reports the discrete mode it ended in (``mode_bits``: stick/slip of every
-  friction contact and of the torque limiter, contacts open or closed, pawl engaged or ratcheting,
-  the gear efficiency's power-flow direction, the jam stop). A step whose two halves or whose full
-  step ended in different modes contains a switching point: it is rejected and halved until ``h_min``,
-  where the two half steps are kept as they are (no extrapolation across a switch). So every switch
-  is located to ``h_min`` and integrated by the kernel's own step there.
-- Exact stick: a stuck contact under a constant load below breakaway is a fixed point of the kernel's
-  step for any ``h`` (zero velocities, balanced forces, the bristle unchanged), hence of the
-  extrapolated step too: no creep.
-- Logging: every ``log_dt`` (a multiple of ``dt_ctrl``) the row is what the fixed kernel logs from the
-  same state (its force evaluation with the kernel's ``dt``, on a scratch copy); the ratchet
-  blocked/free events are judged at those samples exactly as in the kernel. Run-wide figures (peaks,
-  limiter slip, post-freeze drift) are taken at every accepted half step.
+Multirate coupling (the lead's reading of issue 14's "the EMCU and monitors still run at dt_ctrl":
+they *tick* at every dt_ctrl sample with the values their sensors would read then; the mechanics'
+steps need not land on every sample):
 
-``run_adaptive`` fills the same log, events and summary records as ``run_kernel`` and returns the
-status; ``stats`` receives the solver's counts (see ``STATS``). Choose it with ``simulate(..., solver=
-"adaptive")``, ``verify simulate --solver adaptive`` or ``solver: {method: {value: adaptive, source: ...}}``
-in a configuration; ``solver.tol`` (unit "-", default 1) scales the error weights.
+- The mechanics take error-controlled steps across EMCU samples (up to ``H_MAX``, two samples, bounded
+  by the explicit springs' stability; every step also lands on each logged row). Over a step the EMCU (fault schedule, monitors, brakes, speed and current loops,
+  section 3.4 and section 2) ticks at every sample ``t_k = k * ctrl_every * dt`` (the kernel's time, bit
+  for bit) from the sensor values at ``t_k`` given by the step's dense output: cubic Hermite on the
+  angles and positions (from their end values and speeds), linear on the speeds.
+- The motor current (L_s di/dt = u - R_s i - k_e w_m, model/components/motor.py) is integrated exactly
+  per sample for the inverter's piecewise-constant voltage ``u`` and the linear back-EMF; the
+  mechanics receive the step's mean electromagnetic torque ``k_t * mean(i)`` and mean load ``F_L``.
+- Dense output needs the step's end, which needs the torque: the full step's EMCU pass runs on a
+  quadratic extrapolation of the mechanics (speeds and accelerations of the last accepted step); the
+  two half steps' passes run on the full step's dense output. The coupling error therefore is inside
+  the step-doubling estimate (full step against two half steps, on mechanics and current alike).
+- An EMCU decision that changes the mechanics (a POB engaging, a fault's onset) at a sample inside a
+  step cuts the step there and retries it; the change then applies from that sample on, as in the
+  kernel. A detection (drive frozen, inverter off) changes only the current and is taken in the pass.
+- All EMCU state (controller, fault effects, monitor figures, events) is advanced tentatively and
+  rolled back with a rejected step, so the accepted run sees every sample exactly once.
 
-Cost (tools/bench_sim.py --solvers): the steps cannot exceed dt_ctrl = 5 fixed steps, and every attempt
-costs three plant steps, so this solver cannot be 5x faster than the fixed kernel; it is more accurate
-than the fixed kernel at its dt and cheaper than the fixed kernel at dt/8 on the paper scenarios.
+Error control by step doubling with local (Richardson) extrapolation: from the same state one step of
+``h`` and two of ``h/2``; ``2 * y(h/2, h/2) - y(h)`` is kept (second order; for the stiff decaying modes,
+which the kernel takes implicitly, 2 R(z/2)^2 - R(z) of implicit Euler's R(z) = 1/(1 - z) is L-stable).
+The current is kept from the half steps (it is exact per sample). The error is weighed per coordinate
+against ``ERROR_COORDINATES`` times ``tol``.
+
+Events: each plant step reports the discrete mode it ended in (``MODES``: stick/slip of every
+friction contact and of the torque limiter, contacts open or closed, pawl engaged or ratcheting, the
+gear efficiency's power-flow direction, the jam stop). A step whose two halves or whose full step
+ended in different modes contains a switching point: it is rejected and cut until ``h_min``, where the
+two half steps are kept as they are (no extrapolation across a switch). Modes that toggle faster than
+they can be located (``T_CHATTER``) are error-controlled only.
+
+Exact stick: a stuck contact under a constant load below breakaway is a fixed point of the kernel's
+step for any ``h`` (zero velocities, balanced forces, the bristle unchanged), hence of the
+extrapolated step too: no creep.
+
+Logging: every ``log_dt`` (a multiple of ``dt_ctrl``, a step boundary) the row is what the fixed kernel
+logs from the same state (its force evaluation with the kernel's ``dt``, on a scratch copy); the
+ratchet blocked/free events are judged at those samples exactly as in the kernel. Run-wide figures
+(peaks, limiter slip, post-freeze drift) are taken at every accepted half step, the current's peaks at
+every sample.
+
+``integrate`` fills the same log, events and summary records as ``run_kernel`` and returns the status
+and the solver's counts (``STATS``). Choose it with ``simulate(..., solver="adaptive")``, ``verify
+simulate --solver adaptive`` or ``solver: {method: {value: adaptive, source: ...}}`` in a
+configuration; ``solver.tol`` (unit "-", default ``DEFAULT_TOL``) scales the error weights.
+tools/bench_sim.py --solvers measures it against the fixed kernel and the kernel at dt/8.
+
+Measured there (load ~7 on 2 cores): at tol 1 it agrees with the kernel at dt/8 to 0.021 % (5.2),
+0.041 % (5.1), 0.167 % (jam) and 0.562 % (load-path failure; the fixed kernel at its dt: 1.08 %), but it
+takes 2.5x (5.2) to 80x (jam) the fixed kernel's time. The steps are set by the error of the ball-screw
+contact deflection (mean 57 us on 5.2; on the jam by the motor speed in the brakes' sliding mode) and
+every attempt costs three plant steps and two EMCU passes. A looser tol lets the steps cross samples,
+and the coupling error, which the full-against-half estimate underrates (both passes read the same
+predicted motion), then moves 5.2's E_vmax by 1.4 % at tol 10 (0.1 % with steps held to dt_ctrl).
 """
 from __future__ import annotations
 
@@ -100,7 +128,8 @@ N_MODES = len(MODES)
 # Solver counts written into ``stats`` (index -> meaning).
 STATS: tuple[str, ...] = ("accepted steps", "rejected for error", "rejected at a switch", "plant evaluations",
                           "switches located at h_min", "smallest step (s)", "largest step (s)",
-                          "chattering modes let through", "step wanted when the control stalled (s)")
+                          "chattering modes let through", "step wanted when the control stalled (s)",
+                          "EMCU samples ticked", "steps cut at an EMCU decision")
 STALLED = 5          # summary.fail_code: the step control stalled (model.simulator.FAIL_STATES)
 # A mode located twice within this time is chattering (e.g. the gear efficiency's power-flow direction
 # while the motor stands still, its speed at round-off level): its toggles are not located until it has
@@ -109,8 +138,18 @@ T_CHATTER = 1e-3    # s (the log period)
 MAX_REJECTS = 12    # a mode that rejects more steps than this within T_CHATTER is chattering too
 N_STATS = len(STATS)
 # Slots of the state work arrays: the accepted state, the full step, the half steps, a scratch copy.
-Y, BIG, HALF, SMALL, SCRATCH = 0, 1, 2, 3, 4
-N_SLOTS = 5
+Y, BIG, HALF, SCRATCH = 0, 1, 2, 3
+N_SLOTS = 4
+# Slots of the EMCU records (controller, fault effects, summary): the live one, its snapshot at the
+# step's start (restored when a step is rejected), and (summary only) the full step's scratch figures.
+LIVE, SNAP, FIG_BIG = 0, 1, 2
+DEFAULT_TOL = 1.0
+# Largest mechanics step: two EMCU samples. The springs act explicitly in the kernel's step (only each
+# body's own damping is implicit), so the stiffest lightly damped mode bounds the step: the upper gimbal
+# on its attachment (k_att / m_ug: 4080 rad/s, zeta 0.4) and the bristles of the stuck contacts. Beyond
+# it the error control lets such a mode ring at the tolerance's level: with 3e-4 s the held nut of
+# hold-tension-limit-load moves by 17 nm after 2 s, with 2e-4 s by 1e-13 mm (tests/test_solver.py).
+H_MAX = 2e-4      # s
 
 
 @njit(cache=True, inline="always")
@@ -120,19 +159,27 @@ def _bit(flag, k):
 
 # Not inlined at numba's IR level (four call sites would each copy the whole step): LLVM still may.
 @njit(cache=True, error_model="numpy")
-def plant_step(p, ctl, fx, s, m, fig, row, do_log):
+def plant_step(p, ctl, fx, s, m, fig, row, do_log, own_current, T_em_mean, F_L):
     """The kernel's plant step (model/drivetrain.py run_chunk, forces then bodies) of length p.run.dt.
 
     Advances the state record ``s`` (STATE_DTYPE) and the stick flags in ``m`` (MEMO_DTYPE); run-wide
-    figures go to ``fig`` (SUMMARY_DTYPE). With ``do_log`` the row is written from the forces at the
-    step's start (ratchet flags left to the caller). Returns (mode bits, upper pawl torque, lower pawl torque).
+    figures go to ``fig`` (SUMMARY_DTYPE). With ``own_current`` the current is advanced by the kernel's
+    own step (``motor_electrical``) and drives the torque, as in the kernel (the logged rows); without,
+    the current ``s.cur`` is left alone and the motor receives ``T_em_mean``, the step's mean
+    electromagnetic torque from the EMCU pass. ``F_L`` is the load on the nut over the step. With
+    ``do_log`` the row is written from the forces at the step's start (ratchet flags left to the
+    caller). Returns (mode bits, upper pawl torque, lower pawl torque).
     """
     h = p.run.dt
     clearance = p.noback.clearance
     w_m = s.w_m; w_s = s.w_s; w_u = s.w_u; w_l = s.w_l; v_s = s.v_s; v_g = s.v_g; v_n = s.v_n
     x_s = s.x_s; x_g = s.x_g; x_n = s.x_n
     # ---------------------------------------------------------------- forces (Fig. 2, motor to THS)
-    cur, T_em = motor_electrical(p, ctl, s.cur, w_m)
+    if own_current:
+        cur, T_em = motor_electrical(p, ctl, s.cur, w_m)
+    else:
+        cur = s.cur
+        T_em = T_em_mean
     T_tl, phidot, T_mot = gear_train(p, s.th_m, w_m, s.th_s, w_s, s.phi, m.tl_stuck)
     tl_stuck = phidot == 0.0
     F_lp, N_u, N_l, lp_contact, F_tb, tb_closed, F_att, att_closed = axial_paths(p, fx, x_s, v_s, x_g, v_g)
@@ -164,7 +211,7 @@ def plant_step(p, ctl, fx, s, m, fig, row, do_log):
     w_l = ratchet_wheel(p, w_l, T_dl, T_rl, T_cl, st_dl, st_rl)
     v_s = screw_axial(p, v_s, F_lp, F_bs, F_snt, F_tb, F_rn, c_lp, tb_closed, rn_closed, c_snf)
     v_g = upper_gimbal(p, v_g, F_lp, F_att, c_lp, att_closed)
-    v_n = nut_and_ths(p, v_n, F_nb, F_snt, F_rn, ctl.F_L, F_stop, c_stop, rn_closed, c_snf)
+    v_n = nut_and_ths(p, v_n, F_nb, F_snt, F_rn, F_L, F_stop, c_stop, rn_closed, c_snf)
     w_u = _ftz(w_u); w_l = _ftz(w_l); F_ru = _ftz(F_ru); F_rl = _ftz(F_rl)
     F_du = _ftz(F_du); F_dl = _ftz(F_dl); F_br = _ftz(F_br); w_m = _ftz(w_m); w_s = _ftz(w_s)
     # ---------------------------------------------------------------- position update
@@ -183,6 +230,112 @@ def plant_step(p, ctl, fx, s, m, fig, row, do_log):
     return mode, T_cu, T_cl
 
 
+# ==================================================================== dense output and the EMCU pass
+# Sensor coordinates of the dense output: positions (motor angle, screw angle, screw axial, nut) and
+# their speeds, in STATE order of the pairs (th_m, w_m), (th_s, w_s), (x_s, v_s), (x_n, v_n).
+N_DENSE = 4
+
+
+@njit(cache=True, inline="always")
+def _hermite(tau, H, p0, v0, p1, v1):
+    """Cubic Hermite through (p0, v0) at 0 and (p1, v1) at H, at ``tau``."""
+    u = tau / H
+    a = 1.0 - u
+    return (1.0 + 2.0 * u) * a * a * p0 + u * a * a * H * v0 + u * u * (3.0 - 2.0 * u) * p1 - u * u * a * H * v1
+
+
+@njit(cache=True, inline="always")
+def _dense_from(s, P, V):
+    P[0] = s.th_m; P[1] = s.th_s; P[2] = s.x_s; P[3] = s.x_n
+    V[0] = s.w_m; V[1] = s.w_s; V[2] = s.v_s; V[3] = s.v_n
+
+
+@njit(cache=True, inline="always")
+def _n_active(active):
+    n = 0
+    for j in range(active.shape[0]):
+        if active[j]:
+            n += 1
+    return n
+
+
+@njit(cache=True, error_model="numpy")
+def emcu_pass(p, ctl, fx, active, summ, events, cmd, load, faults, dt_log, k_next, ta, tb, t_i, H_i, P0, V0, P1, V1,
+              cur):
+    """The EMCU and the motor current from ``ta`` to ``tb``, the mechanics given by a dense output.
+
+    The dense output runs from (P0, V0) at ``t_i`` to (P1, V1) at ``t_i + H_i`` (``_hermite`` on the
+    positions, linear on the speeds). Every sample ``t_k`` with ``k >= k_next`` and ``t_k < tb`` ticks
+    as in the kernel (fault schedule, monitors, brakes, loops: model/drivetrain.py) from the sensor
+    values at ``t_k``. Between ticks the current follows L_s di/dt = u - R_s i - k_e w_m exactly for the
+    held voltage ``u`` and the linear speed (inverter off: no current, as ``motor_electrical``).
+
+    ``dt_log`` is the kernel's step (``p.run.dt`` holds the mechanics' step here), which times the samples.
+    Returns (cut, integral of the current over the pass (A*s), integral of the load F_L (N*s), current at
+    the end, next sample). ``cut`` is -1, or the time of the sample at which a POB engaged or a fault
+    began (the pass stops there, right after that tick: the mechanics must change at it).
+    """
+    ctrl_every = int(p.derived.ctrl_every)
+    R = p.motor.R_s
+    L_s = p.motor.L_s
+    k_e = p.motor.k_e
+    lam = R / L_s
+    dt_c = p.control.dt_ctrl
+    e_c = math.exp(-lam * dt_c)
+    n_cmd = cmd.shape[0]
+    b1 = ctl.b1
+    b2 = ctl.b2
+    n_act = _n_active(active)
+    t = ta
+    w_a = V0[0] + (V1[0] - V0[0]) * ((ta - t_i) / H_i)
+    imp_cur = 0.0
+    imp_load = 0.0
+    k = k_next
+    while True:
+        t_k = (k * ctrl_every) * dt_log
+        t_b = t_k if t_k < tb else tb
+        u_b = (t_b - t_i) / H_i
+        w_b = V0[0] + (V1[0] - V0[0]) * u_b
+        dlt = t_b - t
+        if dlt > 0.0:
+            if p.run.drive_on > 0.5 and not ctl.frozen:
+                # exact solution for u held, w_m linear: particular A + B*tau plus the decaying homogeneous part
+                B = -k_e * ((w_b - w_a) / dlt) / R
+                A = (ctl.u - k_e * w_a - L_s * B) / R
+                e = e_c if abs(dlt - dt_c) < 1e-15 else math.exp(-lam * dlt)
+                i0 = cur - A
+                imp_cur += A * dlt + 0.5 * B * dlt * dlt + i0 * (1.0 - e) / lam
+                cur = A + B * dlt + i0 * e
+                if abs(cur) > summ.peak_cur:
+                    summ.peak_cur = abs(cur)
+                    summ.peak_T_em = p.motor.k_t * abs(cur)
+            else:
+                cur = 0.0
+            imp_load += ctl.F_L * dlt
+            t = t_b
+        w_a = w_b
+        if t_k >= tb:
+            break
+        # ------------------------------------------------------------ EMCU tick at t_k from the dense output
+        tau = t_k - t_i
+        th_m = _hermite(tau, H_i, P0[0], V0[0], P1[0], V1[0])
+        th_s = _hermite(tau, H_i, P0[1], V0[1], P1[1], V1[1])
+        x_s = _hermite(tau, H_i, P0[2], V0[2], P1[2], V1[2])
+        x_n = _hermite(tau, H_i, P0[3], V0[3], P1[3], V1[3])
+        w_s = V0[1] + (V1[1] - V0[1]) * u_b
+        kk = min(k, n_cmd - 1)
+        ctl.v_cmd = cmd[kk]
+        ctl.F_L = load[kk]
+        fault_schedule(faults, active, fx, t_k, x_n, events, summ)
+        monitors(p, ctl, t_k, th_m, w_b, th_s, w_s, x_s, x_n, events, summ)
+        brake_engagement(p, ctl, t_k, events, summ)
+        speed_and_current_loops(p, ctl, w_b, cur)
+        k += 1
+        if ctl.b1 != b1 or ctl.b2 != b2 or (n_act < active.shape[0] and _n_active(active) != n_act):
+            return t_k, imp_cur, imp_load, cur, k
+    return -1.0, imp_cur, imp_load, cur, k
+
+
 @njit(cache=True, inline="always")
 def _copy_slot(Yf, M, a, b):
     Yf[b, :] = Yf[a, :]
@@ -191,34 +344,41 @@ def _copy_slot(Yf, M, a, b):
 
 
 @njit(cache=True, inline="always")
-def _copy_figures(a, b):
-    """Run-wide figures ``run_wide_figures`` and the peak thread torque update: from ``a`` to ``b``."""
-    b.peak_cur = a.peak_cur; b.peak_T_em = a.peak_T_em; b.peak_T_tl = a.peak_T_tl; b.slip_total = a.slip_total
-    b.peak_F_sec = a.peak_F_sec; b.peak_F_prim = a.peak_F_prim; b.x_freeze = a.x_freeze
-    b.post_freeze_drift = a.post_freeze_drift; b.peak_T_bs = a.peak_T_bs
+def _emcu_copy(ctl_b, fx_b, sum_b, acts, a, b):
+    """EMCU records (controller, fault effects, summary with its events count, fault flags): slot a -> b."""
+    ctl_b[b, :] = ctl_b[a, :]
+    fx_b[b, :] = fx_b[a, :]
+    sum_b[b, :] = sum_b[a, :]
+    acts[b, :] = acts[a, :]
 
 
 @njit(cache=True, error_model="numpy")
-def run_adaptive(p, cmd, load, faults, n_steps, log, events, summary, tol, h_min, atol, Ys, Yf, M, figs, stats,
-                 mode_rejects, state_limits):
+def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max, atol, Ys, Yf, M, ctls, ctl_b, fxs, fx_b,
+                  sums, sum_b, acts, stats, mode_rejects, state_limits):
     """Integrate from state ``Ys[Y]`` over the kernel's ``n_steps`` steps of ``p.run.dt``, steps chosen by error.
 
-    Arguments as run_kernel's, except: ``p`` is this run's own parameter record (its ``run.dt`` is rewritten step by step; ``run.dt`` on
-    entry is the kernel's step, which the log rows use). ``tol`` scales ``atol`` (per state, STATE order);
-    ``h_min`` is the smallest step (switching points are located to it). Work arrays: ``Ys`` (N_SLOTS
-    STATE_DTYPE rows) with ``Yf`` its float64 view, ``M`` (N_SLOTS MEMO_DTYPE rows), ``figs`` (2
-    SUMMARY_DTYPE rows). ``stats`` (N_STATS) receives the counts, ``mode_rejects`` (N_MODES) how often
-    each mode's switch forced a step to be rejected. Returns 0, or 1 if the run diverged.
+    ``p`` is this run's own parameter record (its ``run.dt`` is rewritten step by step; on entry it is
+    the kernel's step, which the log rows use). ``cmd``, ``load``, ``faults``, ``log`` (one scratch row
+    more than run_kernel's) and ``events`` as run_kernel's. ``tol`` scales ``atol`` (per state, STATE
+    order); ``h_min`` is the smallest step (switching points are located to it). Work arrays: ``Ys``
+    (N_SLOTS STATE_DTYPE rows) with ``Yf`` its float64 view, ``M`` (N_SLOTS MEMO_DTYPE rows); the EMCU
+    records ``ctls`` (2 CONTROLLER_DTYPE), ``fxs`` (2 FAULT_EFFECTS_DTYPE), ``sums`` (3 SUMMARY_DTYPE:
+    ``sums[LIVE]`` is the run's summary), each with its byte view, and ``acts`` (2 x faults flags).
+    ``stats`` (N_STATS) receives the counts, ``mode_rejects`` (N_MODES) how often each mode's switch
+    rejected a step, ``state_limits`` which error coordinate set each step. Returns 0, or 1 if the
+    run diverged or the step control stalled (``sums[LIVE]`` then holds the time and the code).
     """
     dt_log = p.run.dt
     dt_c = p.control.dt_ctrl
+    k_t = p.motor.k_t
     log_every = int(p.run.log_every)
     ctrl_every = int(p.derived.ctrl_every)
-    logs_per_ctrl = log_every // ctrl_every       # EMCU samples per logged row (the caller checks it divides)
     T_block = p.noback.T_block
     i_g = p.gearbox.i
-    n_ivl = (n_steps + ctrl_every - 1) // ctrl_every   # EMCU intervals
     t_end = n_steps * dt_log
+    n_rows = n_steps // log_every + 1
+    scratch_row = log.shape[0] - 1
+    n_cmd = cmd.shape[0]
 
     # ---------------------------------------------------------------- start, as run_chunk's fresh start
     s = Ys[Y]
@@ -226,61 +386,67 @@ def run_adaptive(p, cmd, load, faults, n_steps, log, events, summary, tol, h_min
     for k in range(N_SLOTS):
         M[k].st_du = True; M[k].st_dl = True; M[k].st_ru = True; M[k].st_rl = True; M[k].st_br = True
         M[k].tl_stuck = True; M[k].x_n0 = x_n0
-    ctl = np.zeros(1, L.CONTROLLER_DTYPE)[0]
-    fx = np.zeros(1, L.FAULT_EFFECTS_DTYPE)[0]
-    active = np.zeros(faults.shape[0], dtype=np.bool_)
+    ctl = ctls[LIVE]
+    fx = fxs[LIVE]
+    summary = sums[LIVE]
+    active = acts[LIVE]
     ctl.v_cmd = cmd[0]; ctl.F_L = load[0]; ctl.v_f = cmd[0]; ctl.v_r = cmd[0]
     ctl.wf_rvdt = s.w_s; ctl.wf_mot = s.w_m / i_g
     ctl.t_cmd_brake = -1.0
     ctl.t_cmd_brake2 = -1.0
     ctl.b1 = p.run.brakes_initial > 0.5; ctl.b2 = ctl.b1
     fx.k_stop = p.ths.k_stop
+    active[:] = False
     summary.brake1_time = 0.0 if ctl.b1 else -1.0
     summary.brake2_time = 0.0 if ctl.b2 else -1.0
     summary.det_time = -1.0
     summary.x_freeze = math.nan
     blk_u = False; blk_l = False
-    fig = figs[0]
     stats[:] = 0.0
     stats[5] = math.inf
     mode_rejects[:] = 0.0
     state_limits[:] = 0.0
-    n_log = log.shape[0] - 1                      # the last row is scratch
-    i_log = 0
     status = 0
     h_next = dt_c
     t = 0.0
-    max_attempts = int(8.0 * dt_c / h_min) + 100
+    k_next = 0                                   # next EMCU sample to tick
+    j_log = 0                                    # next log row
+    max_attempts = int(8.0 * log_every * dt_log / h_min) + 100
     ec_half = np.zeros(Yf.shape[1])
     ec_big = np.zeros(Yf.shape[1])
-    last_located = np.full(N_MODES, -np.inf)   # when each mode's switch was last located
-    quiet_until = np.full(N_MODES, -np.inf)    # a chattering mode is not located before this time
-    window_start = np.full(N_MODES, -np.inf)   # rejections each mode caused since this time
+    P0 = np.zeros(N_DENSE); V0 = np.zeros(N_DENSE); P1 = np.zeros(N_DENSE); V1 = np.zeros(N_DENSE)
+    Pm = np.zeros(N_DENSE); Vm = np.zeros(N_DENSE)
+    acc = np.zeros(N_DENSE)                      # accelerations of the last accepted step (the full step's prediction)
+    last_located = np.full(N_MODES, -np.inf)     # when each mode's switch was last located
+    quiet_until = np.full(N_MODES, -np.inf)      # a chattering mode is not located before this time
+    window_start = np.full(N_MODES, -np.inf)     # rejections each mode caused since this time
     window_rejects = np.zeros(N_MODES)
+    mode_1 = 0; mode_2 = 0; k_mid = 0; k_end = 0; cur_1 = 0.0; cur_2 = 0.0
 
-    for k in range(n_ivl + 1):
-        step = min(k * ctrl_every, n_steps)      # the kernel's step number: its time t = step * dt, bit for bit
-        t = step * dt_log
-        last = k == n_ivl
+    while True:
         s = Ys[Y]
-        # ------------------------------------------------------------ EMCU tick
-        if step % ctrl_every == 0:
-            kk = min(k, cmd.shape[0] - 1)
+        # ------------------------------------------------------------ EMCU tick at a step boundary on a sample
+        t_k = (k_next * ctrl_every) * dt_log
+        if t_k == t:
+            kk = min(k_next, n_cmd - 1)
             ctl.v_cmd = cmd[kk]
             ctl.F_L = load[kk]
             fault_schedule(faults, active, fx, t, s.x_n, events, summary)
             monitors(p, ctl, t, s.th_m, s.w_m, s.th_s, s.w_s, s.x_s, s.x_n, events, summary)
             brake_engagement(p, ctl, t, events, summary)
             speed_and_current_loops(p, ctl, s.w_m, s.cur)
+            k_next += 1
+            stats[9] += 1.0
         # ------------------------------------------------------------ observation: the kernel's row
-        if k % logs_per_ctrl == 0 or last:
+        if j_log < n_rows and (j_log * log_every) * dt_log == t:
             _copy_slot(Yf, M, Y, SCRATCH)
             p.run.dt = dt_log
-            row = log[min(i_log, n_log)]
-            _mode, T_cu, T_cl = plant_step(p, ctl, fx, Ys[SCRATCH], M[SCRATCH], figs[1], row, True)
+            row = log[j_log]
+            _mode, T_cu, T_cl = plant_step(p, ctl, fx, Ys[SCRATCH], M[SCRATCH], sums[FIG_BIG], row, True, True, 0.0,
+                                           ctl.F_L)
             new_blk_u = abs(T_cu) > T_block
             new_blk_l = abs(T_cl) > T_block
-            if k == 0:
+            if j_log == 0:
                 blk_u = new_blk_u; blk_l = new_blk_l
             else:
                 if new_blk_u != blk_u:
@@ -289,56 +455,95 @@ def run_adaptive(p, cmd, load, faults, n_steps, log, events, summary, tol, h_min
                 if new_blk_l != blk_l:
                     _event(events, summary, t, E_LOWER_BLOCKED if new_blk_l else E_LOWER_FREE, 0.0)
                     blk_l = new_blk_l
-            if i_log < n_log:
-                row.t = t
-                row.ratchet_upper_blocked = 1.0 if blk_u else 0.0
-                row.ratchet_lower_blocked = 1.0 if blk_l else 0.0
-                i_log += 1
+            row.t = t
+            row.ratchet_upper_blocked = 1.0 if blk_u else 0.0
+            row.ratchet_lower_blocked = 1.0 if blk_l else 0.0
+            j_log += 1
             code = diverged(s.w_m, s.x_n, x_n0, s.cur, s.w_s, s.x_s, s.w_l, s.w_u)
             if code != 0:
                 summary.fail_time = t
                 summary.fail_code = code
                 status = 1
                 break
-        if last or status != 0:
+        if t >= t_end:
             break
-        # ------------------------------------------------------------ plant across the interval
-        H = min(dt_c, t_end - t)
-        tau = 0.0
+        # ------------------------------------------------------------ one accepted step, ending by the next row
+        t_cap = min((j_log * log_every) * dt_log, t_end) if j_log < n_rows else t_end
+        cut = math.inf                           # an EMCU decision inside: the step ends at that sample
         attempts = 0
-        while H - tau > 1e-15:
+        _dense_from(s, P0, V0)
+        while True:
             attempts += 1
-            if attempts > max_attempts:             # the step control stalled: an error, never a verdict
-                summary.fail_time = t + tau
+            if attempts > max_attempts:          # the step control stalled: an error, never a verdict
+                summary.fail_time = t
                 summary.fail_code = STALLED
                 stats[8] = h_next
                 status = 1
                 break
-            rest = H - tau
+            t_stop = min(t_cap, cut)
+            rest = t_stop - t
+            if h_next > h_max:
+                h_next = h_max
             if h_next >= rest:
-                h = rest
-            elif rest - h_next < 0.5 * h_min:       # no sliver left before the sample: split what is left
-                h = 0.5 * rest
+                tb = t_stop
+            elif rest - h_next < 0.5 * h_min:    # no sliver left before the row: split what is left
+                tb = t + 0.5 * rest
             else:
-                h = h_next
-            # one full step and two half steps from the same state
+                tb = t + h_next
+            h = tb - t
+            tm = t + 0.5 * h
+            if not (h > 0.0 and tm > t and tb > tm):   # no step left to take (or NaN): the control stalled
+                attempts = max_attempts
+                continue
+            _emcu_copy(ctl_b, fx_b, sum_b, acts, LIVE, SNAP)
+            # ---- the full step: EMCU on the quadratic extrapolation of the last step's motion
+            for j in range(N_DENSE):
+                V1[j] = V0[j] + acc[j] * h
+                P1[j] = P0[j] + h * V0[j] + 0.5 * acc[j] * h * h
+            c_t, q_cur, q_load, cur_b, _k = emcu_pass(p, ctl, fx, active, summary, events, cmd, load, faults, dt_log,
+                                                      k_next, t, tb, t, h, P0, V0, P1, V1, s.cur)
+            if c_t >= 0.0:
+                _emcu_copy(ctl_b, fx_b, sum_b, acts, SNAP, LIVE)
+                cut = c_t
+                stats[10] += 1.0
+                continue
             _copy_slot(Yf, M, Y, BIG)
             p.run.dt = h
-            mode_b, _a, _b = plant_step(p, ctl, fx, Ys[BIG], M[BIG], figs[1], log[0], False)
-            _copy_slot(Yf, M, Y, HALF)
-            _copy_figures(summary, fig)
-            p.run.dt = 0.5 * h
-            mode_1, _a, _b = plant_step(p, ctl, fx, Ys[HALF], M[HALF], fig, log[0], False)
-            mode_2, _a, _b = plant_step(p, ctl, fx, Ys[HALF], M[HALF], fig, log[0], False)
+            mode_b, _a, _b = plant_step(p, ctl, fx, Ys[BIG], M[BIG], sums[FIG_BIG], log[scratch_row], False, False,
+                                        k_t * q_cur / h, q_load / h)
+            Ys[BIG].cur = cur_b
+            _emcu_copy(ctl_b, fx_b, sum_b, acts, SNAP, LIVE)
+            # ---- two half steps: EMCU on the full step's dense output
+            _dense_from(Ys[BIG], P1, V1)
+            c_t, q_cur, q_load, cur_1, k_mid = emcu_pass(p, ctl, fx, active, summary, events, cmd, load, faults,
+                                                         dt_log, k_next, t, tm, t, h, P0, V0, P1, V1, s.cur)
+            if c_t < 0.0:
+                _copy_slot(Yf, M, Y, HALF)
+                p.run.dt = tm - t
+                mode_1, _a, _b = plant_step(p, ctl, fx, Ys[HALF], M[HALF], summary, log[scratch_row], False, False,
+                                            k_t * q_cur / (tm - t), q_load / (tm - t))
+                Ys[HALF].cur = cur_1
+                _dense_from(Ys[HALF], Pm, Vm)
+                c_t, q_cur, q_load, cur_2, k_end = emcu_pass(p, ctl, fx, active, summary, events, cmd, load, faults,
+                                                             dt_log, k_mid, tm, tb, tm, tb - tm, Pm, Vm, P1, V1, cur_1)
+            if c_t >= 0.0:
+                _emcu_copy(ctl_b, fx_b, sum_b, acts, SNAP, LIVE)
+                cut = c_t
+                stats[10] += 1.0
+                continue
+            p.run.dt = tb - tm
+            mode_2, _a, _b = plant_step(p, ctl, fx, Ys[HALF], M[HALF], summary, log[scratch_row], False, False,
+                                        k_t * q_cur / (tb - tm), q_load / (tb - tm))
+            Ys[HALF].cur = cur_2
             stats[3] += 3.0
-            at_min = h < 1.5 * h_min * (1.0 + 1e-9)    # h_min, or the last sliver before the sample (< 1.5 h_min)
-            t_now = t + tau
+            # ---- switching points
+            at_min = h < 1.5 * h_min * (1.0 + 1e-9)    # h_min, or the last sliver before a row (< 1.5 h_min)
             diff = (mode_b ^ mode_1) | (mode_1 ^ mode_2)
             located = 0
             for b in range(N_MODES):
                 if (diff >> b) & 1:
-                    if t_now < quiet_until[b]:   # chattering: keeps toggling, not located
-                        quiet_until[b] = t_now + T_CHATTER
+                    if t < quiet_until[b]:             # chattering: keeps toggling, not located
+                        quiet_until[b] = t + T_CHATTER
                         diff &= ~(1 << b)
                     elif at_min:
                         located |= 1 << b
@@ -348,26 +553,28 @@ def run_adaptive(p, cmd, load, faults, n_steps, log, events, summary, tol, h_min
                 for b in range(N_MODES):
                     if (diff >> b) & 1:
                         mode_rejects[b] += 1.0
-                        if t_now - window_start[b] > T_CHATTER:
-                            window_start[b] = t_now
+                        if t - window_start[b] > T_CHATTER:
+                            window_start[b] = t
                             window_rejects[b] = 0.0
                         window_rejects[b] += 1.0
                         if window_rejects[b] > MAX_REJECTS:   # toggles back and forth without settling
-                            quiet_until[b] = t_now + T_CHATTER
+                            quiet_until[b] = t + T_CHATTER
                             stats[7] += 1.0
+                _emcu_copy(ctl_b, fx_b, sum_b, acts, SNAP, LIVE)
                 h_next = max(h_min, 0.25 * h)
                 continue
             for b in range(N_MODES):
                 if (located >> b) & 1:
-                    if t_now - last_located[b] < T_CHATTER:
-                        quiet_until[b] = t_now + T_CHATTER
+                    if t - last_located[b] < T_CHATTER:
+                        quiet_until[b] = t + T_CHATTER
                         stats[7] += 1.0
-                    last_located[b] = t_now
+                    last_located[b] = t
             if switched:
                 stats[4] += 1.0
-                _copy_slot(Yf, M, HALF, Y)          # at the switch: the two half steps as they are
+                _copy_slot(Yf, M, HALF, Y)             # at the switch: the two half steps as they are
                 fac = 1.0
             else:
+                # ---- error of the full step against the two half steps (mechanics and current)
                 err = 0.0
                 worst = 0
                 error_coordinates(p, Yf, HALF, Ys[HALF], ec_half)
@@ -378,25 +585,35 @@ def run_adaptive(p, cmd, load, faults, n_steps, log, events, summary, tol, h_min
                         err = e
                         worst = j
                 state_limits[worst] += 1.0
-                if err > 1.0 and not at_min:
+                if not (err <= 1.0) and not at_min:      # (a NaN error is rejected too)
                     stats[1] += 1.0
-                    h_next = max(h_min, h * max(0.2, 0.9 / math.sqrt(err)))
+                    _emcu_copy(ctl_b, fx_b, sum_b, acts, SNAP, LIVE)
+                    h_next = max(h_min, h * (0.2 if not (err < 25.0) else 0.9 / math.sqrt(err)))
                     continue
-                for j in range(Yf.shape[1]):      # local extrapolation: second order
+                for j in range(Yf.shape[1]):           # local extrapolation: second order
                     Yf[Y, j] = 2.0 * Yf[HALF, j] - Yf[BIG, j]
+                Ys[Y].cur = cur_2                      # the current is exact per sample: the half steps'
                 mh = M[HALF]
                 M[Y].st_du = mh.st_du; M[Y].st_dl = mh.st_dl; M[Y].st_ru = mh.st_ru
                 M[Y].st_rl = mh.st_rl; M[Y].st_br = mh.st_br; M[Y].tl_stuck = mh.tl_stuck
                 fac = 4.0 if err < 1e-4 else min(4.0, 0.9 / math.sqrt(err))
-            _copy_figures(fig, summary)
+            # ---- accepted
+            _dense_from(Ys[Y], P1, V1)
+            for j in range(N_DENSE):
+                acc[j] = (V1[j] - V0[j]) / h
+            stats[9] += k_end - k_next
+            k_next = k_end
             stats[0] += 1.0
             if h < stats[5]:
                 stats[5] = h
             if h > stats[6]:
                 stats[6] = h
-            tau += h
-            if h >= h_next * (1.0 - 1e-9) or fac < 1.0:   # a step cut short by the sample keeps h_next unless it erred
-                h_next = max(h_min, min(dt_c, h * fac))
+            if h >= h_next * (1.0 - 1e-9) or fac < 1.0:   # a step cut short by a row or a decision keeps h_next unless it erred
+                h_next = max(h_min, h * fac)
+            t = tb
+            break
+        if status != 0:
+            break
     summary.status = status
     summary.frozen = 1.0 if (ctl.frozen and ctl.b1 and ctl.b2) else 0.0
     summary.steps = stats[0]
@@ -404,11 +621,12 @@ def run_adaptive(p, cmd, load, faults, n_steps, log, events, summary, tol, h_min
     return status
 
 
-def integrate(p, x0, cmd, load, faults, n_steps, log, events, summary, tol=1.0, h_min=None):
-    """Run ``run_adaptive`` on a copy of ``p`` from state ``x0``; returns (status, solver counts, rejections by mode).
+def integrate(p, x0, cmd, load, faults, n_steps, log, events, summary, tol=DEFAULT_TOL, h_min=None, h_max=None):
+    """Run ``run_multirate`` on a copy of ``p`` from state ``x0``; returns (status, solver counts, rejections by mode).
 
-    ``log`` holds ``n_steps // run.log_every + 1`` rows as for run_kernel; ``h_min`` defaults to the
-    kernel's step / 8 (switching points located as finely as the dt/8 reference resolves them).
+    ``log`` holds ``n_steps // run.log_every + 1`` rows as for run_kernel; ``summary`` is filled as
+    run_kernel fills it. ``h_min`` defaults to the kernel's step / 8 (switching points located as
+    finely as the dt/8 reference resolves them).
     """
     ctrl_every, log_every = int(p["derived"]["ctrl_every"]), int(p["run"]["log_every"])
     if log_every % ctrl_every != 0:
@@ -420,18 +638,25 @@ def integrate(p, x0, cmd, load, faults, n_steps, log, events, summary, tol=1.0, 
     own[0] = p
     dt = float(p["run"]["dt"])
     h_min = dt / 8.0 if h_min is None else float(h_min)
+    h_max = H_MAX if h_max is None else float(h_max)
     Ys = np.zeros(N_SLOTS, L.STATE_DTYPE)
     Ys[Y] = x0
     M = np.zeros(N_SLOTS, L.MEMO_DTYPE)
-    figs = np.zeros(2, L.SUMMARY_DTYPE)
+    ctls = np.zeros(2, L.CONTROLLER_DTYPE)
+    fxs = np.zeros(2, L.FAULT_EFFECTS_DTYPE)
+    sums = np.zeros(3, L.SUMMARY_DTYPE)
+    acts = np.zeros((2, faults.shape[0]), dtype=np.bool_)
     work_log = np.zeros(log.shape[0] + 1, L.CHANNEL_DTYPE)
     stats = np.zeros(N_STATS)
     mode_rejects = np.zeros(N_MODES)
     state_limits = np.zeros(len(L.STATE))
-    status = run_adaptive(own[0], cmd, load, faults, n_steps, work_log, events, summary, float(tol), h_min,
-                          ATOL_VECTOR, Ys, Ys.view(np.float64).reshape(N_SLOTS, -1), M, figs, stats, mode_rejects,
-                          state_limits)
+    status = run_multirate(own[0], cmd, load, faults, n_steps, work_log, events, float(tol), h_min, h_max, ATOL_VECTOR, Ys,
+                           Ys.view(np.float64).reshape(N_SLOTS, -1), M, ctls, ctls.view(np.uint8).reshape(2, -1), fxs,
+                           fxs.view(np.uint8).reshape(2, -1), sums, sums.view(np.uint8).reshape(3, -1), acts, stats,
+                           mode_rejects, state_limits)
     log[:] = work_log[:-1]
+    for name in L.SUMMARY_DTYPE.names:
+        summary[name] = sums[LIVE][name]
     counts = {name: float(v) for name, v in zip(STATS, stats)}
     by_mode = {name: int(v) for name, v in zip(MODES, mode_rejects) if v > 0}
     counts["error set by"] = {name: int(v) for name, v in zip(ERROR_COORDINATES, state_limits) if v > 0}

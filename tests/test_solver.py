@@ -2,8 +2,8 @@
 
 Each scenario is cut short so the whole file stays within its budget; the agreement items are the issue's:
 paper indexes within 0.5 %, switching clocks within 1 ms, ratchet and fault events identical,
-post-freeze drift and hold drift unchanged. A solver that stepped over a switch, lost the EMCU's
-sample grid, let a stuck contact creep or extrapolated across a stick/slip change fails them.
+post-freeze drift and hold drift unchanged. A solver that stepped over a switch, skipped or repeated an
+EMCU sample, let a stuck contact creep or extrapolated across a stick/slip change fails them.
 """
 from __future__ import annotations
 
@@ -47,9 +47,11 @@ def test_paper_5_1_window_agrees_with_dt8():
             assert abs(a[k] - b[k]) <= 1e-3 + 1e-9, k
     assert a["t_fb_l_s"] is not None
     assert [e[1] for e in ref.events] == [e[1] for e in ada.events]
-    # the solver took fewer steps than the dt/8 reference and landed on every EMCU sample
+    # fewer steps than the dt/8 reference; multirate: mechanics steps cross EMCU samples (up to the log
+    # period), while the EMCU ticked at every one of the 25001 samples of 0..2.5 s exactly once
     assert ada.solver["accepted steps"] < 2.5 / (ref.dt) / 4
-    assert ada.solver["largest step (s)"] <= 1e-4 + 1e-15
+    assert 1e-4 < ada.solver["largest step (s)"] <= 1e-3 + 1e-15
+    assert ada.solver["EMCU samples ticked"] == 25001
     assert np.array_equal(ada.t, ref.t)
 
 
@@ -60,6 +62,9 @@ def test_jam_detection_and_freeze_agree_with_dt8():
     for (t1, n1, _), (t2, n2, _) in zip(ref.events, ada.events):
         assert abs(t1 - t2) <= 1e-3 + 1e-9, (n1, t1, t2)
     assert ada.summary["det_time"] == pytest.approx(ref.summary["det_time"], abs=1e-4 + 1e-9)
+    # the POBs engage at an EMCU sample inside a mechanics step: the step is cut there, as the kernel switches
+    assert ada.summary["brake1_time"] == pytest.approx(ref.summary["brake1_time"], abs=1e-4 + 1e-9)
+    assert ada.summary["brake2_time"] == pytest.approx(ref.summary["brake2_time"], abs=1e-4 + 1e-9)
     assert ada.summary["monitor"] == ref.summary["monitor"] == 1.0
     assert ada.summary["frozen"] == ref.summary["frozen"] == 1.0
     # post-freeze drift: sub-micrometre in both, the same to 0.05 um

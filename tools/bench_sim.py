@@ -12,9 +12,10 @@ For both paper scenarios (configuration ``full``) this prints:
    and, to show where the E_vmax difference comes from, the kernel's E_vmax at dt/2, dt/4, dt/8
    (it converges to the LSODA value); and the reference's sensitivity to its own
    regularisation constants;
-4. the adaptive solver (model/adaptive.py) and the fixed-step kernel side by side, runs alternated, for
-   paper-5.2, paper-5.1, a jam and a load-path failure: CPU time, real-time factor, steps, plant
-   (right-hand-side) evaluations, Jacobians (none: each body's damping is implicit, as in the kernel),
+4. the adaptive solver (model/adaptive.py: multirate, the mechanics' error-controlled steps cross the
+   EMCU samples, the EMCU ticks at every sample from the dense output) and the fixed-step kernel side by
+   side, runs alternated, for paper-5.2, paper-5.1, a jam and a load-path failure: CPU time, real-time
+   factor, steps, plant (right-hand-side) evaluations, Jacobians (none: each body's damping is implicit, as in the kernel),
    and the agreement of every paper index, switching event and fault figure with the fixed kernel at
    dt/8 (and with LSODA where section 3 ran); then where the adaptive steps go.
 
@@ -337,7 +338,9 @@ def solver_section(repeats, out, ivp=None):
         out(f"      {case.id}: mean step {case.duration_s / st['accepted steps'] * 1e6:.1f} us; error set by "
             + ", ".join(f"{k} {v}" for k, v in by) + "; switch rejections " + ", ".join(f"{k} {v}" for k, v in modes)
             + f"; {st['switches located at h_min']:.0f} switches located at h_min, "
-            f"{st['chattering modes let through']:.0f} chattering modes let through")
+            f"{st['chattering modes let through']:.0f} chattering modes let through; largest step "
+            f"{st['largest step (s)'] * 1e6:.0f} us, {st['EMCU samples ticked']:.0f} EMCU samples ticked, "
+            f"{st['steps cut at an EMCU decision']:.0f} steps cut at an EMCU decision")
     return ok
 
 
