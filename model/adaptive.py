@@ -40,6 +40,14 @@ ended in different modes contains a switching point: it is rejected and cut unti
 two half steps are kept as they are (no extrapolation across a switch). Modes that toggle faster than
 they can be located (``T_CHATTER``) are error-controlled only.
 
+Sliding mode of the held motor: with the POBs holding, the gear efficiency's power-flow switch
+(motor_side_torque: T/(i eta) while the motor drives, T eta/i while the gear drives it) has no consistent
+branch at w_m = 0 when the first would reverse the shaft and the second drive it on. The fixed kernel
+chatters there (w_m flips sign step by step: 0.31 rpm at dt, 0.04-0.08 rpm at dt/8 on paper-5.3-jam,
+the mean motion zero); ``plant_step`` takes its Filippov limit, w_m = 0 with the motor-side torque between
+the two branches. Equivalent to the kernel to its step: the jam's post-freeze drift 0.3949 um against
+0.3954 um at dt/8; it took 700 000 steps of ~9 us to resolve the chatter, 92 000 now.
+
 Exact stick: a stuck contact under a constant load below breakaway is a fixed point of the kernel's
 step for any ``h`` (zero velocities, balanced forces, the bristle unchanged), hence of the
 extrapolated step too: no creep.
@@ -56,13 +64,16 @@ simulate --solver adaptive`` or ``solver: {method: {value: adaptive, source: ...
 configuration; ``solver.tol`` (unit "-", default ``DEFAULT_TOL``) scales the error weights.
 tools/bench_sim.py --solvers measures it against the fixed kernel and the kernel at dt/8.
 
-Measured there (load ~7 on 2 cores): at tol 1 it agrees with the kernel at dt/8 to 0.021 % (5.2),
-0.041 % (5.1), 0.167 % (jam) and 0.562 % (load-path failure; the fixed kernel at its dt: 1.08 %), but it
-takes 2.5x (5.2) to 80x (jam) the fixed kernel's time. The steps are set by the error of the ball-screw
-contact deflection (mean 57 us on 5.2; on the jam by the motor speed in the brakes' sliding mode) and
-every attempt costs three plant steps and two EMCU passes. A looser tol lets the steps cross samples,
-and the coupling error, which the full-against-half estimate underrates (both passes read the same
-predicted motion), then moves 5.2's E_vmax by 1.4 % at tol 10 (0.1 % with steps held to dt_ctrl).
+Measured there (13:19 UTC, load ~6 on 2 cores): at tol 1 it agrees with the kernel at dt/8 to 0.021 %
+(5.2), 0.041 % (5.1), 0.167 % (jam) and 0.562 % (load-path failure), but it takes 3.7x (jam) to 5.8x
+(load-path failure) the fixed kernel's time (40-55x real time). The steps are set by the error of the
+ball-screw contact deflection (mean 40-65 us) and every attempt costs three plant steps and two EMCU
+passes. A looser tol lets the steps cross samples, and the coupling error, which the full-against-half
+estimate underrates (both passes read the same predicted motion), then moves 5.2's E_vmax by 1.4 % at
+tol 10 (0.1 % with the steps held to dt_ctrl); loosening only the ball deflections' weights (x10)
+moves 5.2's E_vmean by 0.025 pt. The load-path failure's 0.562 % is the dt/8 reference's own error:
+the kernel's E_vmax there converges at first order (dt/2 .. dt/32: 2581.9, 2558.8, 2545.3, 2538.2,
+2534.1 %; Richardson limit 2530.0 %), and this solver gives 2531.0 %.
 """
 from __future__ import annotations
 
@@ -205,7 +216,21 @@ def plant_step(p, ctl, fx, s, m, fig, row, do_log, own_current, T_em_mean, F_L):
         fig.peak_T_bs = abs(F_bs * p.derived.a_th)
     # ---------------------------------------------------------------- velocity update, body by body
     c_lp = load_path_damping(p, lp_contact, N_u, N_l)
-    w_m = motor_shaft(p, w_m, T_em, T_mot, T_br, tl_stuck, br_holding)
+    w_m_new = motor_shaft(p, w_m, T_em, T_mot, T_br, tl_stuck, br_holding)
+    if br_holding and T_tl != 0.0:
+        # Sliding mode of the held motor (Filippov): the gear efficiency takes the power-flow direction
+        # (model/components/gearbox.py motor_side_torque); if the motor-drives branch (T/(i eta)) would
+        # reverse the shaft and the gear-drives branch (T eta/i) would drive it forwards, neither is
+        # consistent: the shaft stays on w_m = 0, the motor-side torque some value between the two.
+        # The fixed kernel chatters about that surface (w_m flips sign every step, its mean motion is
+        # this one); here it is taken exactly, so the chatter does not set the steps.
+        i_g = p.gearbox.i
+        eta = p.gearbox.eta
+        w_fwd = motor_shaft(p, w_m, T_em, T_tl / (i_g * eta), T_br, tl_stuck, br_holding)
+        w_bwd = motor_shaft(p, w_m, T_em, T_tl * eta / i_g, T_br, tl_stuck, br_holding)
+        if T_tl * w_fwd <= 0.0 and T_tl * w_bwd > 0.0:
+            w_m_new = 0.0
+    w_m = w_m_new
     w_s = screw_rotation(p, w_s, T_tl, F_bs, T_du, T_dl, F_snt, F_rn, tl_stuck, st_du, st_dl, c_snf, rn_closed)
     w_u = ratchet_wheel(p, w_u, T_du, T_ru, T_cu, st_du, st_ru)
     w_l = ratchet_wheel(p, w_l, T_dl, T_rl, T_cl, st_dl, st_rl)

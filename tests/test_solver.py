@@ -70,6 +70,12 @@ def test_jam_detection_and_freeze_agree_with_dt8():
     # post-freeze drift: sub-micrometre in both, the same to 0.05 um
     assert abs(ada.summary["post_freeze_drift"] - ref.summary["post_freeze_drift"]) < 5e-8
     assert ada.summary["slip_total"] == pytest.approx(ref.summary["slip_total"], rel=0.02)
+    # the held motor's sliding mode (gear efficiency switching at w_m = 0) is taken exactly: the motor stands
+    # still (the kernels chatter about 0 with an amplitude that shrinks with the step) and does not set the steps
+    held = ada.t > ada.summary["brake2_time"] + 0.1
+    assert np.all(ada["motor_speed_rpm"][held] == 0.0)
+    assert np.max(np.abs(ref["motor_speed_rpm"][held])) < 0.2
+    assert ada.solver["accepted steps"] < 150_000
 
 
 def test_hold_under_limit_load_does_not_creep():
