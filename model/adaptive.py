@@ -84,13 +84,13 @@ from numba import njit
 
 from thsa_verify.model import layout as L
 from thsa_verify.model.drivetrain import (
-    _event, _ftz, axial_paths, brake_engagement, disk_friction, diverged, fault_schedule, freewheel_friction,
+    _ftz, axial_paths, brake_engagement, disk_friction, diverged, fault_schedule, freewheel_friction,
     gear_train, jam_stop, load_path_damping, monitors, motor_electrical, motor_shaft, nut_and_ths, power_off_brakes,
-    ratchet_wheel, run_wide_figures, screw_axial, screw_nut, screw_rotation, speed_and_current_loops, upper_gimbal,
+    ratchet_observation, ratchet_wheel, run_wide_figures, screw_axial, screw_nut, screw_rotation, speed_and_current_loops,
+    upper_gimbal,
     write_row,
 )
 from thsa_verify.model.components.noback import pawl_lower, pawl_upper
-from thsa_verify.model.layout import E_LOWER_BLOCKED, E_LOWER_FREE, E_UPPER_BLOCKED, E_UPPER_FREE
 
 # Error coordinates: the states, except that where a force reads the difference of two large
 # coordinates the error is weighed on that difference (as model/ivp_reference.py integrates them):
@@ -469,17 +469,7 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
             row = log[j_log]
             _mode, T_cu, T_cl = plant_step(p, ctl, fx, Ys[SCRATCH], M[SCRATCH], sums[FIG_BIG], row, True, True, 0.0,
                                            ctl.F_L)
-            new_blk_u = abs(T_cu) > T_block
-            new_blk_l = abs(T_cl) > T_block
-            if j_log == 0:
-                blk_u = new_blk_u; blk_l = new_blk_l
-            else:
-                if new_blk_u != blk_u:
-                    _event(events, summary, t, E_UPPER_BLOCKED if new_blk_u else E_UPPER_FREE, 0.0)
-                    blk_u = new_blk_u
-                if new_blk_l != blk_l:
-                    _event(events, summary, t, E_LOWER_BLOCKED if new_blk_l else E_LOWER_FREE, 0.0)
-                    blk_l = new_blk_l
+            blk_u, blk_l = ratchet_observation(T_cu, T_cl, T_block, blk_u, blk_l, j_log == 0, events, summary, t)
             row.t = t
             row.ratchet_upper_blocked = 1.0 if blk_u else 0.0
             row.ratchet_lower_blocked = 1.0 if blk_l else 0.0

@@ -364,6 +364,21 @@ def diverged(w_m, x_n, x_n0, cur, w_s, x_s, w_l, w_u):
 
 
 @njit(cache=True, inline="always")
+def ratchet_observation(T_cu, T_cl, T_block, blk_u, blk_l, first, events, summary, t):
+    """Ratchet states as the log reports them (section 3.3: a ratchet is blocked while its pawl carries more
+    than T_block), with an event at each change; ``first`` sets the states without events. Returns
+    (blk_u, blk_l). Shared by the fixed kernel and model/adaptive.py."""
+    new_u = abs(T_cu) > T_block
+    new_l = abs(T_cl) > T_block
+    if not first:
+        if new_u != blk_u:
+            _event(events, summary, t, E_UPPER_BLOCKED if new_u else E_UPPER_FREE, 0.0)
+        if new_l != blk_l:
+            _event(events, summary, t, E_LOWER_BLOCKED if new_l else E_LOWER_FREE, 0.0)
+    return new_u, new_l
+
+
+@njit(cache=True, inline="always")
 def run_wide_figures(summary, ctl, cur, T_em, T_tl, phidot, dt, F_tb, F_rn, F_lp, st_br, w_m, x_n):
     """Peaks, limiter slip and the post-freeze drift at the full step rate."""
     if abs(cur) > summary.peak_cur:
@@ -531,17 +546,7 @@ def run_chunk(p, state, ctl, fx, active, memo, resume, cmd, load, faults, step0,
 
         # ------------------------------------------------------------ observations (before the update)
         if step % log_every == 0 or first_step:
-            new_blk_u = abs(T_cu) > T_block
-            new_blk_l = abs(T_cl) > T_block
-            if first_step:
-                blk_u = new_blk_u; blk_l = new_blk_l
-            else:
-                if new_blk_u != blk_u:
-                    _event(events, summary, t, E_UPPER_BLOCKED if new_blk_u else E_UPPER_FREE, 0.0)
-                    blk_u = new_blk_u
-                if new_blk_l != blk_l:
-                    _event(events, summary, t, E_LOWER_BLOCKED if new_blk_l else E_LOWER_FREE, 0.0)
-                    blk_l = new_blk_l
+            blk_u, blk_l = ratchet_observation(T_cu, T_cl, T_block, blk_u, blk_l, first_step, events, summary, t)
         if step % log_every == 0 or (final and step == step_end):  # a chunk's last row: the slave's outputs
             if i_log < n_log:
                 write_row(log[i_log], ctl, t, v_n, cur, w_m, w_s, x_n, x_n0, x_s, e_rn, blk_u, blk_l, T_du, T_dl,

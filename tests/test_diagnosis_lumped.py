@@ -11,7 +11,6 @@ clearance and the two effects it is likeliest to be taken for, the null record a
 """
 from __future__ import annotations
 
-import json
 import sys
 import zlib
 from pathlib import Path
@@ -21,13 +20,11 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from rig.lumped import LumpedRecord, LumpedRig, disk_forces, record  # noqa: E402
+from rig.cli import PHYSICAL, diagnose, physical  # noqa: E402
 
-from thsa_verify.verification.cli.app import main  # noqa: E402
 from thsa_verify.verification.diagnosis.excitation import excitation_case  # noqa: E402
 
 DURATION_S = 8.0
-PHYSICAL = ("noback_rotary_backlash", "load_path_backlash", "noback_stribeck", "gear_backlash", "screw_nut_friction",
-            "motor_viscous_friction")
 
 
 def lumped_record(tmp_path, name: str, clearance_deg: float) -> Path:
@@ -35,17 +32,6 @@ def lumped_record(tmp_path, name: str, clearance_deg: float) -> Path:
     case = excitation_case(int(rng.integers(1_000_000)), DURATION_S)
     return record(case, LumpedRecord(clearance_deg=clearance_deg), LumpedRig(), rng,
                   tmp_path / f"{name.replace(' ', '-')}.csv")
-
-
-def diagnose(capsys, path, *extra) -> dict:
-    status = main(["diagnose", str(path), "--json", "--seed", "3", *extra])
-    out = capsys.readouterr()
-    assert status == 0, out.err
-    return json.loads(out.out)
-
-
-def physical(result: dict) -> list[dict]:
-    return [c for c in result["causes"] if c["effect"] in PHYSICAL]
 
 
 def test_disk_forces_share_the_preload_until_one_side_is_unloaded():

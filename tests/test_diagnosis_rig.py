@@ -11,7 +11,6 @@ record sweep with coverage, against all six, is ``tools/bench_diagnose_rig.py``.
 """
 from __future__ import annotations
 
-import json
 import sys
 import zlib
 from pathlib import Path
@@ -21,14 +20,13 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from rig.drawn import draw_rig, record  # noqa: E402
+from rig.cli import PHYSICAL, diagnose, physical  # noqa: E402
 
 from thsa_verify.model.params import load_config  # noqa: E402
 from thsa_verify.verification.cli.app import main  # noqa: E402
 from thsa_verify.verification.diagnosis.excitation import excitation_case  # noqa: E402
 
 DURATION_S = 8.0
-PHYSICAL = ("noback_rotary_backlash", "load_path_backlash", "noback_stribeck", "gear_backlash", "screw_nut_friction",
-            "motor_viscous_friction")
 TOLERANCE = {"noback_stribeck": {"mu_s_m": 0.35}}   # omega_st is poorly identified: only mu_s is checked
 TOL = 0.35
 # The effects an engineer could take the hidden one for (candidates.CONFUSABLE and the same windows): each
@@ -49,17 +47,6 @@ def rig_record(tmp_path, name: str, hidden: str | None):
     case = excitation_case(int(rng.integers(1_000_000)), DURATION_S)
     d = draw_rig(rng, hidden)
     return record(case, d, rng, tmp_path / f"{name.replace(' ', '-')}.csv"), d
-
-
-def diagnose(capsys, path, *extra) -> dict:
-    status = main(["diagnose", str(path), "--json", "--seed", "3", *extra])
-    out = capsys.readouterr()
-    assert status == 0, out.err
-    return json.loads(out.out)
-
-
-def physical(result: dict) -> list[dict]:
-    return [c for c in result["causes"] if c["effect"] in PHYSICAL]
 
 
 # A documented failure is kept visible here (strict xfail: it must start passing to be removed). The load-path

@@ -1,0 +1,21 @@
+"""What the rig tests ask of `verify diagnose`: run it on a record as a user would, read its JSON."""
+from __future__ import annotations
+
+import json
+
+from thsa_verify.verification.cli.app import main
+
+# The effects whose naming counts as a physical discovery (the sensor nuisances do not).
+PHYSICAL = ("noback_rotary_backlash", "load_path_backlash", "noback_stribeck", "gear_backlash", "screw_nut_friction",
+            "motor_viscous_friction")
+
+
+def diagnose(capsys, path, *extra) -> dict:
+    status = main(["diagnose", str(path), "--json", "--seed", "3", *extra])
+    out = capsys.readouterr()
+    assert status == 0, out.err
+    return json.loads(out.out)
+
+
+def physical(result: dict) -> list[dict]:
+    return [c for c in result["causes"] if c["effect"] in PHYSICAL]
