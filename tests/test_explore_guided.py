@@ -39,7 +39,7 @@ class FakeExplorer:
 
 def task(dom, seed, examples=30, criteria=1, max_shrinks=0):
     return SimpleNamespace(domain=dom, seed=seed, examples=examples, criteria=(None,) * criteria, continue_after_failure=False,
-                           profile=SimpleNamespace(max_shrinks=max_shrinks, shrink_seconds=60))
+                           profile=SimpleNamespace(max_shrinks=max_shrinks, shrink_simulations=150))
 
 
 def uniform_bodies(dom, seed, n):
@@ -154,3 +154,37 @@ def test_the_shrink_keeps_a_move_only_when_a_criterion_the_first_failure_broke_s
         pytest.fail("no seed falsified")
     assert objective(found.body)[0] < 0    # still criterion 0's failure, never criterion 1's alone
     assert any(objective(b)[0] >= 0 and objective(b)[1] < 0 for b in ex.shrunk_bodies)  # that move was tried and refused
+
+
+def test_a_shrink_is_bounded_by_simulations_not_by_the_clock(monkeypatch):
+    """The counterexample must not depend on the machine's load: with a clock that jumps an hour at every
+    reading (a very loaded machine), the guided shrink and Hypothesis' shrink budget end where they end on
+    a quiet one. A wall-clock bound stopped them early."""
+    import itertools
+    import time as _time
+
+    from thsa_verify.verification.exploration.explore import ShrinkBudget
+
+    dom = domain("tracking", load_shapes=("constant",))
+    objective = lambda body: [(20000.0 - body["load"]["value"]) / 29000.0]  # noqa: E731
+
+    def shrunk(seed):
+        ex = FakeExplorer(objective)
+        found, _ = search_guided(task(dom, seed, max_shrinks=40), ex, BANDS)
+        return found, ex
+
+    seed = next(s for s in range(40) if shrunk(s)[1].shrunk)
+    quiet, quiet_ex = shrunk(seed)
+    ticks = itertools.count()
+    monkeypatch.setattr(_time, "monotonic", lambda: 3600.0 * next(ticks))
+    loaded, loaded_ex = shrunk(seed)
+    assert loaded.body == quiet.body and loaded_ex.shrink_examples == quiet_ex.shrink_examples > 1
+
+    budget = ShrinkBudget(max_shrinks=40, max_simulations=3)
+    assert not budget.exhausted()          # nothing failed yet: the search is not limited
+    budget.failed("a", ("a", -1.0, []))
+    for _ in range(2):
+        budget.simulating()
+        assert not budget.exhausted()      # an hour per clock reading changes nothing
+    budget.simulating()
+    assert budget.exhausted()

@@ -106,7 +106,7 @@ def resolved_sets(name: str, sets, config: str) -> tuple[str, ...]:
 SAMPLERS = ("guided", "uniform")
 # The ci profile without shrinking: Hypothesis shrinks after its first falsification, which never changes the
 # simulations to falsify; the benchmark skips it (40 shrinks per falsified trial would double its wall time).
-BENCH_PROFILE = replace(PROFILES["ci"], name="bench", max_shrinks=0, shrink_seconds=0)
+BENCH_PROFILE = replace(PROFILES["ci"], name="bench", max_shrinks=0, shrink_simulations=0)
 LABELS = {"guided": "robustness-guided", "uniform": "uniform random", "hypothesis": "Hypothesis target()"}
 
 

@@ -70,12 +70,13 @@ class Profile:
     database: bool
     seed: int | None
     max_shrinks: int          # successful shrinks before Hypothesis stops shrinking
-    shrink_seconds: int       # wall-clock safety net on shrinking
+    shrink_simulations: int   # simulations after the first failure before shrinking stops (a count, not a
+                              # clock: the counterexample must not depend on how loaded the machine is)
 
 
 PROFILES = {
-    "ci": Profile("ci", examples=40, database=False, seed=0, max_shrinks=40, shrink_seconds=60),
-    "deep": Profile("deep", examples=2000, database=True, seed=None, max_shrinks=500, shrink_seconds=300),
+    "ci": Profile("ci", examples=40, database=False, seed=0, max_shrinks=40, shrink_simulations=150),
+    "deep": Profile("deep", examples=2000, database=True, seed=None, max_shrinks=500, shrink_simulations=3000),
 }
 
 
@@ -261,27 +262,33 @@ class ShrinkBudget:
     """Bounds Hypothesis' shrinking of simulation-length examples through its public interface.
 
     Every failing example found while shrinking counts as one successful shrink; once ``max_shrinks``
-    of them are found or ``seconds`` have passed since the first failure, examples not seen before
-    are not simulated any more (they count as passing), so Hypothesis ends with the smallest failure
-    found so far. A failing example seen before fails again (Hypothesis replays the final one).
+    of them are found or ``max_simulations`` examples have been simulated since the first failure,
+    examples not seen before are not simulated any more (they count as passing), so Hypothesis ends
+    with the smallest failure found so far. A failing example seen before fails again (Hypothesis
+    replays the final one). Both bounds are counts: with the seed fixed, the counterexample is the
+    same on a quiet and on a loaded machine (a wall-clock bound made it depend on the load).
     """
 
-    def __init__(self, max_shrinks: int, seconds: float):
-        self.max_shrinks, self.seconds = max_shrinks, seconds
+    def __init__(self, max_shrinks: int, max_simulations: int):
+        self.max_shrinks, self.max_simulations = max_shrinks, max_simulations
         self.failures: dict[str, tuple] = {}
-        self.started: float | None = None
+        self.started = False
+        self.simulations = 0   # simulated since the first failure
+
+    def simulating(self) -> None:
+        if self.started:
+            self.simulations += 1
 
     @staticmethod
     def key(body: dict) -> str:
         return json.dumps(body, sort_keys=True, default=repr)
 
     def exhausted(self) -> bool:
-        return self.started is not None and (len(self.failures) > self.max_shrinks
-                                             or time.monotonic() - self.started > self.seconds)
+        return self.started and (len(self.failures) > self.max_shrinks
+                                 or self.simulations >= self.max_simulations)
 
     def failed(self, key: str, failure: tuple) -> None:
-        if self.started is None:
-            self.started = time.monotonic()
+        self.started = True
         self.failures[key] = failure
 
 
@@ -301,7 +308,7 @@ def _search_hypothesis(task: Task, ex: Explorer, bands) -> tuple[Falsified | Non
     db_dir = database_dir() / hashlib.sha256(key.encode()).hexdigest()[:24]
 
     def build(raising: bool):
-        budget = ShrinkBudget(prof.max_shrinks, prof.shrink_seconds) if raising else None
+        budget = ShrinkBudget(prof.max_shrinks, prof.shrink_simulations) if raising else None
 
         def prop(body):
             failure = None
@@ -310,6 +317,8 @@ def _search_hypothesis(task: Task, ex: Explorer, bands) -> tuple[Falsified | Non
                 if failure is None and budget.exhausted():
                     return
             if failure is None:
+                if budget is not None:
+                    budget.simulating()
                 out = ex.run(body)
                 if out is None:
                     reject()

@@ -37,15 +37,15 @@ STL robustness and the threshold margins, normalised, as ``verify run`` gives th
   toward nominal, a choice or a count toward its first option): all the way, else half, else a quarter
   of the way.
   A move is kept when the scenario still breaks one of the criteria the first one broke. Passes
-  repeat until one keeps nothing, within ``profile.max_shrinks`` simulations and
-  ``profile.shrink_seconds``. The counterexample is the last kept scenario, with its own reasons
-  (the failing sub-formula and its time); written as a case, it replays to the same verdict.
+  repeat until one keeps nothing, within ``profile.max_shrinks`` simulations (a count, never a clock,
+  so the counterexample does not depend on the machine's load). The counterexample is the last kept
+  scenario, with its own reasons (the failing sub-formula and its time); written as a case, it replays
+  to the same verdict.
 """
 from __future__ import annotations
 
 import math
 import random
-import time
 
 from thsa_verify.verification.exploration.strategies import UniformDraw, VectorDraw, scenario
 
@@ -155,7 +155,7 @@ def shrink(task, ex, bands, genes: list[float], broke: set[int], rng: random.Ran
     the criteria ``broke`` (module docstring). Returns (body, margin, reasons, kept moves) of the last
     kept scenario, None when no move was kept. Runs in the explorer's shrink phase (not counted in the
     search); at most ``task.profile.max_shrinks`` simulations."""
-    budget, deadline = task.profile.max_shrinks, time.monotonic() + task.profile.shrink_seconds
+    budget = task.profile.max_shrinks
     prev_phase, ex.phase = ex.phase, "shrink"
     best, kept, tried = None, 0, set()
     cur = list(genes)
@@ -165,10 +165,10 @@ def shrink(task, ex, bands, genes: list[float], broke: set[int], rng: random.Ran
     cur = list(base.genes)
     try:
         progress = True
-        while progress and budget > 0 and time.monotonic() < deadline:
+        while progress and budget > 0:
             progress = False
             i = 0
-            while i < len(cur) and budget > 0 and time.monotonic() < deadline:
+            while i < len(cur) and budget > 0:
                 target = simplest[i] if i < len(simplest) else 0.0
                 for frac in SHRINK_STEPS:
                     u = cur[i] + frac * (target - cur[i])
