@@ -84,11 +84,9 @@ from numba import njit
 
 from thsa_verify.model import layout as L
 from thsa_verify.model.drivetrain import (
-    _ftz, axial_paths, brake_engagement, disk_friction, diverged, fault_schedule, freewheel_friction,
-    gear_train, jam_stop, load_path_damping, monitors, motor_electrical, motor_shaft, nut_and_ths, power_off_brakes,
-    ratchet_observation, ratchet_wheel, run_wide_figures, screw_axial, screw_nut, screw_rotation, speed_and_current_loops,
-    upper_gimbal,
-    write_row,
+    _ftz, axial_paths, disk_friction, diverged, emcu_tick, freewheel_friction, gear_train, jam_stop, load_path_damping,
+    motor_electrical, motor_shaft, nut_and_ths, power_off_brakes, ratchet_observation, ratchet_wheel, run_wide_figures,
+    screw_axial, screw_nut, screw_rotation, upper_gimbal, write_row,
 )
 from thsa_verify.model.components.noback import pawl_lower, pawl_upper
 
@@ -307,7 +305,6 @@ def emcu_pass(p, ctl, fx, active, summ, events, cmd, load, faults, dt_log, k_nex
     lam = R / L_s
     dt_c = p.control.dt_ctrl
     e_c = math.exp(-lam * dt_c)
-    n_cmd = cmd.shape[0]
     b1 = ctl.b1
     b2 = ctl.b2
     n_act = _n_active(active)
@@ -348,13 +345,7 @@ def emcu_pass(p, ctl, fx, active, summ, events, cmd, load, faults, dt_log, k_nex
         x_s = _hermite(tau, H_i, P0[2], V0[2], P1[2], V1[2])
         x_n = _hermite(tau, H_i, P0[3], V0[3], P1[3], V1[3])
         w_s = V0[1] + (V1[1] - V0[1]) * u_b
-        kk = min(k, n_cmd - 1)
-        ctl.v_cmd = cmd[kk]
-        ctl.F_L = load[kk]
-        fault_schedule(faults, active, fx, t_k, x_n, events, summ)
-        monitors(p, ctl, t_k, th_m, w_b, th_s, w_s, x_s, x_n, events, summ)
-        brake_engagement(p, ctl, t_k, events, summ)
-        speed_and_current_loops(p, ctl, w_b, cur)
+        emcu_tick(p, ctl, fx, active, faults, cmd, load, k, t_k, th_m, w_b, th_s, w_s, x_s, x_n, cur, events, summ)
         k += 1
         if ctl.b1 != b1 or ctl.b2 != b2 or (n_act < active.shape[0] and _n_active(active) != n_act):
             return t_k, imp_cur, imp_load, cur, k
@@ -403,7 +394,6 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
     t_end = n_steps * dt_log
     n_rows = n_steps // log_every + 1
     scratch_row = log.shape[0] - 1
-    n_cmd = cmd.shape[0]
 
     # ---------------------------------------------------------------- start, as run_chunk's fresh start
     s = Ys[Y]
@@ -453,13 +443,8 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
         # ------------------------------------------------------------ EMCU tick at a step boundary on a sample
         t_k = (k_next * ctrl_every) * dt_log
         if t_k == t:
-            kk = min(k_next, n_cmd - 1)
-            ctl.v_cmd = cmd[kk]
-            ctl.F_L = load[kk]
-            fault_schedule(faults, active, fx, t, s.x_n, events, summary)
-            monitors(p, ctl, t, s.th_m, s.w_m, s.th_s, s.w_s, s.x_s, s.x_n, events, summary)
-            brake_engagement(p, ctl, t, events, summary)
-            speed_and_current_loops(p, ctl, s.w_m, s.cur)
+            emcu_tick(p, ctl, fx, active, faults, cmd, load, k_next, t, s.th_m, s.w_m, s.th_s, s.w_s, s.x_s, s.x_n,
+                      s.cur, events, summary)
             k_next += 1
             stats[9] += 1.0
         # ------------------------------------------------------------ observation: the kernel's row

@@ -178,6 +178,23 @@ def speed_and_current_loops(p, ctl, w_m, cur):
         ctl.i_ref = 0.0
 
 
+
+@njit(cache=True, inline="always")
+def emcu_tick(p, ctl, fx, active, faults, cmd, load, k, t, th_m, w_m, th_s, w_s, x_s, x_n, cur, events, summary):
+    """One EMCU sample at time ``t`` (section 3.4 and section 2), the one call sequence of every solver.
+
+    Reads sample ``k`` of the command and load (clipped to the last), then the fault schedule, the
+    monitors, the brake engagement and the speed and current loops, in that order, from the sensor
+    values given (motor angle and speed, screw angle and speed, screw axial and nut positions, current).
+    """
+    kk = min(k, cmd.shape[0] - 1)
+    ctl.v_cmd = cmd[kk]
+    ctl.F_L = load[kk]
+    fault_schedule(faults, active, fx, t, x_n, events, summary)
+    monitors(p, ctl, t, th_m, w_m, th_s, w_s, x_s, x_n, events, summary)
+    brake_engagement(p, ctl, t, events, summary)
+    speed_and_current_loops(p, ctl, w_m, cur)
+
 # ==================================================================== forces from the current state
 @njit(cache=True, inline="always")
 def motor_electrical(p, ctl, cur, w_m):
@@ -519,13 +536,8 @@ def run_chunk(p, state, ctl, fx, active, memo, resume, cmd, load, faults, step0,
         t = step * dt
         # ------------------------------------------------------------ EMCU tick
         if step % ctrl_every == 0:
-            k = min(step // ctrl_every - k0, cmd.shape[0] - 1)
-            ctl.v_cmd = cmd[k]
-            ctl.F_L = load[k]
-            fault_schedule(faults, active, fx, t, x_n, events, summary)
-            monitors(p, ctl, t, th_m, w_m, th_s, w_s, x_s, x_n, events, summary)
-            brake_engagement(p, ctl, t, events, summary)
-            speed_and_current_loops(p, ctl, w_m, cur)
+            emcu_tick(p, ctl, fx, active, faults, cmd, load, step // ctrl_every - k0, t, th_m, w_m, th_s, w_s, x_s, x_n,
+                      cur, events, summary)
 
         # ------------------------------------------------------------ forces (Fig. 2, motor to THS)
         cur, T_em = motor_electrical(p, ctl, cur, w_m)
