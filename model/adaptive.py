@@ -74,6 +74,32 @@ tol 10 (0.1 % with the steps held to dt_ctrl); loosening only the ball deflectio
 moves 5.2's E_vmean by 0.025 pt. The load-path failure's 0.562 % is the dt/8 reference's own error:
 the kernel's E_vmax there converges at first order (dt/2 .. dt/32: 2581.9, 2558.8, 2545.3, 2538.2,
 2534.1 %; Richardson limit 2530.0 %), and this solver gives 2531.0 %.
+
+Cost floor of any compiled variable-step solver here (issue 14, step 1; ``tools/bench_sim.py --floor``,
+session 5, load ~6 on 2 cores, CPU s on one thread). The EMCU must tick at every dt_ctrl sample whatever
+the method, so the budget is counted per sample: the fixed kernel takes 310-335 ns a sample (5.2: 76 ms
+for 245 000 samples), so ">= 5x" leaves 62-67 ns a sample and ">= 1000x real time" 100 ns.
+
+- EMCU alone (``emcu_pass``: tick, dense output, exact current; one pass a step): 62-74 ns a sample
+  for steps of one sample (93-119 % of the 5x budget: a solver stepping sample by sample cannot be 5x
+  faster whatever its mechanics cost), 24-32 ns for steps of 10 samples (36-51 %). A second pass a
+  step (a corrector, or step doubling as this module does) doubles it.
+- The coupling error does not need it: with the kernel's exact mechanics and the EMCU reading a one-pass
+  quadratic extrapolation over macro steps, the worst paper index moves 0.04 / 0.15 / 0.34 % on 5.2
+  for 1 / 5 / 10 ms steps and <= 0.008 % on 5.1, the jam and the load-path failure (the kernel's own
+  per-step current is kept there, so the back-EMF seen through a predicted speed is not in this figure).
+  The 0.8-1.9 % that a loose tol moved here therefore comes from the explicit mechanics, not the coupling.
+- One plant step (every force and the body updates, a right-hand side's worth) 140-205 ns; dense LU
+  with pivoting n = 25: 4.3 us factor + solve, 0.48 us solve; n = 12: 0.66 / 0.15 us.
+- What the mechanics need: LSODA on the continuous reference takes 1697 steps and 472 Jacobians on 5.2
+  (2630 and 690 on 5.1); the Jacobian has 95-108 structural nonzeros of 841, 14-15 RHS by compressed
+  finite differences.
+- So a 2-stage Rosenbrock on LSODA's steps, plus the EMCU floor, costs 95 % (5.2) and 153 % (5.1) of the
+  5x budget with dense FD Jacobians, 69 % and 94 % with compressed FD and a 12-state stiff block, before
+  any event location or rejected step; 43-95 % of the 1000x-real-time budget. The 1000x target is
+  reachable in principle; 5x only with the Jacobian compressed or analytic, the LU reduced to the stiff
+  block and reused across steps, and the switching events located in a few extra steps each. This
+  module's design (explicit springs, step doubling, 40-65 us steps) is 20-50x off it.
 """
 from __future__ import annotations
 

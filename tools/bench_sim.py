@@ -17,7 +17,14 @@ For both paper scenarios (configuration ``full``) this prints:
    side, runs alternated, for paper-5.2, paper-5.1, a jam and a load-path failure: CPU time, real-time
    factor, steps, plant (right-hand-side) evaluations, Jacobians (none: each body's damping is implicit, as in the kernel),
    and the agreement of every paper index, switching event and fault figure with the fixed kernel at
-   dt/8 (and with LSODA where section 3 ran); then where the adaptive steps go.
+   dt/8 (and with LSODA where section 3 ran); then where the adaptive steps go;
+5. (``--floor`` only) the cost floor of any compiled variable-step solver that keeps the EMCU ticking at
+   every dt_ctrl sample: the fixed kernel's time and the 5x and 1000x-real-time budgets per EMCU sample;
+   the EMCU's own cost per sample (model/adaptive.py emcu_pass: tick, dense output, exact current) for
+   steps of 1 and 10 samples, on the fixed kernel's recorded trajectory; one plant step (a right-hand
+   side's worth); dense LU factorisation and solve; the EMCU coupling error alone (the kernel's exact
+   mechanics, the EMCU reading a one-pass extrapolation over macro steps of 1-10 ms); LSODA's steps,
+   Jacobians and Jacobian sparsity on the reference, and from them the cost of a 2-stage Rosenbrock.
 
 Timings are from a machine whose two cores are shared with other work: treat them as pessimistic.
 The load average is printed with them. Exit status 1 if a check fails (convergence >= 1 %,
@@ -26,6 +33,7 @@ or kernel / LSODA disagreement beyond the stated tolerances), else 0.
     python tools/bench_sim.py            # full run, a few minutes at most
     python tools/bench_sim.py --quick    # one timing run, 6 s LSODA windows, no diagnosis sections
     python tools/bench_sim.py --solvers  # section 4 only
+    python tools/bench_sim.py --floor    # section 5 only (about a minute)
 """
 from __future__ import annotations
 
@@ -44,7 +52,7 @@ from pathlib import Path
 import numpy as np
 
 from thsa_verify.model import layout as L
-from thsa_verify.model.drivetrain import run_kernel
+from thsa_verify.model.drivetrain import run_chunk, run_kernel
 from thsa_verify.model.simulator import build_parameters, fault_array, initial_state
 from thsa_verify.model.profiles import sample
 
@@ -344,6 +352,318 @@ def solver_section(repeats, out, ivp=None):
     return ok
 
 
+# ==================================================================== 5. the cost floor of a compiled variable-step solver
+FLOOR_SPANS = (1, 10)            # EMCU samples per multirate step in the EMCU-pass timing
+COUPLING_SPANS = (10, 50, 100)   # samples per macro step in the coupling-error emulation (1, 5, 10 ms)
+LU_SIZES = (25, 12)              # the whole state; a reduced stiff block
+
+
+def _floor_kernels():
+    """numba helpers of section 5, compiled on first use (not cached: a benchmark's own code)."""
+    from numba import njit
+    from thsa_verify.model import adaptive as A
+    from thsa_verify.model.drivetrain import run_chunk
+
+    @njit
+    def record(p, st, ctl, fx, active, memo, cmd, load, faults, n_samples, ce, log, events, summary, S, MM):
+        # the fixed kernel, one EMCU sample per chunk (bit for bit the whole run): its state at every sample
+        for k in range(n_samples):
+            S[k] = st
+            MM[k] = memo
+            run_chunk(p, st, ctl, fx, active, memo, k > 0, cmd[k:], load[k:], faults, k * ce, ce, False, log, events,
+                      summary)
+
+    @njit
+    def passes(p, ctl, fx, active, summ, events, cmd, load, faults, dt, S, span, ce, P0, V0, P1, V1):
+        # adaptive.emcu_pass over steps of ``span`` samples, the dense output between the recorded step ends
+        n = S.shape[0]
+        k = 0
+        cur = S[0].cur
+        ticked = 0
+        while k + span < n:
+            a = S[k]
+            b = S[k + span]
+            P0[0] = a.th_m; P0[1] = a.th_s; P0[2] = a.x_s; P0[3] = a.x_n
+            V0[0] = a.w_m; V0[1] = a.w_s; V0[2] = a.v_s; V0[3] = a.v_n
+            P1[0] = b.th_m; P1[1] = b.th_s; P1[2] = b.x_s; P1[3] = b.x_n
+            V1[0] = b.w_m; V1[1] = b.w_s; V1[2] = b.v_s; V1[3] = b.v_n
+            ta = k * ce * dt
+            tb = (k + span) * ce * dt
+            _c, _qi, _ql, cur, k2 = A.emcu_pass(p, ctl, fx, active, summ, events, cmd, load, faults, dt, k, ta, tb, ta,
+                                                tb - ta, P0, V0, P1, V1, cur)
+            ticked += k2 - k
+            k += span
+        return ticked
+
+    @njit
+    def plant_calls(p, ctl, fx, S, MM, fig, row, h):
+        # adaptive.plant_step (every force and the body updates: one right-hand side's worth) from each state
+        p.run.dt = h
+        acc = 0.0
+        for k in range(S.shape[0]):
+            _mode, a, _b = A.plant_step(p, ctl, fx, S[k:k + 1][0], MM[k:k + 1][0], fig, row, False, False, 0.1, ctl.F_L)
+            acc += a
+        return acc
+
+    @njit
+    def lu_bench(M0, reps, factor):
+        # dense LU with partial pivoting and one solve (``factor``), or the solve alone on a kept factorisation
+        n = M0.shape[0]
+        LU = M0.copy()
+        piv = np.zeros(n, np.int64)
+        b = np.ones(n)
+        acc = 0.0
+        for r in range(reps + 1):
+            if factor or r == 0:
+                LU[:, :] = M0
+                for j in range(n):
+                    q = j
+                    for i in range(j + 1, n):
+                        if abs(LU[i, j]) > abs(LU[q, j]):
+                            q = i
+                    piv[j] = q
+                    if q != j:
+                        for c in range(n):
+                            LU[j, c], LU[q, c] = LU[q, c], LU[j, c]
+                    d = 1.0 / LU[j, j]
+                    for i in range(j + 1, n):
+                        LU[i, j] *= d
+                        f = LU[i, j]
+                        for c in range(j + 1, n):
+                            LU[i, c] -= f * LU[j, c]
+            b[:] = 1.0
+            for j in range(n):
+                if piv[j] != j:
+                    b[j], b[piv[j]] = b[piv[j]], b[j]
+            for i in range(n):
+                for c in range(i):
+                    b[i] -= LU[i, c] * b[c]
+            for i in range(n - 1, -1, -1):
+                for c in range(i + 1, n):
+                    b[i] -= LU[i, c] * b[c]
+                b[i] /= LU[i, i]
+            acc += b[0]
+        return acc
+
+    return record, passes, plant_calls, lu_bench
+
+
+def _coupled_kernel():
+    """The fixed kernel (model/drivetrain.py run_chunk, its own source) with the EMCU's sensor readings taken
+    from an array: the mechanics stay exact, only the EMCU sees a predicted or interpolated trajectory."""
+    import inspect
+    import textwrap
+    from numba import njit
+    import thsa_verify.model.drivetrain as D
+    src = textwrap.dedent(inspect.getsource(D.run_chunk.py_func)).split("\n", 1)[1]
+    head = "summary):"
+    tick = ("emcu_tick(p, ctl, fx, active, faults, cmd, load, step // ctrl_every - k0, t, th_m, w_m, th_s, w_s, x_s, "
+            "x_n,\n                      cur, events, summary)")
+    if src.count(head) != 1 or src.count(tick) != 1:
+        raise RuntimeError("tools/bench_sim.py section 5: run_chunk's signature or EMCU tick changed; update "
+                           "_coupled_kernel")
+    src = src.replace(head, "summary, sens, use_sens, rec):", 1).replace("def run_chunk(", "def run_chunk_sensed(", 1)
+    src = src.replace(tick, (
+        "kl = step // ctrl_every - k0\n"
+        "            rec[kl, 0] = th_m; rec[kl, 1] = th_s; rec[kl, 2] = x_s; rec[kl, 3] = x_n\n"
+        "            if use_sens:\n"
+        "                emcu_tick(p, ctl, fx, active, faults, cmd, load, kl, t, sens[kl, 0], sens[kl, 1], sens[kl, 2],\n"
+        "                          sens[kl, 3], sens[kl, 4], sens[kl, 5], cur, events, summary)\n"
+        "            else:\n"
+        "                emcu_tick(p, ctl, fx, active, faults, cmd, load, kl, t, th_m, w_m, th_s, w_s, x_s, x_n, cur,\n"
+        "                          events, summary)"))
+    ns = dict(vars(D))
+    exec(compile(src, "<run_chunk_sensed>", "exec"), ns)   # noqa: S102 - the kernel's own source, one call changed
+    return njit(error_model="numpy")(ns["run_chunk_sensed"])
+
+
+def _sensed(m, H, P0, V0, P1, V1):
+    """EMCU sensor rows (th_m, w_m, th_s, w_s, x_s, x_n) at samples 0..m of a step of H (adaptive.emcu_pass's
+    dense output: cubic Hermite on the positions, linear speeds); P, V in the order th_m, th_s, x_s, x_n."""
+    u = np.arange(m + 1)[:, None] / m
+    a = 1.0 - u
+    pos = (1 + 2 * u) * a * a * P0 + u * a * a * H * V0 + u * u * (3 - 2 * u) * P1 - u * u * a * H * V1
+    vel = V0 + (V1 - V0) * u
+    return np.column_stack([pos[:, 0], vel[:, 0], pos[:, 1], vel[:, 1], pos[:, 2], pos[:, 3]])
+
+
+def coupling_run(sensed_kernel, inputs, m):
+    """The kernel's run with the EMCU reading, over each macro step of m samples, the quadratic extrapolation of the
+    last macro step (adaptive.py's full-step pass, one pass per step, no correction). Returns (log, events, summary)."""
+    p, x0, cmd, load, faults, n_steps = inputs
+    ce, dt, le = int(p["derived"]["ctrl_every"]), float(p["run"]["dt"]), int(p["run"]["log_every"])
+    log = np.zeros(n_steps // le + 1, L.CHANNEL_DTYPE)
+    events = np.zeros((L.MAX_EVENTS, 3))
+    summ = np.zeros(1, L.SUMMARY_DTYPE)
+    st = np.array([x0], L.STATE_DTYPE)
+    ctl = np.zeros(1, L.CONTROLLER_DTYPE)
+    fx = np.zeros(1, L.FAULT_EFFECTS_DTYPE)
+    memo = np.zeros(1, L.MEMO_DTYPE)
+    active = np.zeros(faults.shape[0], np.bool_)
+    rec = np.zeros((m + 1, 4))
+    H = m * ce * dt
+    acc = np.zeros(4)
+    for j in range(-(-n_steps // (m * ce))):
+        step0 = j * m * ce
+        n = min(m * ce, n_steps - step0)
+        s = st[0]
+        P0 = np.array([s["th_m"], s["th_s"], s["x_s"], s["x_n"]])
+        V0 = np.array([s["w_m"], s["w_s"], s["v_s"], s["v_n"]])
+        sens = _sensed(m, H, P0, V0, P0 + H * V0 + 0.5 * acc * H * H, V0 + acc * H)
+        sensed_kernel(p, st[0], ctl[0], fx[0], active, memo[0], j > 0, cmd[j * m:], load[j * m:], faults, step0, n,
+                      step0 + n == n_steps, log[-(-step0 // le):], events, summ[0], sens, True, rec)
+        s = st[0]
+        acc = (np.array([s["w_m"], s["w_s"], s["v_s"], s["v_n"]]) - V0) / H
+    return log, events, summ[0]
+
+
+def jacobian_sparsity(ref, atol, visited, n_states=80):
+    """Structural nonzeros of the reference's Jacobian (union over ``n_states`` of the ``visited`` (t, y), by
+    forward differences: an entry counts where it moves f by more than 1e-12 relative) and the number of RHS a
+    compressed finite-difference Jacobian needs (greedy column colouring: columns with no row in common)."""
+    n = ref.y0.size
+    pat = np.zeros((n, n), dtype=bool)
+    for i in np.linspace(0, len(visited) - 1, n_states).astype(int):
+        t, y = visited[i]
+        f0 = np.asarray(ref.rhs(t, y))
+        for j in range(n):
+            y2 = y.copy()
+            y2[j] += 1e-7 * max(abs(y[j]), 10.0 * atol[j])
+            pat[:, j] |= np.abs(np.asarray(ref.rhs(t, y2)) - f0) > 1e-12 * np.abs(f0)
+    groups: list[list[int]] = []
+    for j in np.argsort(-pat.sum(axis=0)):
+        for g in groups:
+            if not (pat[:, g].any(axis=1) & pat[:, j]).any():
+                g.append(j)
+                break
+        else:
+            groups.append([j])
+    return int(pat.sum()), len(groups)
+
+
+def _best(f, repeats):
+    f()
+    best = math.inf
+    for _ in range(repeats):
+        start = time.thread_time()
+        f()
+        best = min(best, time.thread_time() - start)
+    return best
+
+
+def floor_section(repeats, out):
+    """Section 5: what a compiled variable-step solver must pay whatever its method (issue 14, step 1)."""
+    from scipy.integrate import LSODA
+    from thsa_verify.model import adaptive as A
+    from thsa_verify.model.ivp_reference import Reference
+    record, passes, plant_calls, lu_bench = _floor_kernels()
+    sensed_kernel = _coupled_kernel()
+    la = os.getloadavg()
+    out(f"    load average {la[0]:.1f} / {la[1]:.1f} / {la[2]:.1f}; CPU seconds on this thread, best of {repeats}")
+    lu = {}
+    for n in LU_SIZES:
+        M0 = np.eye(n) * 3.0 + np.random.default_rng(1).normal(size=(n, n))
+        reps = 20000
+        lu[n] = (_best(lambda: lu_bench(M0, reps, True), repeats) / reps,
+                 _best(lambda: lu_bench(M0, reps, False), repeats) / reps)
+    out("    dense LU (partial pivoting): " + "; ".join(f"n = {n}: factor + solve {f * 1e9:.0f} ns, solve {s * 1e9:.0f} ns"
+                                                     for n, (f, s) in lu.items()))
+    for cid in SOLVER_CASES:
+        case = load_case(cid)
+        cfg = case_config(case)
+        inputs = kernel_inputs(cfg, case.scenario)
+        p, x0, cmd, load, faults, n_steps = inputs
+        ce, dt = int(p["derived"]["ctrl_every"]), float(p["run"]["dt"])
+        n_samp = n_steps // ce
+        dur = case.duration_s
+        t_fix = _best(lambda: run_kernel(p, x0, cmd, load, faults, n_steps,
+                                         np.zeros(n_steps // int(p["run"]["log_every"]) + 1, L.CHANNEL_DTYPE),
+                                         np.zeros((L.MAX_EVENTS, 3)), np.zeros(1, L.SUMMARY_DTYPE)[0]), repeats)
+
+        def fresh():
+            """The EMCU records as run_kernel starts them (run_chunk with no step)."""
+            recs = (np.array([x0], L.STATE_DTYPE), np.zeros(1, L.CONTROLLER_DTYPE), np.zeros(1, L.FAULT_EFFECTS_DTYPE),
+                    np.zeros(1, L.MEMO_DTYPE), np.zeros(faults.shape[0], np.bool_), np.zeros((L.MAX_EVENTS, 3)),
+                    np.zeros(1, L.SUMMARY_DTYPE))
+            st, ctl, fx, memo, active, ev, summ = recs
+            run_chunk(p, st[0], ctl[0], fx[0], active, memo[0], False, cmd, load, faults, 0, 0, False,
+                      np.zeros(2, L.CHANNEL_DTYPE), ev, summ[0])
+            return recs
+
+        st, ctl, fx, memo, active, ev, summ = fresh()
+        S = np.zeros(n_samp, L.STATE_DTYPE)
+        MM = np.zeros(n_samp, L.MEMO_DTYPE)
+        record(p, st[0], ctl[0], fx[0], active, memo[0], cmd, load, faults, n_samp, ce, np.zeros(2, L.CHANNEL_DTYPE),
+               ev, summ[0], S, MM)
+        det_kernel = summ[0]["det_time"]
+        pass_t = {}
+        for span in FLOOR_SPANS:
+            recs = {}
+
+            def one():
+                r = fresh()
+                recs["r"] = r
+                passes(p, r[1][0], r[2][0], r[4], r[6][0], r[5], cmd, load, faults, dt, S, span, ce,
+                       *[np.zeros(A.N_DENSE) for _ in range(4)])
+            pass_t[span] = _best(one, repeats)
+            det = recs["r"][6][0]["det_time"]
+            if abs(det - det_kernel) > 1.5e-3:
+                out(f"    note: {cid}: the EMCU passes detected at {det:g} s, the kernel at {det_kernel:g} s")
+        pr = np.zeros(1, L.PARAMETER_DTYPE)
+        pr[0] = p
+        fig = np.zeros(1, L.SUMMARY_DTYPE)[0]
+        row = np.zeros(1, L.CHANNEL_DTYPE)[0]
+        t_plant = _best(lambda: plant_calls(pr[0], ctl[0], fx[0], S.copy(), MM.copy(), fig, row, 1e-4), repeats) / n_samp
+        b5, b1000 = t_fix / 5.0, dur / 1000.0
+        out(f"    {cid}: {dur:g} s, {n_steps} kernel steps, {n_samp} EMCU samples")
+        out(f"      fixed kernel {t_fix * 1e3:.1f} ms ({t_fix / n_samp * 1e9:.0f} ns per sample); budget of >= 5x: "
+            f"{b5 * 1e3:.1f} ms ({b5 / n_samp * 1e9:.0f} ns/sample), of >= 1000x real time: {b1000 * 1e3:.1f} ms "
+            f"({b1000 / n_samp * 1e9:.0f} ns/sample)")
+        for span, t in pass_t.items():
+            out(f"      EMCU floor, steps of {span:>2d} sample(s) (tick + dense output + exact current, one pass): "
+                f"{t * 1e3:.1f} ms = {t / n_samp * 1e9:.0f} ns/sample = {100 * t / b5:.0f} % of the 5x budget, "
+                f"{100 * t / b1000:.0f} % of the 1000x one")
+        out(f"      one plant step (every force + body updates: a right-hand side's worth): {t_plant * 1e9:.0f} ns")
+        # ---- coupling error alone: the kernel's exact mechanics, the EMCU on a one-pass prediction
+        ref = simulate(cfg, case.scenario)
+        amp = case.amplitude_mm_s
+        parts = []
+        for m in COUPLING_SPANS:
+            log, events, s_ = coupling_run(sensed_kernel, inputs, m)
+            n_ev = int(s_["n_events"])
+            ev_ = [(float(events[k, 0]), L.EVENTS[int(events[k, 1])], float(events[k, 2])) for k in range(n_ev)]
+            ch = {name: log[name].copy() for name in L.CHANNELS}
+            res = replace(ref, t=ch["t"], channels=ch, events=ev_, summary={k: float(s_[k]) for k in L.SUMMARY})
+            idx, same, clock = agreement(ref, res, amp)
+            worst = max((v for k, v in idx.items() if not k.startswith("t_") and k != "E_vmean_pct"), default=0.0)
+            parts.append(f"{m * ce * dt * 1e3:g} ms: {worst:.3f} %, E_vmean {idx.get('E_vmean_pct', 0.0):.4f} pt, "
+                         f"events {'identical' if same else 'differ'} ({clock * 1e3:.1f} ms)")
+        out("      coupling error alone (exact mechanics, EMCU on a one-pass extrapolation), worst index vs the kernel: "
+            + "; ".join(parts))
+        # ---- what the mechanics need: LSODA's steps on the continuous reference (nominal runs only)
+        if not case.scenario.faults:
+            rf = Reference(cfg, case.scenario)
+            rtol, atol = rf.tolerances(1e-6)
+            solver = LSODA(rf.rhs, 0.0, rf.y0, dur, rtol=rtol, atol=atol)
+            visited = []
+            while solver.status == "running":
+                solver.step()
+                visited.append((solver.t, solver.y.copy()))
+            n_acc, n_jac = len(visited), solver.njev
+            nz, n_rhs = jacobian_sparsity(rf, atol, visited)
+            rhs, (fac25, sol25), (fac12, sol12) = t_plant, lu[25], lu[12]
+            est = pass_t[10] + n_acc * (2 * rhs + 2 * sol25) + n_jac * (25 * rhs + fac25)
+            est_c = pass_t[10] + n_acc * (2 * rhs + 2 * sol12) + n_jac * (n_rhs * rhs + fac12)
+            out(f"      LSODA on the reference (rtol 1e-6): {n_acc} steps (mean {dur / n_acc * 1e3:.1f} ms), {n_jac} "
+                f"Jacobians; its Jacobian has {nz} structural nonzeros of {rf.y0.size ** 2} (union over 80 of its "
+                f"states), {n_rhs} RHS by compressed finite differences instead of {rf.y0.size}")
+            out(f"      a compiled 2-stage Rosenbrock on as many steps and Jacobians plus the EMCU floor (no event location, "
+                f"no rejection): 2 RHS + 2 solves a step, 25 RHS + 1 LU a Jacobian, n = 25: {est * 1e3:.1f} ms = "
+                f"{100 * est / b5:.0f} % of the 5x budget ({100 * est / b1000:.0f} % of the 1000x one); compressed "
+                f"({n_rhs} RHS) and a 12-state stiff block: {est_c * 1e3:.1f} ms = {100 * est_c / b5:.0f} % "
+                f"({100 * est_c / b1000:.0f} %)")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="one timing run, 6 s LSODA windows, no step / regularisation diagnosis")
@@ -352,6 +672,8 @@ def main(argv=None) -> int:
                     help="integrate only the first S seconds with LSODA (default: the whole scenario; quick: 6)")
     ap.add_argument("--rtol", type=float, default=1e-6, help="LSODA relative tolerance (absolute: per state)")
     ap.add_argument("--solvers", action="store_true", help="only section 4: the adaptive solver against the fixed kernel")
+    ap.add_argument("--floor", action="store_true", help="only section 5: the cost floor of a compiled variable-step "
+                    "solver (EMCU, RHS, LU, coupling error, LSODA's steps)")
     args = ap.parse_args(argv)
     repeats = args.repeats or (1 if args.quick else 7)
     window = args.ivp_window if args.ivp_window is not None else (6.0 if args.quick else None)
@@ -368,6 +690,14 @@ def main(argv=None) -> int:
     dt = cfgs[0].solver["dt"].si
     out(f"configuration: full (fingerprint {cfgs[0].fingerprint()[:12]}), kernel dt = {dt:g} s, "
         f"EMCU dt_ctrl = {cfgs[0].effective('control.dt_ctrl'):g} s, log period {cfgs[0].solver['log_dt'].si:g} s")
+
+    if args.floor:
+        out("")
+        out("5. Cost floor of a compiled variable-step solver (issue 14): the EMCU ticks at every sample whatever the method")
+        floor_section(max(repeats, 3) if args.repeats else 3, out)
+        out("")
+        out(f"benchmark wall time {time.perf_counter() - t_start:.0f} s (section 5 is a measurement: no verdict)")
+        return 0
 
     if args.solvers:
         out("")
