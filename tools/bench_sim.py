@@ -17,7 +17,8 @@ For both paper scenarios (configuration ``full``) this prints:
    side, runs alternated, for paper-5.2, paper-5.1, a jam and a load-path failure: CPU time, real-time
    factor, steps, plant (right-hand-side) evaluations, Jacobians (none: each body's damping is implicit, as in the kernel),
    and the agreement of every paper index, switching event and fault figure with the fixed kernel at
-   dt/8 (and with LSODA where section 3 ran); then where the adaptive steps go;
+   dt/8 (at dt/32 on the load-path failure, where dt/8 is 0.6 % off the converged E_vmax:
+   REFERENCE_DIVISOR) and with LSODA where section 3 ran; then where the adaptive steps go;
 5. (``--floor`` only) the cost floor of any compiled variable-step solver that keeps the EMCU ticking at
    every dt_ctrl sample: the fixed kernel's time and the 5x and 1000x-real-time budgets per EMCU sample;
    the EMCU's own cost per sample (model/adaptive.py emcu_pass: tick, dense output, exact current) for
@@ -247,6 +248,11 @@ def index_table(rows, head, out):
 
 
 SOLVER_CASES = ("paper-5.2-triangular-speed", "paper-5.1-triangular-load", "paper-5.3-jam", "paper-5.3-load-path-failure")
+# The accuracy reference is the fixed kernel at dt / REFERENCE_DIVISOR: dt/8 as issue 14 asks, except where
+# dt/8 is itself farther from the converged answer than the 0.5 % judged against it. On the load-path failure
+# the kernel's E_vmax converges at first order (dt/2 .. dt/32: 2581.9, 2558.8, 2545.3, 2538.2, 2534.1 %,
+# Richardson limit 2530.0 %; model/adaptive.py), so dt/8 is 0.6 % off its limit: dt/32 is 0.16 % off it.
+REFERENCE_DIVISOR = {"paper-5.3-load-path-failure": 32}
 FIGURES = ("det_time", "brake1_time", "brake2_time", "post_freeze_drift", "max_disc", "max_lvdt")
 
 
@@ -277,13 +283,13 @@ def agreement(ref, res, amp):
 
 
 def solver_section(repeats, out, ivp=None):
-    """Section 4: fixed vs adaptive side by side, agreement with fixed dt/8 (and LSODA)."""
+    """Section 4: fixed vs adaptive side by side, agreement with fixed dt/8 (dt/32 where REFERENCE_DIVISOR says; and LSODA)."""
     ok = True
     la = os.getloadavg()
     out(f"    load average {la[0]:.1f} / {la[1]:.1f} / {la[2]:.1f}; CPU seconds of simulate() on this thread, best of "
         f"{repeats}, fixed and adaptive alternated case by case")
     out(f"    {'case':<28}{'sim s':>6}{'fixed s':>9}{'adapt s':>9}{'speed-up':>9}{'RTF fix':>8}{'RTF ada':>8}"
-        f"{'steps fix':>10}{'steps ada':>10}{'plant ev':>10}{'rejected':>9}{'jac':>4}{'dt/8 s':>8}")
+        f"{'steps fix':>10}{'steps ada':>10}{'plant ev':>10}{'rejected':>9}{'jac':>4}{'ref s':>8}")
     rows, times = [], []
     for cid in SOLVER_CASES:
         case = load_case(cid)
@@ -292,7 +298,7 @@ def solver_section(repeats, out, ivp=None):
         t_fix, r_fix = solver_cpu(cfg, case.scenario, "fixed", repeats)
         t_ada, r_ada = solver_cpu(cfg, case.scenario, "adaptive", repeats)
         start = time.thread_time()
-        r8 = simulate(cfg, case.scenario, dt=dt / 8)
+        r8 = simulate(cfg, case.scenario, dt=dt / REFERENCE_DIVISOR.get(cid, 8))
         t8 = time.thread_time() - start
         st = r_ada.solver
         rej = st["rejected for error"] + st["rejected at a switch"]
@@ -302,9 +308,11 @@ def solver_section(repeats, out, ivp=None):
         rows.append((case, r_fix, r_ada, r8))
         times.append((t_fix, t_ada))
     out("    steps fix = fixed steps of dt; plant ev = plant steps the adaptive solver evaluated (3 per attempt: one of h,")
-    out("    two of h/2); jac = Jacobian evaluations (none); dt/8 s = the fixed kernel at dt/8 (the accuracy reference)")
+    out("    two of h/2); jac = Jacobian evaluations (none); ref s = the fixed kernel at dt/8 (the accuracy reference;")
+    out("    dt/32 for " + ", ".join(REFERENCE_DIVISOR) + ", whose dt/8 is 0.6 % off the converged E_vmax)")
     out("")
-    out("    agreement with the fixed kernel at dt/8 (issue 14: indexes 0.5 %, clocks 1 ms, events identical):")
+    out("    agreement with the fixed kernel at dt/8, dt/32 where marked (issue 14: indexes 0.5 %, clocks 1 ms, events "
+        "identical):")
     for case, r_fix, r_ada, r8 in rows:
         amp = case.amplitude_mm_s
         for label, res in (("adaptive", r_ada), ("fixed dt", r_fix)):
@@ -320,11 +328,12 @@ def solver_section(repeats, out, ivp=None):
             good = worst_pct <= 0.5 and worst_clk <= 1e-3 + 1e-9 and clock <= 1e-3 + 1e-9 and d_mean <= 0.01
             if label == "adaptive":
                 ok &= good
-            out(f"      {case.id:<28}{label:<9} indexes {worst_pct:.3f} %, E_vmean {d_mean:.4f} pt, clocks "
+            ref = f"dt/{REFERENCE_DIVISOR.get(case.id, 8)}"
+            out(f"      {case.id:<28}{label:<9} vs {ref:<5} indexes {worst_pct:.3f} %, E_vmean {d_mean:.4f} pt, clocks "
                 f"{worst_clk * 1e3:.0f} ms, events {'identical' if same else 'differ'} (largest shift "
                 f"{clock * 1e3:.2f} ms){'' if good else ' FAIL'}")
             if figs:
-                out(f"        {'':<28}fault figures vs dt/8: " + ", ".join(figs))
+                out(f"        {'':<28}fault figures vs {ref}: " + ", ".join(figs))
         if ivp and case.id in ivp:
             r_ivp, t_end = ivp[case.id]
             idx, same, _clock = agreement(r_ivp, truncate(r_ada, t_end), amp)
@@ -333,7 +342,7 @@ def solver_section(repeats, out, ivp=None):
                 f"{'identical' if same else 'differ'} (first {t_end:g} s)")
     worst_speedup = min(r_fix_t / r_ada_t for r_fix_t, r_ada_t in times)
     worst_rtf = min(case.duration_s / t for (case, *_rest), (_f, t) in zip(rows, times))
-    out(f"    agreement of the adaptive solver with dt/8 on all {len(rows)} cases: {'PASS' if ok else 'FAIL'}")
+    out(f"    agreement of the adaptive solver with the reference on all {len(rows)} cases: {'PASS' if ok else 'FAIL'}")
     out(f"    speed targets (issue 14): >= 5x the fixed kernel: {'PASS' if worst_speedup >= 5 else 'FAIL'} (worst "
         f"{worst_speedup:.2f}x); >= 1000x real time: {'PASS' if worst_rtf >= 1000 else 'FAIL'} (worst {worst_rtf:.0f}x, "
         "cores shared)")
