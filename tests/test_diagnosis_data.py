@@ -313,3 +313,43 @@ def test_simulated_fold_refits_equal_the_linear_prediction_on_a_linear_model_and
     # that of the full-record values
     r = simulated_folds(P, noise, specs, list(theta), X, blocks, D.N_FOLDS, D.CV_DAMPING)
     assert np.allclose(r, e)
+
+
+class _ValleyProblem(_LinearProblem):
+    """Outputs X1 a + X2 b^3 with X1 and X2 nearly collinear: along a, b's optimum moves along a curved valley."""
+
+    def predict(self, assignment: dict) -> np.ndarray:
+        a, b = assignment["e"]["a"], assignment["e"]["b"]
+        return (self.X[:, 0] * a + self.X[:, 1] * b ** 3).reshape(self.meas.shape)
+
+
+def test_profile_refits_the_other_parameters_along_a_curved_valley_where_one_linear_step_does_not():
+    from scipy.optimize import minimize_scalar
+
+    from thsa_verify.verification.diagnosis.candidates import ParamSpec, assignment_from
+    from thsa_verify.verification.diagnosis.fitting import refit_others, residual
+    from thsa_verify.verification.diagnosis.noise import NoiseModel
+
+    rng = np.random.default_rng(5)
+    n = 2000
+    x1 = rng.normal(size=2 * n)
+    X = np.column_stack([x1, x1 + 0.2 * rng.normal(size=2 * n)])
+    y = (X @ np.array([1.0, 1.5 ** 3]) + rng.normal(size=2 * n)).reshape(2, n)
+    P = _ValleyProblem(X, y)
+    noise = NoiseModel(sigma={"trim_speed_mm_s": 1.0, "motor_current_A": 1.0})
+    specs = [ParamSpec("e", "a", "-", -10.0, 10.0, None, ()), ParamSpec("e", "b", "-", 0.0, 5.0, None, ())]
+
+    def ssr(a, b):
+        e, _ = residual(P, noise, assignment_from(specs, [a, b]))
+        return float(e @ e)
+
+    b0 = minimize_scalar(lambda b: ssr(1.0, b), bounds=(0.0, 5.0), method="bounded", options={"xatol": 1e-10}).x
+    J = np.column_stack([-X[:, 0], -3.0 * b0 ** 2 * X[:, 1]])       # d residual / d (a, b) at the optimum
+    a = 2.5                                                          # far along the valley: b's optimum ~ 1.2
+    exact = minimize_scalar(lambda b: ssr(a, b), bounds=(0.0, 5.0), method="bounded", options={"xatol": 1e-10}).fun
+    one_step, _ = refit_others(P, noise, specs, [1.0, b0], J, 0, a, chords=1)
+    chords, theta = refit_others(P, noise, specs, [1.0, b0], J, 0, a)
+    assert theta[0] == a
+    assert one_step - exact > 50.0                 # one linear step stays high on the valley's wall
+    assert chords - exact < 0.02 * (one_step - exact)
+    assert chords <= one_step <= ssr(a, b0)        # never a step that raises the SSR

@@ -50,8 +50,8 @@ def rig_record(tmp_path, name: str, hidden: str | None):
 
 
 # A documented failure is kept visible here (strict xfail: it must start passing to be removed). The load-path
-# backlash was one until the fold refits of a candidate failing only the linearised cross-validation were
-# simulated and the selected model re-fitted along a ladder of its own parameter (pipeline.refine_selected):
+# backlash was one until the cross-validation fold refits were simulated (now for every candidate that passes
+# the other tests) and the selected model re-fitted along a ladder of its own parameter (pipeline.refine_selected):
 # 0.269 mm for 0.441 with cv -1.39 before, 0.441 [0.439, 0.445] mm after.
 KNOWN_OPEN: dict[str, str] = {}
 

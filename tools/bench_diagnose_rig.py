@@ -13,7 +13,8 @@ effect at a drawn value (or none). The diagnosis gets only the CSV, against `bas
   (for noback_stribeck, mu_s; omega_st is poorly identified and is not scored);
 - false physical discovery: a null record on which any physical effect is named;
 - coverage: share of the hidden parameters (of records where the effect is named) whose 95 % interval
-  contains the true value;
+  contains the true value, printed with the median relative half-width of those intervals
+  ((hi - lo) / 2 / |estimate|), so that coverage bought by widening shows;
 - wall time per record (the diagnosis only, not the rig simulation).
 Targets: hit >= 90 %, <= 1 false discovery in 20 nulls, coverage >= 85 %, <= 180 s per 25 s record.
 Records are diagnosed one after another, each with --jobs processes. The machine is shared: wall
@@ -36,7 +37,7 @@ from rig.drawn import HIDDEN_RANGES, draw_rig, record  # noqa: E402
 from thsa_verify.model.params import resolve  # noqa: E402
 from thsa_verify.verification.diagnosis.data import read_measured  # noqa: E402
 from thsa_verify.verification.diagnosis.excitation import excitation_case  # noqa: E402
-from thsa_verify.verification.diagnosis.pipeline import diagnose  # noqa: E402
+from thsa_verify.verification.diagnosis.pipeline import NOISE_LEVEL_LIMIT, diagnose  # noqa: E402
 
 EFFECTS = list(HIDDEN_RANGES)
 SCORED = {"noback_stribeck": ("mu_s_m",)}
@@ -73,7 +74,7 @@ def main(argv=None) -> int:
     if args.records is not None:
         todo = todo[:args.records]
     hits = n_eff = false = n_null = covered = n_cov = 0
-    walls = []
+    walls, widths, held_null = [], [], []
     print(f"{len(todo)} records of {args.duration:g} s at 1 kHz; {args.jobs} processes per diagnosis; "
           f"load average {os.getloadavg()[0]:.1f}", flush=True)
     for i, hidden in enumerate(todo):
@@ -90,7 +91,9 @@ def main(argv=None) -> int:
         if hidden is None:
             n_null += 1
             false += bool(named)
-            line = f"null: named {[v.candidate.id for v in named] or 'nothing'}"
+            held_null.append(dg.gain["extended"]["heldout_error"])
+            line = (f"null: named {[v.candidate.id for v in named] or 'nothing'}; held-out error {held_null[-1]:.3f} "
+                    f"noise units (unexplained above NOISE_LEVEL_LIMIT {NOISE_LEVEL_LIMIT:g})")
         else:
             n_eff += 1
             _e, values = d.hidden
@@ -105,6 +108,7 @@ def main(argv=None) -> int:
                 for k in scored:
                     lo, hi = mine.intervals[k]
                     cov.append(lo <= values[k] <= hi)
+                    widths.append(0.5 * (hi - lo) / max(abs(mine.parameters[k]), 1e-300))
                 covered += sum(cov)
                 n_cov += len(cov)
             got = {k: round(mine.parameters[k], 5) for k in scored} if mine else None
@@ -115,10 +119,14 @@ def main(argv=None) -> int:
     hit_rate = hits / n_eff if n_eff else float("nan")
     coverage = covered / n_cov if n_cov else float("nan")
     worst = max(walls) if walls else 0.0
+    half = float(np.median(widths)) if widths else float("nan")
     print(f"hit rate {hits}/{n_eff} = {hit_rate:.0%} (target >= {TARGETS['hit']:.0%}); false physical discoveries "
           f"{false}/{n_null} (target <= {TARGETS['false']} in 20); coverage {covered}/{n_cov} = {coverage:.0%} "
-          f"(target >= {TARGETS['coverage']:.0%}); wall per record mean {np.mean(walls):.1f} s, max {worst:.1f} s "
+          f"(target >= {TARGETS['coverage']:.0%}), median relative half-width {half:.1%}; wall per record mean {np.mean(walls):.1f} s, max {worst:.1f} s "
           f"(target <= {TARGETS['wall']:.0f} s for 25 s); load average {os.getloadavg()[0]:.1f}")
+    if held_null:
+        print(f"null records' held-out error: max {max(held_null):.3f}, median {float(np.median(held_null)):.3f} noise "
+              f"units (NOISE_LEVEL_LIMIT {NOISE_LEVEL_LIMIT:g})")
     ok = ((not n_eff or hit_rate >= TARGETS["hit"]) and false <= TARGETS["false"] * max(n_null, 1) / 20
           and (not n_cov or coverage >= TARGETS["coverage"]))
     return 0 if ok else 1

@@ -270,31 +270,52 @@ def jacobian(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], fit: F
     return np.column_stack(cols) if cols else np.zeros((n, 0))
 
 
-def profile_points(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], fit: Fit, J: np.ndarray,
-                   j: int, values: list[float]) -> list[float]:
-    """Profile SSR of parameter j at ``values``: the other parameters re-fitted by one Gauss-Newton step
-    on the Jacobian at the optimum (the sensor terms exactly), one simulation per value."""
-    z = noise.stack(problem.meas)
+PROFILE_CHORDS = 4   # chord steps per profile point (one simulation each)
+
+
+def refit_others(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], theta: list[float], J: np.ndarray,
+                 j: int, value: float, chords: int = PROFILE_CHORDS, z: np.ndarray | None = None) -> tuple[float, list[float]]:
+    """Parameter j held at ``value``, the others re-fitted by chord iterations: damped Gauss-Newton steps on
+    the optimum's Jacobian (its other columns), one simulation each, kept while they lower the SSR (a
+    rejected step is tried once at half length); the sensor terms exactly at each. (SSR, parameters).
+
+    One linear step is not enough along a contact's valley: on a drawn rig's load-path backlash (25 s,
+    b_pb 0.4207 mm, fitted 0.4419) the one-step profile put the true value 1580 above the optimum's SSR
+    (limit 47), the chord iterations 14 591 -> 2045 -> -1260 -> -1364 -> -1366, i.e. below it: the
+    valley is narrow across and long along the calibration (disk-spring damping, load delay)."""
+    from thsa_verify.verification.diagnosis.decision import gn_step   # (decision knows nothing of fitting)
+
+    z = noise.stack(problem.meas) if z is None else z
     others = [k for k in range(len(specs)) if k != j]
+    lo = np.array([specs[k].lo for k in others])
+    hi = np.array([specs[k].hi for k in others])
+    th = np.array(theta, dtype=float)
+    th[j] = float(value)
+    e = residual(problem, noise, assignment_from(specs, list(th)), None, z)[0]
+    ssr = float(e @ e)
+    if not others:
+        return ssr, [float(v) for v in th]
     Jo = J[:, others]
-    out = []
-    for v in values:
-        th = list(fit.theta)
-        th[j] = float(v)
-        e = residual(problem, noise, assignment_from(specs, th), None, z)[0]
-        if others:
-            step, *_ = np.linalg.lstsq(Jo, -e, rcond=None)
-            # keep the re-fitted parameters inside their bounds
-            th2 = np.array(th)
-            for k, dk in zip(others, step):
-                th2[k] = float(np.clip(th2[k] + dk, specs[k].lo, specs[k].hi))
-            e2 = residual(problem, noise, assignment_from(specs, list(th2)), None, z)[0]
-            e_lin = e + Jo @ step
-            e = e2 if float(e2 @ e2) < float(e_lin @ e_lin) else e  # one step, honest: never better than linear
-            out.append(min(float(e2 @ e2), float(e @ e)))
+    for _ in range(chords):
+        step = gn_step(Jo, e)
+        for frac in (1.0, 0.5):
+            cand = th.copy()
+            cand[others] = np.clip(th[others] + frac * step, lo, hi)
+            e2 = residual(problem, noise, assignment_from(specs, list(cand)), None, z)[0]
+            if float(e2 @ e2) < ssr * (1.0 - 1e-9):
+                th, e, ssr = cand, e2, float(e2 @ e2)
+                break
         else:
-            out.append(float(e @ e))
-    return out
+            break
+    return ssr, [float(v) for v in th]
+
+
+def profile_points(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], fit: Fit, J: np.ndarray,
+                   j: int, values: list[float]) -> list[tuple[float, list[float]]]:
+    """Profile of parameter j at ``values``: [(SSR, parameters)] with the other parameters re-fitted by
+    chord iterations (:func:`refit_others`) on the Jacobian at the optimum, the sensor terms exactly."""
+    z = noise.stack(problem.meas)
+    return [refit_others(problem, noise, specs, fit.theta, J, j, v, z=z) for v in values]
 
 
 def _damped(J: np.ndarray, e: np.ndarray, damping: float = 0.05) -> np.ndarray:
@@ -558,7 +579,7 @@ class Engine:
     def jacobian_many(self, tasks: list[tuple]) -> list[np.ndarray]:
         return self._map(_jac_task, tasks)
 
-    def profile_many(self, tasks: list[tuple]) -> list[list[float]]:
+    def profile_many(self, tasks: list[tuple]) -> list[list[tuple[float, list[float]]]]:
         return self._map(_profile_task, tasks)
 
     def close(self) -> None:

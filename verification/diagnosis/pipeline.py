@@ -12,12 +12,14 @@
    misfit-scaled BIC gain against its null distribution, linearised blocked cross-validation,
    parameters away from bounds with an interval excluding "no effect", and its signature: the
    gain must lie in its own windows (a candidate whose gain lies elsewhere is SUSPECT); a candidate
-   that passes everything but the linearised cross-validation has its folds re-fitted by simulation
-   (and the reference too) before it is judged;
+   that passes the significance and parameter tests has its cross-validation folds re-fitted by
+   simulation (and the reference too): that figure, not the linearised one, is its CV gate;
 3. step 2: the best accepted candidate with each of the next ones (pairs), jointly;
 4. step 3: each member of the final model re-tested against the others with the noise model of the
    final residual taken whole (slow noise included); a member that fails is dropped, and says why;
-5. intervals of the final causes: profile likelihood, the threshold scaled by the time-block
+5. intervals of the final causes: each own parameter first moved to the lowest point of its profile
+   (the other parameters re-fitted by chord iterations at each trial: the joint fits stop short in a
+   contact's valley along the calibration); profile likelihood, the threshold scaled by the time-block
    sandwich (what a block bootstrap converges to), widened by the model-form allowance (the
    estimates' shift under a finer replay step and under each declared regularisation constant at
    value / factor and value * factor, root sum of squares: a rig is not our numerics, and noise-sized
@@ -225,11 +227,14 @@ def evaluate_step(eng: Engine, noise: NoiseModel, current: ModelState, cands: li
                       away_from_bounds=away, excludes_no_effect=excl, signature=sig, reasons=reasons,
                       fit=(fit, J), specs=specs, dispersion=round(disp, 4))
         verdicts.append(v)
-    # A candidate that passes every test but the linearised cross-validation gets its folds re-fitted by
-    # simulation (fitting.simulated_cv), and so does the reference it is compared with: the linear
-    # prediction of a fold's refit fails where a parameter acts only inside one event of the record.
+    # Every candidate that passes the significance and parameter tests has its cross-validation decided by
+    # simulated fold refits (fitting.simulated_cv), and so does the reference it is compared with: the
+    # linear prediction of a fold's refit fails where a parameter acts only inside one event of the record,
+    # in either direction, so the linearised figure is no gate at all for these (it stays only on
+    # candidates the other tests already reject). One gate for all: the accepted and the suspect verdicts
+    # rest on the same simulated figure, whatever the linearised one said.
     recheck = [v for v in verdicts if v.fit[1] is not None and v.significant and v.away_from_bounds
-               and v.excludes_no_effect and v.signature.get("matches", False) and not v.cv_gain > D.CV_MIN]
+               and v.excludes_no_effect]
     if recheck:
         tasks = [(noise, current.specs, ref_fit.theta, ref_J, blocks, D.N_FOLDS, D.CV_DAMPING)]
         tasks += [(noise, v.specs, v.fit[0].theta, v.fit[1], blocks, D.N_FOLDS, D.CV_DAMPING) for v in recheck]
@@ -381,14 +386,57 @@ def confirm(eng, cands, causes, state, seed, wins, n_rep):
     return checks, causes, state, noise
 
 
-def profile_interval(eng: Engine, noise: NoiseModel, state: ModelState, j: int) -> list[float]:
-    """95 % profile-likelihood interval of parameter j: SSR rise <= chi2_1(0.95) s^2 kappa, where s^2 is
-    the residual dispersion and kappa the time-block sandwich's variance inflation (>= 1)."""
+PROFILE_FACTORS = (0.5, 1.0, 2.0, 3.0, 5.0, 8.0, 13.0, 25.0)   # scan, in sandwich standard deviations
+CENTRE_STEPS = (0.01, 0.02, 0.04, 0.08, 0.16)   # relative offsets of an own parameter searched for a lower profile
+CENTRE_PASSES = 2       # a second search from the first one's point, if that was the outermost trial
+
+
+def centre_on_profile(eng: Engine, noise: NoiseModel, state: ModelState, j: int) -> tuple[ModelState, bool]:
+    """Parameter j moved to the lowest point of its profile (the others re-fitted by chord iterations at
+    each trial, fitting.refit_others), if that is below the fit: the joint fits stop where a contact
+    parameter's valley turns along the calibration (a drawn rig's load-path backlash: fitted 0.4419 mm,
+    the profile 1367 lower at the rig's 0.4207). Trials at x0 (1 +- CENTRE_STEPS), then the midpoints
+    next to the best; the state returned carries its Jacobian at the new point, and whether the best was
+    the grid's outermost trial (the search then goes on from there)."""
     P = eng.problem
     z = noise.stack(P.meas)
     e, _ = residual(P, noise, state.assign, None, z)
+    ssr0 = float(e @ e)
+    p, x0 = state.specs[j], state.theta[j]
+    scale = max(abs(x0), 0.05 * p.span)
+    lo, hi = p.lo + D.BOUND_MARGIN * p.span, p.hi - D.BOUND_MARGIN * p.span
+    fit = Fit(list(state.theta), ssr0, state.beta, 0, state.assign)
+    sides = [[v for v in (x0 + sg * f * scale for f in CENTRE_STEPS) if lo < v < hi] for sg in (-1.0, 1.0)]
+    sides = [vals for vals in sides if vals]
+    pts = [(x0, ssr0, list(state.theta))]
+    for vals, prof in zip(sides, eng.profile_many([(noise, state.specs, fit, state.J, j, vals) for vals in sides])):
+        pts += [(v, s_, th) for v, (s_, th) in zip(vals, prof)]
+    pts.sort(key=lambda q: q[0])
+    k = min(range(len(pts)), key=lambda i: pts[i][1])
+    if pts[k][1] < ssr0:   # then the midpoints next to the best trial, re-fitted from it
+        mids = [0.5 * (pts[k][0] + pts[i][0]) for i in (k - 1, k + 1) if 0 <= i < len(pts)]
+        fk = Fit(list(pts[k][2]), pts[k][1], state.beta, 0, assignment_from(state.specs, pts[k][2]))
+        for v, prof in zip(mids, eng.profile_many([(noise, state.specs, fk, state.J, j, [v]) for v in mids])):
+            pts.append((v, prof[0][0], prof[0][1]))
+    best = min(pts, key=lambda q: q[1])
+    if not best[1] < ssr0 - 1e-6 * ssr0:
+        return state, False
+    (f2, J2), = eng.gn_many([(noise, state.specs, best[2], 0)])
+    outer = abs(best[0] - x0) >= 0.5 * (CENTRE_STEPS[-1] + CENTRE_STEPS[-2]) * scale
+    return ModelState(list(state.specs), list(f2.theta), f2.beta, list(state.members), f2.ssr, J2), outer
+
+
+def profile_interval(eng: Engine, noise: NoiseModel, state: ModelState, j: int) -> list[float]:
+    """95 % profile-likelihood interval of parameter j: {v : p(v) <= min p + chi2_1(0.95) s^2 kappa}, p the
+    SSR with the other parameters re-fitted by chord iterations (fitting.refit_others), s^2 the residual
+    dispersion and kappa the time-block sandwich's variance inflation (>= 1); the scan runs out from the
+    estimate in steps of the sandwich's standard deviation, to the parameter's bound."""
+    P = eng.problem
+    z = noise.stack(P.meas)
+    e, _ = residual(P, noise, state.assign, None, z)
+    ssr0 = float(e @ e)
     N, k = e.size, len(state.specs)
-    s2 = max(float(e @ e) / max(N - k, 1), 1.0)
+    s2 = max(ssr0 / max(N - k, 1), 1.0)
     seg = D.segment_ids(P.n, len(FIT_CHANNELS), P.measured.dt)
     naive, sand = D.block_sandwich(state.J, e, seg)
     kappa = max(1.0, float(sand[j, j] / naive[j, j])) if naive[j, j] > 0 and np.isfinite(sand[j, j]) else 1.0
@@ -397,26 +445,27 @@ def profile_interval(eng: Engine, noise: NoiseModel, state: ModelState, j: int) 
     x0 = state.theta[j]
     sd = math.sqrt(max(sand[j, j], naive[j, j])) if np.isfinite(sand[j, j]) else 0.1 * p.span
     sd = min(max(sd, 1e-4 * p.span), 0.5 * p.span)
-    fit = Fit(list(state.theta), float(e @ e), state.beta, 0, state.assign)
+    fit = Fit(list(state.theta), ssr0, state.beta, 0, state.assign)
     ends = []
     for sign in (-1.0, 1.0):
         edge = p.lo if sign < 0 else p.hi
-        vals = [x0 + sign * sd * f for f in (0.5, 1.0, 1.5, 2.0, 3.0, 4.5, 7.0)]
+        vals = [x0 + sign * sd * f for f in PROFILE_FACTORS]
         vals = [v for v in vals if (v > p.lo if sign < 0 else v < p.hi)] + [edge]
         ends.append((sign, edge, vals))
-    tasks = [(noise, state.specs, fit, state.J, j, vals) for _s, _e, vals in ends]
-    prof = eng.profile_many(tasks)
+    prof = eng.profile_many([(noise, state.specs, fit, state.J, j, vals) for _s, _e, vals in ends])
+    pts = sorted([(x0, ssr0)] + [(v, q[0]) for (_s, _e, vals), side in zip(ends, prof) for v, q in zip(vals, side)])
+    ssr_min = min(q[1] for q in pts)
+    k = min(range(len(pts)), key=lambda i: pts[i][1])
     out = []
-    for (sign, edge, vals), ssrs in zip(ends, prof):
-        lim = edge
-        prev_v, prev_d = x0, 0.0
-        for v, s in zip(vals, ssrs):
-            d = s - float(e @ e)
-            if d > limit:  # linear interpolation of the crossing
-                frac = (limit - prev_d) / (d - prev_d) if d > prev_d else 1.0
-                lim = prev_v + frac * (v - prev_v)
+    for step, edge in ((-1, p.lo), (1, p.hi)):   # out from the lowest point to the first crossing of the limit
+        lim, i = edge, k
+        while 0 <= i + step < len(pts):
+            (v0, s0), (v1, s1) = pts[i], pts[i + step]
+            if s1 - ssr_min > limit:            # linear interpolation of the crossing
+                d0, d1 = s0 - ssr_min, s1 - ssr_min
+                lim = v0 + (limit - d0) / (d1 - d0) * (v1 - v0) if d1 > d0 else v1
                 break
-            prev_v, prev_d = v, max(d, 0.0)
+            i += step
         out.append(lim)
     return [min(out), max(out)]
 
@@ -424,11 +473,30 @@ def profile_interval(eng: Engine, noise: NoiseModel, state: ModelState, j: int) 
 CHORD_STEPS = 2   # Gauss-Newton steps on the fit's Jacobian (one simulation each) per model-form variant
 
 
-def _shifted(eng: Engine, noise: NoiseModel, state: ModelState, dt: float, extra: dict) -> np.ndarray | None:
+# The replay is driven by the recorded load, load-cell noise included; the rig was driven by the load
+# itself. Which part of the record's sample-to-sample wiggle was applied the data cannot say, and at a
+# load reversal it decides how often the replayed load path crosses its backlash band. The variant
+# replays the recorded load smoothed by a centred moving average over LOAD_SMOOTH_S (exact on ramps and
+# steady stretches; a 20 N white load-cell noise at 1 kHz falls to ~6 N).
+LOAD_SMOOTH_S = 0.01
+
+
+def smoothed_load(measured: Measured) -> Measured:
+    """``measured`` with its load channel smoothed over LOAD_SMOOTH_S (centred moving average, ends held)."""
+    w = max(1, int(round(LOAD_SMOOTH_S / measured.dt)))
+    y = np.asarray(measured["load_force_N"], dtype=float)
+    ys = np.convolve(np.pad(y, (w // 2, w - 1 - w // 2), mode="edge"), np.ones(w) / w, mode="valid")
+    return Measured(measured.path, measured.t, {**measured.channels, "load_force_N": ys}, dict(measured.metadata),
+                    measured.t_offset_s)
+
+
+def _shifted(P, noise: NoiseModel, state: ModelState, dt: float, extra: dict,
+             inputs: Measured | None = None) -> np.ndarray | None:
     """How far the fitted parameters move when the replay model is changed (step ``dt``, constants
-    ``extra`` {parameter: value}): chord iterations (Gauss-Newton steps on the fit's own Jacobian, a
-    simulation of the changed model at each), relative to the step the unchanged model would still take."""
-    P = eng.problem
+    ``extra`` {parameter: value}, the inputs replayed from ``inputs`` instead of the record): chord
+    iterations (Gauss-Newton steps on the fit's own Jacobian, a simulation of the changed model at each),
+    relative to the step the unchanged model would still take. ``P``: the fitting.Problem."""
+    src = P.measured if inputs is None else inputs
     z = noise.stack(P.meas)
     lo = np.array([p.lo for p in state.specs])
     hi = np.array([p.hi for p in state.specs])
@@ -439,7 +507,7 @@ def _shifted(eng: Engine, noise: NoiseModel, state: ModelState, dt: float, extra
         if extra:
             a = merge(a, {CAL: {**a.get(CAL, {}), **extra}})
         try:
-            rep = replay(configure(P.base, a), P.measured, scenario_for(P.measured, delays_of(a)), dt)
+            rep = replay(configure(P.base, a), P.measured, scenario_for(src, delays_of(a)), dt)
         except SimulationDiverged:  # a variant that diverges gives no figure; the others stand
             return None
         Yv = np.vstack([rep.outputs[ch] for ch in FIT_CHANNELS])
@@ -448,34 +516,40 @@ def _shifted(eng: Engine, noise: NoiseModel, state: ModelState, dt: float, extra
     return th - th0
 
 
-def _chord_reference(eng: Engine, noise: NoiseModel, state: ModelState) -> np.ndarray:
-    """The same chord iterations on the unchanged replay model (what they move at a fit not fully converged)."""
-    return _shifted(eng, noise, state, eng.problem.dt, {})
+def _shift_task(args):
+    """A model-form variant's chord iterations in a worker process (fitting's problem copy there)."""
+    from thsa_verify.verification.diagnosis import fitting
+    return _shifted(fitting._PROBLEM, *args)
 
 
 def model_form_shifts(eng: Engine, noise: NoiseModel, cal: Calibration, state: ModelState) -> dict[str, np.ndarray]:
     """The estimates' shift under each model-form change the data cannot decide: the replay step refined
-    (FIT_DT -> FINE_DT), and each declared regularisation constant (calibration.model_form) at
-    value / factor and value * factor (the larger shift of the two, per parameter). {source: |shift|}."""
-    out = {}
-    ref = _chord_reference(eng, noise, state)
+    (FIT_DT -> FINE_DT), the recorded load replayed without its sample-to-sample noise (smoothed_load),
+    and each declared regularisation constant (calibration.model_form) at value / factor and value * factor
+    (the larger shift of the two, per parameter); each relative to the same chord iterations on the
+    unchanged replay model (what they move at a fit not fully converged). {source: |shift|}."""
+    dt = eng.problem.dt
+    variants = [(None, (dt, {})),
+                (f"replay step {dt * 1e6:g} -> {FINE_DT * 1e6:g} us", (FINE_DT, {})),
+                (f"recorded load smoothed over {LOAD_SMOOTH_S * 1e3:g} ms", (dt, {}, smoothed_load(eng.problem.measured)))]
+    for f in cal.model_form:
+        variants += [(f"{f.key} x1/{f.factor:g} .. x{f.factor:g}", (dt, {f.key: v})) for v in f.values()]
+    res = eng._map(_shift_task, [(noise, state) + args for _src, args in variants])
+    ref = res[0]
+    out: dict[str, np.ndarray] = {}
     if ref is None:
         return out
-    s = _shifted(eng, noise, state, FINE_DT, {})
-    if s is not None:
-        out[f"replay step {eng.problem.dt * 1e6:g} -> {FINE_DT * 1e6:g} us"] = np.abs(s - ref)
-    for f in cal.model_form:
-        both = [_shifted(eng, noise, state, eng.problem.dt, {f.key: v}) for v in f.values()]
-        both = [np.abs(b - ref) for b in both if b is not None]
-        if both:
-            out[f"{f.key} x1/{f.factor:g} .. x{f.factor:g}"] = np.max(both, axis=0)
+    for (src, _args), r in zip(variants[1:], res[1:]):
+        if r is not None:   # a variant that diverged gives no figure; the others stand
+            out[src] = np.maximum(out[src], np.abs(r - ref)) if src in out else np.abs(r - ref)
     return out
 
 
-INTERVAL_METHOD = ("95 % profile likelihood (other parameters re-fitted), its threshold scaled by the time-block "
+INTERVAL_METHOD = ("95 % profile likelihood (other parameters re-fitted by chord iterations at each point, the estimate "
+                   "moved to the profile's lowest point), its threshold scaled by the time-block "
                    "sandwich's variance inflation (what a block bootstrap over time blocks converges to), each end "
                    "then moved out by the model-form allowance: the root sum of squares of the estimate's shifts "
-                   "when the replay step is refined and when each declared regularisation constant "
+                   "when the replay step is refined, when the recorded load is replayed smoothed over 10 ms, and when each declared regularisation constant "
                    "(calibration.model_form) is set to value / factor and value * factor")
 
 
@@ -611,9 +685,17 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
             final = refine_selected(eng, noise, cal, state, final)
             checks, causes, final, final_noise = confirm(eng, cands, causes, final, seed, wins, n_rep)
             verdicts.extend(checks)
-            if final.J is None:
-                final = polish(eng, noise, final, 0)
-        # final values and profile intervals of the named causes, widened by the model-form allowance
+        # final values and profile intervals of the named causes, widened by the model-form allowance: the
+        # final model's Jacobian under the noise model of the intervals, each own parameter moved to the
+        # lowest point of its profile (centre_on_profile), then the shifts and the profiles from there
+        if causes:
+            final = polish(eng, noise, final, 0)
+            for j, p in enumerate(final.specs):
+                if p.effect != CAL and any(c.candidate.id == p.effect for c in causes):
+                    for _ in range(CENTRE_PASSES):
+                        final, outer = centre_on_profile(eng, noise, final, j)
+                        if not outer:
+                            break
         shifts = model_form_shifts(eng, noise, cal, final) if causes else {}
         for c in causes:
             if c.candidate.id in final.members:
