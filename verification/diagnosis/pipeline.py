@@ -55,9 +55,13 @@ JOINT_NFEV = 2         # Levenberg-Marquardt iterations of the current model at 
 CONFIRM_NFEV = 2
 FINAL_LM = 4
 FINE_DT = 2e-5          # s: the solver's own step (model/parameters/full.yaml solver.dt)
-# Held-out error (whitened RMS, noise units) above which a discrepancy is significant. Null records
-# (tools/diagnose_null_sweep.py: our model and the test rig, calibrated, nothing hidden) stay at
-# 1.0-1.25 with AR-coloured noise and slow drift; 1.5 leaves a margin.
+# Held-out error (RMS over the noise's standard deviation, noise units; simulated fold refits) above which
+# a discrepancy is significant. Re-derived after the fold refits became simulated for every held-out figure
+# and CV gate: `python tools/diagnose_null_sweep.py --seeds 10 --duration 8` (our model, AR-coloured and
+# correlated noise, nothing hidden; 2026-12-15, 7e0ce61): 0/10 named, held-out error 1.044-1.137, mean 1.091;
+# drawn-rig nulls (tools/bench_diagnose_rig.py prints each null's figure; 12 s records, session 4) 1.0-1.25.
+# 1.5 stays: 0.36 above the largest null, while a rig whose form differs (tests/rig/lumped.py, nothing
+# hidden) sits at 4.3.
 NOISE_LEVEL_LIMIT = 1.5
 PROFILE_STEPS = 12
 
