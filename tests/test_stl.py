@@ -198,7 +198,20 @@ def test_hold_invariance_uses_the_case_hold_window():
     creep = lambda t: -0.004 * t  # noqa: E731  4 um/s: 16 um over the 4 s window
     o = monitor(c, *fake(fault=None, brakes=(None, None), x=creep, drive=False, hold=[1.0, 5.0]))
     assert o.status == FAIL and o.t_worst == pytest.approx(5.0) and o.robustness == pytest.approx(-0.6, abs=1e-6)
-    assert monitor(c, *fake(fault=None, brakes=(None, None), x=creep, drive=True, hold=[1.0, 5.0])).status == PASS
+    driven = monitor(c, *fake(fault=None, brakes=(None, None), x=creep, drive=True, hold=[1.0, 5.0]))
+    assert driven.status == "inconclusive" and "vacuous" in driven.reason   # never held: nothing was checked
+
+
+def test_an_implication_whose_trigger_never_comes_is_inconclusive_not_a_pass():
+    """A jam case in which the jam never came (its fault removed) checked nothing: robustness +1 would be a
+    pass on no evidence. Same formula, same trace with the jam: a real pass."""
+    c = stl(FROZEN)
+    assert monitor(c, *fake(fault=3.0, brakes=(3.2, 3.3))).status == PASS
+    o = monitor(c, *fake(fault=None, brakes=(None, None)))
+    assert o.status == "inconclusive" and "`rise(fault_active)` never held" in o.reason
+    assert judge_stl(c, o.record())[0] == "inconclusive"
+    plain = stl({"stl": "always(abs(freeze_drift_mm) <= 0.1)"})    # no antecedent: an invariant is never vacuous
+    assert monitor(plain, *fake(fault=None, brakes=(None, None))).status == PASS
 
 
 def test_hold_drift_margin_equals_the_scalar_one_when_the_window_ends_on_an_inexact_sample_time():
@@ -351,3 +364,20 @@ def test_a_model_that_does_not_log_a_needed_channel_gives_not_applicable_not_a_c
     rec = monitor_run([c], case, SimpleNamespace(result=res))[c.key]
     assert rec["status"] == "not-applicable" and "brake_engaged" in rec["reason"]
     assert judge_stl(c, rec)[0] == "not-applicable"
+
+
+@pytest.mark.parametrize("window", [[20.0, 30.0], [-1.0, 3.0], [4.0, 5.5]])
+def test_a_hold_window_outside_the_run_is_an_input_error_naming_the_field(window):
+    """A window past the end of the run judged an empty stretch of trace: a drift of 0 that nothing measured."""
+    from thsa_verify.verification.errors import InputError
+    from thsa_verify.verification.evidence.cases import parse_case
+
+    raw = {"id": "t", "title": "t", "kind": "simulation", "verifies": [], "duration_s": 5.0, "drive": "off",
+           "command": {"shape": "constant", "value": 0.0}, "load": {"shape": "constant", "value": 4e4},
+           "hold_window_s": window}
+    with pytest.raises(InputError) as exc:
+        parse_case(raw, path=Path("hold.yaml"))
+    assert "field 'hold_window_s'" in str(exc.value) and "hold.yaml" in str(exc.value)
+    assert "not inside the run [0, 5] s" in str(exc.value)
+    ok = parse_case({**raw, "hold_window_s": [1.0, 5.0]}, path=Path("hold.yaml"))
+    assert ok.raw["hold_window_s"] == [1.0, 5.0]

@@ -250,6 +250,10 @@ def case_problems(raw, path: Path, lines=None) -> tuple[list[Problem], Case | No
         hw = raw.get("hold_window_s")
         if cf is not None and hw is not None and not hw[0] < hw[1]:
             problems.append(Problem(doc.path, top.get("hold_window_s"), "hold_window_s", MESSAGES["hold_window_s"]))
+        elif cf is not None and hw is not None and duration is not None and not (0 <= hw[0] and hw[1] <= duration):
+            # a window past the run judges an empty stretch of the trace: a drift of 0 that nothing measured
+            problems.append(Problem(doc.path, top.get("hold_window_s"), "hold_window_s",
+                                    f"hold window [{hw[0]:g}, {hw[1]:g}] s is not inside the run [0, {duration:g}] s"))
     if problems or cf is None:
         return sorted(problems, key=lambda p: p.line or 0), None
     verifies = tuple(cf.verifies or ())

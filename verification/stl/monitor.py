@@ -10,8 +10,10 @@ Finite trace, bounded horizons: a formula ``always(phi)`` is judged on the times
 whole obligation of ``phi`` lies inside the trace (``t + horizon(phi) <= end``); its robustness is
 the smallest robustness of ``phi`` there. Where an obligation runs past the end of the trace and is
 open there (``phi = A implies B`` triggered, A true, in that tail; or the truncated ``phi`` not
-met), or when no time at all can be judged, the verdict is *inconclusive* (a not-run, never a pass). Any other formula is judged at t = 0 and is
-inconclusive when its horizon exceeds the trace.
+met), or when no time at all can be judged, the verdict is *inconclusive* (a not-run, never a pass).
+So is a *vacuous* ``always(A implies B)``: when ``A`` never holds at a judged time (robustness > 0), the
+formula is true and checked nothing (a jam case in which the jam never came). Any other formula is
+judged at t = 0 and is inconclusive when its horizon exceeds the trace.
 """
 from __future__ import annotations
 
@@ -204,6 +206,13 @@ def monitor(criterion, result, case) -> Outcome:
             return Outcome(status=INCONCLUSIVE, robustness=robust, t_worst=float(t[k]), checked_until_s=checked, series=series,
                            reason=(f"an obligation starting at t = {t[k]:.4f} s runs past the end of the trace "
                                    f"({t_end:g} s, horizon {h:g} s) and is not met inside it"), **base)
+        # Vacuity: an implication whose antecedent never held checked nothing (a jam case whose jam never
+        # came, an ``assume`` window that never opened). That is no evidence, so it cannot be a pass.
+        if kind(inner) == "Implies" and not (trees.rho(inner.children[0])[w] > 0).any():
+            trigger = render(inner_src.children[0])
+            return Outcome(status=INCONCLUSIVE, robustness=robust, t_worst=None, checked_until_s=checked, series=series,
+                           reason=(f"vacuous: the antecedent `{trigger}` never held on this trace (judged until "
+                                   f"{checked:g} s), so nothing was checked"), **base)
         return Outcome(status=PASS, robustness=robust, t_worst=float(t[j]), checked_until_s=checked, series=series, **base)
     rho = trees.rho(top)
     series = _decimate(t, rho)
