@@ -129,3 +129,17 @@ def test_an_unwritable_out_dir_is_a_clean_input_error(fake_world, tmp_path, caps
     captured = capsys.readouterr()
     assert "cannot write the reports there" in captured.err and "Traceback" not in captured.err
     assert "[1/2]" not in captured.out  # refused before running any case
+
+
+@pytest.mark.parametrize("command", ["run", "explore", "campaign"])
+def test_help_states_the_exit_statuses_the_command_returns(command, capsys):
+    """The help is built from evaluate.EXIT, the mapping the commands return by: 3 and 4 are in it."""
+    from thsa_verify.verification.evidence.evaluate import ERROR, EXIT, FAIL, INCONCLUSIVE
+
+    with pytest.raises(SystemExit) as exc:
+        cli.main([command, "--help"])
+    assert exc.value.code == 0
+    text = " ".join(capsys.readouterr().out.split())
+    assert f"{EXIT[FAIL]} when one fails, 2 on bad input, {EXIT[INCONCLUSIVE]} when nothing fails but some evidence is " \
+           f"inconclusive" in text and f"{EXIT[ERROR]} when nothing fails but some evidence is an error" in text
+    assert "1 otherwise" not in text

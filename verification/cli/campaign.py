@@ -6,7 +6,7 @@ import json
 import sys
 from pathlib import Path
 
-from thsa_verify.verification.cli.helpfmt import Help
+from thsa_verify.verification.cli.helpfmt import Help, exit_statuses
 
 DEFAULT_OUT = Path("build/campaigns")
 
@@ -16,8 +16,9 @@ def register(sub) -> None:
                        description="Draw the spec's parameter (and operating-condition) distributions, run every sample's "
                                    "scenarios on a Dask cluster, and write DIR/results.json (failures / samples with "
                                    "Clopper-Pearson bounds, margin quantiles, Spearman sensitivity with significance), "
-                                   "DIR/campaign.html and DIR/worst/*.yaml (replayable worst samples). Exit status 1 when a "
-                                   "declared P(violation) target is not demonstrated.",
+                                   "DIR/campaign.html and DIR/worst/*.yaml (replayable worst samples). " + exit_statuses(
+                                       "declared P(violation) target", "is demonstrated (a target shown violated fails; "
+                                       "one not yet demonstrated is inconclusive; diverged samples are an error)"),
                        epilog="examples:\n  verify campaign tolerances --samples 200 --jobs 2\n"
                               "  verify campaign tolerances --out build/campaigns/tol --resume\n"
                               "  verify campaign tolerances --scheduler tcp://host:8786 --samples 100000",

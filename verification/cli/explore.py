@@ -14,7 +14,7 @@ import json
 import sys
 from pathlib import Path
 
-from thsa_verify.verification.cli.helpfmt import Help
+from thsa_verify.verification.cli.helpfmt import Help, exit_statuses
 from thsa_verify.verification.errors import InputError
 from thsa_verify.verification.model_under_test.cli import activate_from, add_model_options
 from thsa_verify.verification.requirements.items import suggest
@@ -25,7 +25,7 @@ def register(sub) -> None:
                        description="Generate scenarios inside each requirement's 'exploration:' domain (loads, speeds, "
                                    "fault times) with Hypothesis, run them through the model and judge them by the "
                                    "requirement's criteria. A falsifying scenario is shrunk and written as a replayable case "
-                                   "file. Exit status 1 when a requirement was falsified, 0 otherwise, 2 on bad input.",
+                                   "file. " + exit_statuses(passed="holds (a falsified one fails)"),
                        epilog="examples:\n  verify explore                          every requirement with an exploration block (ci profile)\n"
                               "  verify explore THSA-SAF-011 --profile deep --examples 2000\n"
                               "  verify explore THSA-PER-001 --set noback.mu_s=0.01   explore a mutated model\n"

@@ -9,7 +9,7 @@ import time
 from datetime import datetime, timezone
 from pathlib import Path
 
-from thsa_verify.verification.cli.helpfmt import Help
+from thsa_verify.verification.cli.helpfmt import Help, exit_statuses
 from thsa_verify.verification.errors import InputError
 from thsa_verify.verification.model_under_test.cli import activate_from, add_export_options, add_model_options
 from thsa_verify.verification.requirements.items import suggest
@@ -43,8 +43,7 @@ def register(sub) -> None:
                                    "with its margin, roll parents up from their children, and write OUT/traceability.html "
                                    "(open this first: the matrix, then each requirement's evidence), OUT/coverage.html "
                                    "(what the cases did not reach), OUT/results.json and OUT/junit.xml. The first run "
-                                   "compiles the simulator (about 20-60 s, cached afterwards). Exit status 0 when every "
-                                   "requirement passes or is justified, 1 otherwise, 2 on bad input.",
+                                   "compiles the simulator (about 20-60 s, cached afterwards). " + exit_statuses(),
                        epilog="examples:\n  verify run                                   everything, reports in build/reports/\n"
                               "  verify run --only THSA-SAF-001 --no-explore  one requirement and its children, no exploration\n"
                               "  verify run --out build/new --jobs 2\n"
