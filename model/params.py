@@ -26,6 +26,7 @@ from thsa_verify.schema import Document, FileErrors, NumberError, Problem, did_y
 from thsa_verify.schema import parse_number as _parse_number
 from thsa_verify.schema import problems_from_validation
 from thsa_verify.model.effects import REGISTRY, effect_parameters_by_key
+from thsa_verify.model.param_domains import domain_problem
 
 PARAM_DIR = Path(__file__).parent / "parameters"
 ENV_CONFIG_DIRS = "THSA_VERIFY_CONFIG_DIRS"  # extra folders of named configurations, searched first
@@ -95,6 +96,9 @@ class Config:
         p = self.params[key]
         if not math.isfinite(value):
             raise ConfigError(f"{origin}: parameter '{key}' must be a finite number")
+        why = domain_problem(key, float(value), p.unit)
+        if why is not None:
+            raise ConfigError(f"{origin}: parameter '{key}' {why}")
         self.params[key] = Param(key, float(value), p.unit, f"override ({origin})")
         self.overrides.append(f"{key}={value}")
 
@@ -189,6 +193,13 @@ def _file_problems(doc: Document) -> list[Problem]:
             if isinstance(unit, str) and unit not in units.TO_SI:
                 problems.append(Problem(doc.path, doc.line((section, *loc, "unit")), ".".join((section, *loc, "unit")),
                                         f"unknown unit '{unit}'{did_you_mean(unit, units.TO_SI)}"))
+                continue
+            value = entry.get("value") if isinstance(entry, dict) else None
+            if isinstance(unit, str) and isinstance(value, (int, float)) and not isinstance(value, bool):
+                why = domain_problem(".".join(loc), float(value), unit)
+                if why is not None:
+                    problems.append(Problem(doc.path, doc.line((section, *loc, "value")), ".".join((section, *loc, "value")),
+                                            f"{'.'.join(loc)} {why}"))
     for eff in (data.get("effects") or {}) if isinstance(data.get("effects"), dict) else ():
         if eff not in EFFECTS:
             problems.append(Problem(doc.path, doc.line(("effects", eff)), f"effects.{eff}",

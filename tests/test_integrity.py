@@ -163,3 +163,21 @@ def test_an_unparsable_file_gives_one_error_not_a_cascade_of_broken_links(tmp_pa
     p.write_text(p.read_text() + "\n  : : [\n")
     found = msgs(check(tmp_path, cases=cases))
     assert len(found) == 1 and "THSA-SAF-001.yaml" in found[0] and "YAML syntax error" in found[0]
+
+
+def test_one_bad_case_file_is_one_error_and_the_other_cases_still_load(tmp_path):
+    """A YAML typo in one case file used to make every case unloadable: 0 cases and a broken-link error on
+    every item naming any case. Now it is one error at its file and line; the rest is checked as usual."""
+    import shutil
+
+    root = Path(__file__).resolve().parents[1]
+    req, cases = tmp_path / "requirements", tmp_path / "cases"
+    shutil.copytree(root / "requirements", req)
+    shutil.copytree(root / "verification" / "cases", cases, ignore=shutil.ignore_patterns("found"))
+    bad = cases / "paper-5.3-jam.yaml"
+    bad.write_text(bad.read_text() + "duration_s: [\n")
+    checked = check(req, cases)
+    errors = [p for p in checked.problems if p.level == "error"]
+    assert [(p.code, Path(p.path).name) for p in errors] == [("bad-case", "paper-5.3-jam.yaml")]
+    assert errors[0].line is not None and str(bad) not in errors[0].message   # the location is printed once
+    assert len(checked.cases) == len(list(cases.glob("*.yaml"))) - 1

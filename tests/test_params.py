@@ -66,3 +66,42 @@ def test_every_effect_maps_to_a_parameter_of_the_file():
 def test_unknown_configuration_names_the_known_ones():
     with pytest.raises(ConfigError, match="known: baseline, full"):
         load_config("fulll")
+
+
+@pytest.mark.parametrize("setting,message", [
+    ("gearbox.i=0", "'gearbox.i' must be > 0"),            # divided by in the load's reflection: was a ZeroDivisionError
+    ("gearbox.i=-78", "'gearbox.i' must be > 0"),          # simulated to a result before
+    ("noback.mu_s=-0.01", "'noback.mu_s' must be >= 0"),   # simulated to E_vmax 107 % and 18 mm of hold drift
+    ("motor.J_m=-1", "'motor.J_m' must be > 0"),           # was 'phase margin not reachable'
+    ("gearbox.eta=1.2", "an efficiency is at most 1"),
+    ("screw.beta=90", "a contact angle is below 90 deg"),
+])
+def test_a_value_outside_its_physical_domain_is_a_config_error_naming_the_key(setting, message):
+    with pytest.raises(ConfigError, match=message):
+        resolve("full", sets=[setting])
+
+
+def test_the_domains_admit_the_shipped_files_and_the_values_the_mutants_and_effects_use():
+    for name in ("full", "baseline"):
+        load_config(name)                                   # every shipped value lies inside its domain
+    for ok in ("load_path.d_ds=0", "noback.clearance=0", "screw.f_c=0", "motor.f_v=0", "gearbox.eta=1"):
+        resolve("full", sets=[ok])                          # zero damping, clearance, friction: physical
+
+
+def test_a_parameter_file_with_a_value_outside_its_domain_names_file_line_and_field(tmp_path):
+    f = tmp_path / "neg.yaml"
+    f.write_text("name: neg\ninherits: full\nparameters:\n  noback:\n"
+                 "    mu_s: {value: -0.007, unit: m, source: assumed}\n")
+    with pytest.raises(ConfigError) as exc:
+        load_config(f)
+    assert f"{f}:5" in str(exc.value) and "parameters.noback.mu_s.value" in str(exc.value)
+    assert "noback.mu_s must be >= 0 (m)" in str(exc.value)
+
+
+@pytest.mark.parametrize("dt", ["0", "-1e-5", "nan"])
+def test_simulate_refuses_a_step_that_is_not_positive_with_exit_2(dt, capsys):
+    from thsa_verify.verification.cli import app as cli
+
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["simulate", "paper-5.3-jam", f"--dt={dt}"])
+    assert exc.value.code == 2 and "--dt: must be a finite number of seconds > 0" in capsys.readouterr().err

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import textwrap
 
 
@@ -26,3 +27,14 @@ def exit_statuses(what: str = "requirement", passed: str = "passes or is justifi
     return (f"Exit status {EXIT[PASS]} when every {what} {passed}, {EXIT[FAIL]} when one fails, 2 on bad input, "
             f"{EXIT[INCONCLUSIVE]} when nothing fails but some evidence is inconclusive or not run, {EXIT[ERROR]} when "
             f"nothing fails but some evidence is an error (a diverged run, a metric that could not be computed).")
+
+
+def positive_seconds(text: str) -> float:
+    """argparse type of a step or period in seconds: a finite number > 0 (``--dt 0`` divided by zero)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number of seconds") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be a finite number of seconds > 0, got '{text}'")
+    return value

@@ -7,7 +7,7 @@ import sys
 import time
 from pathlib import Path
 
-from thsa_verify.verification.cli.helpfmt import Help
+from thsa_verify.verification.cli.helpfmt import Help, positive_seconds
 from thsa_verify.model.effects import help_text
 from thsa_verify.verification.errors import InputError
 from thsa_verify.verification.evidence.case_run import run_case
@@ -59,7 +59,7 @@ def register(sub) -> None:
                    help="override a parameter in the unit its file states; repeatable")
     p.add_argument("--with", dest="withs", action="append", default=[], metavar="EFFECT[:name=value,...]",
                    help="switch a fidelity effect on, optionally with its parameters (listed below); repeatable")
-    p.add_argument("--dt", type=float, default=None, help="override the solver step (s)")
+    p.add_argument("--dt", type=positive_seconds, default=None, help="override the solver step (s)")
     p.add_argument("--solver", choices=("fixed", "adaptive"), default=None,
                    help="integrator: fixed (the reference kernel, fixed step solver.dt) or adaptive (error-controlled "
                         "steps, model/adaptive.py); default: the configuration's solver.method, else fixed")

@@ -38,16 +38,42 @@ class Checked:
 
 
 def load_cases_checked(cases_dir: Path | None) -> tuple[dict, list[Problem]]:
-    """Load the test cases through :mod:`verification.cases`; a bad case file becomes a problem."""
+    """Load the test cases through :mod:`verification.cases`, file by file: a bad case file becomes its own
+    problem and the others still load, so one typo does not turn into a broken link on every item that
+    names another case."""
     try:
-        from thsa_verify.verification.evidence.cases import load_cases
+        from thsa_verify.verification.evidence.cases import project_cases_dir, read_case_file
     except ImportError as exc:  # the case loader is part of the simulation side of the suite
         return {}, [Problem("error", "no-case-loader", f"cannot load test cases: {exc}", str(cases_dir or "verification/cases"))]
-    try:
-        return dict(load_cases(Path(cases_dir) if cases_dir is not None else None)), []
-    except InputError as exc:
-        return {}, [Problem("error", "bad-case", str(exc), getattr(exc, "path", None) and str(exc.path),
-                            getattr(exc, "line", None), getattr(exc, "field", None))]
+    d = Path(cases_dir) if cases_dir is not None else project_cases_dir()
+    if not d.is_dir():
+        return {}, [_bad_case(InputError("cases directory not found", path=d))]
+    cases: dict = {}
+    problems: list[Problem] = []
+    for path in sorted(d.glob("*.yaml")):
+        try:
+            case = read_case_file(path)
+        except InputError as exc:
+            problems.append(_bad_case(exc, path))
+            continue
+        if case.id in cases:
+            problems.append(_bad_case(InputError(f"duplicate case id '{case.id}' (also in {cases[case.id].path.name})",
+                                                 path=path, line=case.lines.get("id"), field="id")))
+            continue
+        cases[case.id] = case
+    return cases, problems
+
+
+def _bad_case(exc: InputError, path: Path | None = None) -> Problem:
+    """The loader's error as one problem, its message without the file:line prefix the problem prints itself."""
+    where = getattr(exc, "path", None) or path
+    line = getattr(exc, "line", None)
+    msg = str(exc)
+    for prefix in (f"{where}:{line}: ", f"{where}: "):
+        msg = "\n".join(m[len(prefix):] if m.startswith(prefix) else m for m in msg.split("\n"))
+    if getattr(exc, "field", None):
+        msg = msg.replace(f"field '{exc.field}': ", "", 1)
+    return Problem("error", "bad-case", msg, where and str(where), line, getattr(exc, "field", None))
 
 
 def _case_where(case, key: str) -> dict:
@@ -95,11 +121,15 @@ def derivation_cycles(reqs: list[Requirement]) -> Iterator[Problem]:
                     stack.append((nxt, path + [nxt]))
 
 
-def case_links(reqs: list[Requirement], cases: Mapping, ids: set[str], unreadable: set[str] = frozenset()) -> Iterator[Problem]:
-    """verified_by and the cases' verifies must name existing items and agree both ways."""
+def case_links(reqs: list[Requirement], cases: Mapping, ids: set[str], unreadable: set[str] = frozenset(),
+               unreadable_cases: set[str] = frozenset()) -> Iterator[Problem]:
+    """verified_by and the cases' verifies must name existing items and agree both ways (a case whose file
+    failed to load is not named again: its own error is reported)."""
     for r in reqs:
         for cid in r.verified_by:
             case = cases.get(cid)
+            if case is None and cid in unreadable_cases:
+                continue
             if case is None:
                 yield Problem("error", "broken-link", f"verified_by names case '{cid}', which does not exist{suggest(cid, cases)}",
                               str(r.path), r.line("verified_by"), "verified_by", r.id)
@@ -175,13 +205,15 @@ def suspect_problems(reqs: list[Requirement], suspects: dict[str, list[str]]) ->
 def check_all(loaded: LoadResult, cases: Mapping, case_problems: Iterable[Problem] = ()) -> Checked:
     reqs = loaded.requirements
     ids = {r.id for r in reqs}
-    problems = list(loaded.problems) + list(case_problems)
+    case_problems = list(case_problems)
+    problems = list(loaded.problems) + case_problems
     problems += duplicate_ids(reqs)
     unique = list({r.id: r for r in sorted(reqs, key=lambda r: str(r.path), reverse=True)}.values())
     problems += broken_parent_links(unique, ids, loaded.unreadable)
     problems += derivation_cycles(unique)
     if not any(p.code == "no-case-loader" for p in problems):
-        problems += case_links(unique, cases, ids, loaded.unreadable)
+        bad_files = {Path(p.path).stem for p in case_problems if p.code == "bad-case" and p.path}
+        problems += case_links(unique, cases, ids, loaded.unreadable, bad_files)
     problems += unverified(unique)
     from thsa_verify.verification.stl.hooks import horizon_problems  # STL horizons vs case durations
 
