@@ -109,7 +109,8 @@ def test_a_suspect_item_runs_and_is_flagged_in_every_report(fake_world, tmp_path
     d, _ = fake_world
     p = d / "THSA-SAF-003.yaml"
     p.write_text(p.read_text().replace("The THSA shall do THSA-SAF-003.", "The THSA shall hold."))
-    assert cli.main(["run", "--requirements", str(d), "--out", str(tmp_path / "o")]) == 0
+    # passing evidence on an item changed since its review is not signed off: exit 3, not 0
+    assert cli.main(["run", "--requirements", str(d), "--out", str(tmp_path / "o")]) == 3
     res = json.loads((tmp_path / "o" / "results.json").read_text())
     r = {x["id"]: x for x in res["requirements"]}["THSA-SAF-003"]
     assert r["suspect"] and r["status"] == "pass" and res["summary"]["suspect"] == 1

@@ -19,14 +19,15 @@ class Help(argparse.HelpFormatter):
         return "\n\n".join(out)
 
 
-def exit_statuses(what: str = "requirement", passed: str = "passes or is justified") -> str:
+def exit_statuses(what: str = "requirement", passed: str = "passes or is justified", suspect: str = "") -> str:
     """The exit-status sentence of ``verify run`` / ``explore`` / ``campaign`` help, from the one mapping the
     commands return by (evaluate.EXIT), so the help cannot drift from the behaviour (or from the README)."""
     from thsa_verify.verification.evidence.evaluate import ERROR, EXIT, FAIL, INCONCLUSIVE, PASS
 
     return (f"Exit status {EXIT[PASS]} when every {what} {passed}, {EXIT[FAIL]} when one fails, 2 on bad input, "
-            f"{EXIT[INCONCLUSIVE]} when nothing fails but some evidence is inconclusive or not run, {EXIT[ERROR]} when "
-            f"nothing fails but some evidence is an error (a diverged run, a metric that could not be computed).")
+            f"{EXIT[INCONCLUSIVE]} when nothing fails but some evidence is inconclusive or not run{suspect}, "
+            f"{EXIT[ERROR]} when nothing fails but some evidence is an error (a diverged run, a metric that could not "
+            f"be computed).")
 
 
 def positive_seconds(text: str) -> float:

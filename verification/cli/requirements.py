@@ -43,7 +43,9 @@ def register(sub) -> None:
                                    "with its margin, roll parents up from their children, and write OUT/traceability.html "
                                    "(open this first: the matrix, then each requirement's evidence), OUT/coverage.html "
                                    "(what the cases did not reach), OUT/results.json and OUT/junit.xml. The first run "
-                                   "compiles the simulator (about 20-60 s, cached afterwards). " + exit_statuses(),
+                                   "compiles the simulator (about 20-60 s, cached afterwards). " + exit_statuses(
+                                       suspect=" (or every requirement passes but some item is suspect: changed "
+                                               "since its review)"),
                        epilog="examples:\n  verify run                                   everything, reports in build/reports/\n"
                               "  verify run --only THSA-SAF-001 --no-explore  one requirement and its children, no exploration\n"
                               "  verify run --out build/new --jobs 2\n"
@@ -252,7 +254,15 @@ def cmd_run(args) -> int:
         print("mutation adequacy not assessed in this run (verify run --mutants, or verify mutate)")
     print(f"open {Path(args.out) / 'traceability.html'} (the matrix and each requirement's evidence), "
           f"then {Path(args.out) / 'coverage.html'} (what no case reached)")
-    return ev.exit_status()
+    status = ev.exit_status()
+    if status == 0 and s["suspect"]:
+        # Passing evidence on items that changed since their review is not signed off: not a clean exit.
+        from thsa_verify.verification.evidence.evaluate import EXIT, INCONCLUSIVE
+
+        print(f"{s['suspect']} suspect item(s): the evidence passes, but not as reviewed; check the change and "
+              f"`verify review ID` (exit {EXIT[INCONCLUSIVE]})")
+        return EXIT[INCONCLUSIVE]
+    return status
 
 
 REVIEWED_LINE = re.compile(r"^reviewed\s*:.*$", re.MULTILINE)
