@@ -88,7 +88,8 @@ for 245 000 samples), so ">= 5x" leaves 62-67 ns a sample and ">= 1000x real tim
   quadratic extrapolation over macro steps, the worst paper index moves 0.04 / 0.15 / 0.34 % on 5.2
   for 1 / 5 / 10 ms steps and <= 0.008 % on 5.1, the jam and the load-path failure (the kernel's own
   per-step current is kept there, so the back-EMF seen through a predicted speed is not in this figure).
-  The 0.8-1.9 % that a loose tol moved here therefore comes from the explicit mechanics, not the coupling.
+  The 0.8-1.9 % that a loose tol moved here is therefore not the EMCU reading a predicted trajectory:
+  it is the explicit mechanics' error or the current's coupling (mean torque from a predicted back-EMF).
 - One plant step (every force and the body updates, a right-hand side's worth) 140-205 ns; dense LU
   with pivoting n = 25: 4.3 us factor + solve, 0.48 us solve; n = 12: 0.66 / 0.15 us.
 - What the mechanics need: LSODA on the continuous reference takes 1697 steps and 472 Jacobians on 5.2
