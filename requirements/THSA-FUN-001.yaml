@@ -34,10 +34,10 @@ verified_by:
   - internal-jam-screw-nut
 mutation_justification: >-
   No single catalogued design fault drives the phase current past 15.75 A, because in this design the torque
-  limiter (185 N*m) slips below the motor's current-limited output (eta i k_t I_max = 234 N*m): in a jam the
-  limiter slips with the motor at about 13.2 A, so the current limit is a backstop no scenario reaches. The
-  metric is not constant: the limiter set 30 % high brings the jam peak to 15.1 A (margin +0.040), a 40 % lower
+  limiter (192 N*m +/-3 %) slips below the motor's current-limited output (eta i k_t I_max = 234 N*m): in a jam the
+  limiter slips with the motor at about 13.6 A, so the current limit is a backstop no scenario reaches. The
+  metric is not constant: the limiter set 30 % high brings the jam peak to 15.2 A (margin +0.037), a 40 % lower
   limit caps it at 9 A. A fault of the current loop itself (sensor gain) would be the mutant that kills it; the
   model has no current-sensor error yet.
-depends_on: [motor.I_max]
-reviewed: 066f8fd68104cb32
+depends_on: [motor.I_max, gearbox.T_tl]
+reviewed: "13ff84bbcb8ff481"

@@ -6,9 +6,10 @@ text: >-
   surface motion of at most 0.1 mm.
 rationale: >-
   After a primary path disconnection the secondary path clearances (b_tb, b_rn) close and the LVDTs
-  see the clearance variation; the monitor fires above 1.9 mm for 0.01 s (parameter file, assumed),
-  so detection is bounded by the time to travel the clearance under load plus 0.01 s, well inside
-  0.1 s. The failure is dormant-critical (the secondary path has no further redundancy), so the
+  see the clearance variation; the monitor fires above 2.9 mm for 0.05 s (parameter file, assumed;
+  the tie-bar clearance is 3.2 mm, a design decision of THSA-SAF-004), so detection is bounded by the
+  time to travel the clearance under load (about 7 ms at 29 kN) plus 0.05 s: 0.057 s in paper-5.3,
+  inside 0.1 s. The failure is dormant-critical (the secondary path has no further redundancy), so the
   surface must be frozen at once; 0.1 mm is the same hold limit as for jams. The secondary path must
   then carry the load: in the paper-5.3 case the applied load is a constant 29 kN tension, so the
   force through the secondary path must reach at least 29 kN (the peak also holds the impact when the
@@ -57,4 +58,5 @@ criteria:
     event: monitor_fired
 verified_by:
   - paper-5.3-load-path-failure
-reviewed: eaa458ab7a5dda58
+depends_on: [monitor.lvdt_threshold, monitor.lvdt_time_threshold, load_path.b_tb]
+reviewed: "c790abe9f8b3c531"

@@ -10,29 +10,33 @@ rationale: >-
   (max_speed_discrepancy_rpm, max_lvdt_variation_mm) reported by the same cases. Under manufacturing
   tolerances (campaign `tolerances`) the torque budget at the 29 kN reversal of section 5.2 decides it:
   the no-back's breakaway (static friction mu_s) plus the screw-nut friction (f_c, eq. 5) must stay
-  under the torque limiter setting T_tl = 185 N*m, else the limiter slips about 1.7 deg and the jam
-  monitor's position criterion (2 deg) declares a jam. Budget on the shipped model (5.2, dt 5e-5 s):
-  with f_c nominal the limiter first slips at mu_s +10 % and the alarm fires from +11 %; with f_c at
-  +20 % (its tolerance) it slips from +8 % (0.002 deg) and the alarm fires from +9.3 %. The first
-  decision (lining 10 % at 3 sigma, truncated there) left that corner inside the tolerance box: 2/3000
-  false alarms, mu_s +9.2-9.7 % with f_c +19.5-20 %. Decision, with f_c in the budget: the breakaway
-  torque of every no-back is measured at acceptance after the run-in of its disks, at the reference
-  load, and a unit above nominal +7 % is run in again or gets new disks; with 1 % for the uncertainty of
-  that measurement no accepted unit exceeds +8 %, where even f_c +20 % only touches the setting (0.002
-  deg, no alarm; 1.3 points of mu_s short of the alarm). The lining process itself stays at 10 %
-  (3 sigma): the screen, not a tighter lining, takes the high tail (about 2 % of units, z > 2.1, on
-  the high side). Not chosen: raising T_tl (195 N*m would put the 5.2 alarm at mu_s +14.5 % but lets a jam
-  thrust deflect the primary path 2.38 mm, past the 2.3 mm LVDT threshold that 185 N*m already
-  touches (2.30 mm in paper-5.3-jam, for less than its 0.05 s persistence), and at 200 N*m the tie bar
-  starts to carry the jam thrust, so a jam would be attributed to the load path, against
-  THSA-SAF-011); tightening f_c (wear and lubrication, it cannot be screened at acceptance, and
-  f_c +20 % moves the alarm by only 1.7 points of mu_s). The limiter setting is taken at its nominal
-  value, and that is the open end of this budget: at the screened corner (mu_s +8 %, f_c +20 %) a
-  setting 1.6 % low (182 N*m) already slips 1.71 deg and fires the alarm (183 N*m slips 0.38 deg
-  without one), while 195 N*m is too high for the jam side. A friction limiter set to about -1 % is
-  not a realistic tolerance; closing it needs more room between the breakaway and the jam thrust
-  (a lower no-back breakaway, a larger tie-bar clearance, or a jam criterion that tells one bounded
-  slip from a jam), so T_tl's own tolerance is not in the campaign yet (issue 11).
+  under the torque limiter's slip torque T_tl, else the limiter slips and the jam monitor declares a
+  jam. Only a limiter within about 3 N*m of the breakaway's transient peak slips a bounded amount
+  (0.34 deg at 2.7 N*m under it); further below, the slip is not a bounded event a cleverer jam
+  criterion could tolerate: with the position criterion off, a 182 N*m limiter at the round-2 corner
+  slips 17.7 deg until the speed criterion fires, because the drive cannot break the no-back loose.
+  So the budget must hold with the limiter's own setting tolerance in it. Rounds 1-2 (lining 10 % at 3 sigma; breakaway screened to nominal +7 %,
+  +1 % measurement; T_tl exactly 185 N*m) left no room: the screened corner (mu_s +8 %, f_c +20 %)
+  needs 185.0 N*m, so a setting 1.6 % low fired the alarm, while the jam side allowed no higher
+  setting. Decision (third round, issue 11; dt 5e-5 s figures): (1) the limiter is set on a torque
+  bench at acceptance to 192 N*m +/-3 % (186.2-197.8 N*m); (2) every no-back's breakaway torque is
+  measured at acceptance after run-in (measurement sigma 0.5 %) and a unit above nominal +5 % is run
+  in again or re-disked (about 7 % of units, from 2 % at +7 %): the 5.2 breakaway with f_c +20 % is
+  179.7 N*m at +5 % and 182.7 N*m at +6.5 % (the screen plus 3 measurement sigma), 3.5 N*m under the
+  limiter's low end; (3) the jam side is re-opened by the tie-bar clearance, load_path.b_tb 3.2 mm
+  (Table 2: 2.5 mm) with the load-path monitor threshold at 2.9 mm (was 2.3 mm). (3) is needed on its
+  own account: with Table 2's 2.5 mm the primary path's deflection under the thrust of a 185 N*m
+  limiter reached 2.61 mm at the load-path tolerances' soft corner (k_p_u, k_p_l -15 %, b_pb 0.85 mm),
+  so the tie bar carried jam thrust and at a 5 mm/s trim the load-path monitor declared the jam
+  (jam-down-tension-slow, against THSA-SAF-011); with 3.2 mm / 2.9 mm the worst jam deflection at the
+  limiter's high end is 2.73 mm and the jam monitor decides, while a primary failure is still detected
+  in 0.057 s (THSA-SAF-002). Not chosen: a lower no-back breakaway through the preload (at 29 kN the
+  loaded disk carries the whole load, |F_L| > 2 F_p, so F_p does not enter the breakaway) or through
+  mu_s itself (Table 2's lining, and irreversibility rests on it); tightening f_c (wear and
+  lubrication, it cannot be screened at acceptance); a tighter limiter tolerance (+/-1 % is not a
+  friction limiter's). The tolerance campaign draws T_tl over its +/-3 %, the screened mu_s (the
+  lining's law times the probability that the measurement accepts the unit) and the gear efficiency,
+  and judges THSA-SAF-011 on jam-down-tension and jam-down-tension-slow beside this item.
 type: safety
 level: system
 method: test
@@ -49,8 +53,8 @@ verified_by:
   - track-down-tension
   - track-up-compression
   - track-down-compression
-depends_on: [gearbox.T_tl, noback.mu_s, screw.f_c, load_path.b_tb, monitor.jam_angle_threshold, monitor.jam_speed_threshold, monitor.lvdt_threshold]
-reviewed: "e51c42c969cb6f4e"
+depends_on: [gearbox.T_tl, noback.mu_s, screw.f_c, load_path.b_tb, load_path.k_p_u, load_path.k_p_l, load_path.b_pb, monitor.jam_angle_threshold, monitor.jam_speed_threshold, monitor.lvdt_threshold]
+reviewed: "0df7ae26bc6bc2cb"
 exploration:
   strategy: nominal
   duration_s: [5, 10]

@@ -11,9 +11,14 @@ rationale: >-
   until its thrust reaches the torque-limiter setting; only then does the limiter slip and the
   RVDT / motor-speed discrepancy appear. At 15 mm/s that walk takes up to (2 b_pb + 2.3 mm) / 15 mm/s
   ~ 0.25 s; the monitor then needs 10 r/min held for 0.02 s behind a 5 ms filter (parameter file,
-  assumed). The walk cannot exceed the tie-bar clearance on both sides, 2 b_tb = 5 mm, after which
-  the secondary path takes the thrust and the limiter must slip; 5.5 mm adds the monitor latency
-  (25 ms at 15 mm/s). The bound is a travel, not a time, because the walk takes longer the slower
+  assumed). The walk ends when the thrust through the primary path reaches what the limiter lets
+  through: 2 b_pb of backlash plus the path's deflection at that thrust, 4.2-4.4 mm on the shipped
+  cases and at most 5.12 mm at the limiter's +3 % with the load-path tolerances at their soft corner
+  (k_p -15 %, b_pb 0.85 mm; jam-down-tension-slow, 5 mm/s, 29 kN); 5.5 mm bounds that with the
+  monitor latency. The tie-bar clearance b_tb = 3.2 mm (a design decision of THSA-SAF-004; Table 2:
+  2.5 mm) stays open through the walk (2.73 mm worst deflection), so the secondary path never
+  carries jam thrust and the load-path monitor (2.9 mm) never sees it; with Table 2's 2.5 mm and
+  2.3 mm the soft corner closed the tie bar and, at 5 mm/s, the load-path monitor declared the jam. The bound is a travel, not a time, because the walk takes longer the slower
   the trim (exploration: 0.57 s at 5 mm/s, for 2.7 mm of travel); at the 15 mm/s of the quadrant
   cases 0.4 s bounds the worst quadrant (0.29 s on the shipped model) with margin. The monitor
   must be the jam monitor, not the load-path monitor, so that maintenance is pointed at the jam.
@@ -54,6 +59,7 @@ verified_by:
   - jam-down-tension
   - jam-up-compression
   - jam-down-compression
+  - jam-down-tension-slow
 scope_decision:
   - counterexample: verification/cases/found/found-thsa-saf-011-5953e554.yaml
     old: "... the EMCU jam monitor shall detect it within 0.4 s of the jam ..."
@@ -63,8 +69,8 @@ scope_decision:
       before the limiter slips, which takes longer the slower the trim, so the bound became a travel (2 b_tb plus the
       monitor latency) with the 0.4 s kept for the 15 mm/s cases (commit 66e3fa3); the time bound is still explored,
       on the scope of those cases (15 mm/s, +/-20 kN).
-depends_on: [monitor.jam_speed_threshold, monitor.jam_time_threshold, monitor.jam_angle_threshold, load_path.b_tb, load_path.b_pb]
-reviewed: a44b414e53255795
+depends_on: [monitor.jam_speed_threshold, monitor.jam_time_threshold, monitor.jam_angle_threshold, monitor.lvdt_threshold, monitor.lvdt_time_threshold, gearbox.T_tl, load_path.b_tb, load_path.b_pb]
+reviewed: "5a5edd7e9e6b2575"
 exploration:
   strategy: fault
   duration_s: 5

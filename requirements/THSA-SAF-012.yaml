@@ -12,7 +12,11 @@ rationale: >-
   and because the surface is not held by the jam itself: only the brakes and the no-back hold it.
   A friction step below the detection boundary is absorbed by the drive; the magnitude sweep of
   analysis-internal-jam-boundary must find no magnitude that is neither detected nor harmless
-  (fewer than one such magnitude, margin +1), which closes the gap between "detected" and "harmless".
+  (fewer than one such magnitude, margin +1), which closes the gap between "detected" and "harmless". The
+  boundary moves with the torque limiter's setting (gearbox.T_tl, 192 N*m +/-3 %): the sweep finds no
+  undetected-harmful magnitude at either end of that tolerance (186.2 N*m: boundary 2109 N; 197.8 N*m:
+  2344 N), but at 184.3 N*m, below it, a 1875 N jam starts slipping so late in the 6 s run that its
+  extrapolated slip misses the 10 s allowance, so the setting's tolerance is part of this evidence.
 type: safety
 level: subsystem
 method: test
@@ -50,7 +54,8 @@ criteria:
 verified_by:
   - internal-jam-screw-nut
   - analysis-internal-jam-boundary
-reviewed: f86a0e94b99959a6
+depends_on: [gearbox.T_tl, monitor.jam_angle_threshold]
+reviewed: "434c8a8013bdf7c7"
 exploration:
   strategy: fault
   duration_s: 5

@@ -79,6 +79,44 @@ def test_samples_stay_within_bounds_and_follow_their_law(tmp_path):
     assert np.mean(np.abs(tri - 5.3e7) < 0.25 * 0.15 * 5.3e7) > 0.4  # peaked at the mode (uniform would give 0.25)
 
 
+def test_a_screened_normal_is_the_process_law_times_the_acceptance_probability(tmp_path):
+    # An acceptance screen (THSA-SAF-004's breakaway screen): units measured above the limit are rejected, and the
+    # measurement's own error lets a few through above it. The drawn law must be the process law times
+    # P(x + e <= limit): above the limit it must fall off with the measurement's sigma, not stop.
+    from scipy import stats
+
+    text = GOOD.replace("noback.mu_c: {distribution: normal, tolerance: 20%}",
+                        "noback.mu_c: {distribution: normal, sigma: 1.5e-4, bounds: [3.6e-3, 4.8e-3], "
+                        "screen: {limit: 4.65e-3, sigma: 1%}}")
+    spec = load_spec(write(tmp_path, text)).with_overrides(samples=4000)
+    d = spec.parameters[0]
+    assert (d.screen_limit, d.screen_sigma) == (pytest.approx(4.65e-3), pytest.approx(4.5e-5))
+    assert "screened" in d.describe() and d.as_dict()["screen_limit"] == pytest.approx(4.65e-3)
+    v = sample_values(spec)[:, 0]
+    assert v.min() >= d.low and v.max() <= d.high
+    # Expected fractions from the density integrated directly (not from the module's own grid).
+    x = np.linspace(d.low, d.high, 200001)
+    pdf = stats.norm.pdf(x, 4.5e-3, 1.5e-4) * stats.norm.cdf((4.65e-3 - x) / 4.5e-5)
+    above = pdf[x > 4.65e-3].sum() / pdf.sum()
+    assert 0.005 < above < 0.05  # a few above the limit ...
+    assert np.mean(v > 4.65e-3) == pytest.approx(above, abs=0.006)
+    assert np.mean(v > 4.65e-3 + 3 * 4.5e-5) < 0.002  # ... and almost none 3 measurement sigma above it
+    unscreened = stats.truncnorm.sf(4.65e-3, (3.6e-3 - 4.5e-3) / 1.5e-4, (4.8e-3 - 4.5e-3) / 1.5e-4, 4.5e-3, 1.5e-4)
+    assert unscreened > 0.13 and np.mean(v > 4.65e-3) < unscreened / 3  # the screen takes most of the tail
+
+
+def test_a_screen_belongs_to_a_normal_law_with_room_above_its_limit(tmp_path):
+    err = error_of(tmp_path, "noback.F_p: {distribution: uniform, tolerance: 10%}",
+                   "noback.F_p: {distribution: uniform, tolerance: 10%, screen: {limit: 520, sigma: 1%}}")
+    assert err.field == "parameters.noback.F_p.screen" and "normal" in str(err)
+    err = error_of(tmp_path, "noback.mu_c: {distribution: normal, tolerance: 20%}",
+                   "noback.mu_c: {distribution: normal, tolerance: 20%, screen: {limit: 6.0e-3, sigma: 1%}}")
+    assert err.field == "parameters.noback.mu_c.screen.limit" and "outside" in str(err)
+    err = error_of(tmp_path, "noback.mu_c: {distribution: normal, tolerance: 20%}",
+                   "noback.mu_c: {distribution: normal, tolerance: 20%, screen: {limit: 4.6e-3}}")
+    assert "sigma" in err.field, str(err)
+
+
 def test_design_is_reproducible_from_the_seed_and_changes_with_it():
     a = unit_design("lhs", 3, 50, seed=1)
     assert np.array_equal(a, unit_design("lhs", 3, 50, seed=1))

@@ -64,7 +64,7 @@ def test_a_review_stamp_covers_the_parameters_the_item_depends_on(tmp_path, monk
     conf = tmp_path / "conf"
     conf.mkdir()
     text = (ROOT / "model" / "parameters" / "full.yaml").read_text()
-    old = "T_tl:     {value: 185.0,"
+    old = "T_tl:     {value: 192.0,"
     assert old in text
     (conf / "full.yaml").write_text(text.replace(old, "T_tl:     {value: 200.0,"))
     monkeypatch.setenv("THSA_VERIFY_CONFIG_DIRS", str(conf))

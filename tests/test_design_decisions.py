@@ -75,13 +75,43 @@ def test_at_the_admitted_minimum_per_001_holds_on_5_1_and_below_the_old_range_it
     assert test_case.metrics["load_path_damping_Ns_m"] < _item("THSA-PER-003")["criteria"][0]["threshold"]
 
 
-def test_the_screened_breakaway_with_f_c_at_its_tolerance_raises_no_false_alarm_where_the_first_decision_did():
+def test_the_screened_breakaway_with_f_c_and_the_limiter_at_their_tolerances_raises_no_false_alarm():
+    # Third round of THSA-SAF-004: the limiter's own setting tolerance (192 N*m +/-3 %) is in the budget. The worst
+    # corner the campaign can draw (breakaway at the screen plus 3 measurement sigma, f_c +20 %, limiter at -3 %)
+    # must neither slip nor alarm; a limiter 8 N*m under that low end (178 N*m: the corner's breakaway is 182.7 N*m,
+    # the alarm fires from about 179.5 N*m) cannot break the no-back loose and fires the jam monitor.
     spec = load_spec("tolerances")
-    mu = _bound(spec, "noback.mu_s")
-    fc = _bound(spec, "screw.f_c")
-    assert math.isclose(mu.high, NOMINAL_MU_S * 1.08) and math.isclose(fc.high, NOMINAL_F_C * 1.2)
+    mu, fc, tl = _bound(spec, "noback.mu_s"), _bound(spec, "screw.f_c"), _bound(spec, "gearbox.T_tl")
+    assert math.isclose(mu.screen_limit, NOMINAL_MU_S * 1.05) and math.isclose(mu.screen_sigma, NOMINAL_MU_S * 0.005)
+    assert math.isclose(mu.high, mu.screen_limit + 3 * mu.screen_sigma) and math.isclose(fc.high, NOMINAL_F_C * 1.2)
+    assert math.isclose(tl.low, tl.nominal * 0.97) and math.isclose(tl.high, tl.nominal * 1.03)
     case = load_case("paper-5.2-triangular-speed")
-    corner = run_case(case, sets=[f"noback.mu_s={mu.high}", f"screw.f_c={fc.high}"], dt=spec.dt_s).metrics
-    first = run_case(case, sets=[f"noback.mu_s={NOMINAL_MU_S * 1.10}", f"screw.f_c={fc.high}"], dt=spec.dt_s).metrics
-    assert corner["false_alarms"] == 0 and corner["torque_limiter_slip_deg"] < 0.1
-    assert first["false_alarms"] == 1 and first["torque_limiter_slip_deg"] > 1.0
+    worst = [f"noback.mu_s={mu.high}", f"screw.f_c={fc.high}"]
+    corner = run_case(case, sets=worst + [f"gearbox.T_tl={tl.low}"], dt=spec.dt_s).metrics
+    under = run_case(case, sets=worst + [f"gearbox.T_tl={tl.low - 8.0}"], dt=spec.dt_s).metrics
+    assert corner["false_alarms"] == 0 and corner["torque_limiter_slip_deg"] < 0.01
+    assert under["false_alarms"] == 1 and under["torque_limiter_slip_deg"] > 1.0
+
+
+SOFT_LOAD_PATH = ["load_path.k_p_u=4.505e7", "load_path.k_p_l=5.695e7", "load_path.b_pb=0.85"]  # campaign's soft corner
+
+
+def test_at_the_limiters_high_end_a_slow_jam_on_the_soft_load_path_is_the_jam_monitors_not_the_load_paths():
+    # The jam side of the same budget (THSA-SAF-011): the thrust the limiter lets through deflects the primary
+    # path towards the tie bar. With the decided tie-bar clearance and LVDT threshold the jam monitor decides
+    # even at the limiter's +3 % on the softest load path the campaign draws; with Table 2's 2.5 mm and the old
+    # 2.3 mm threshold, even the old 185 N*m setting let the load-path monitor declare that jam.
+    spec = load_spec("tolerances")
+    tl = _bound(spec, "gearbox.T_tl")
+    case = load_case("jam-down-tension-slow")
+    item = _item("THSA-SAF-011")
+    travel = next(c["threshold"] for c in item["criteria"] if c["metric"] == "detection_travel_mm")
+    now = run_case(case, sets=SOFT_LOAD_PATH + [f"gearbox.T_tl={tl.high}"], dt=spec.dt_s)
+    assert now.metrics["monitor"] == "jam" and now.metrics["detection_travel_mm"] <= travel
+    lvdt = now.result.summary["max_lvdt"] * 1e3
+    from thsa_verify.model.params import load_config
+    full = load_config("full")
+    assert lvdt < full.params["monitor.lvdt_threshold"].value < full.params["load_path.b_tb"].value
+    old = run_case(case, sets=SOFT_LOAD_PATH + ["gearbox.T_tl=185", "load_path.b_tb=2.5", "monitor.lvdt_threshold=2.3"],
+                   dt=spec.dt_s)
+    assert old.metrics["monitor"] == "load_path"

@@ -48,6 +48,7 @@ def test_review_refuses_an_empty_reviewer(tmp_path, capsys):
 @pytest.mark.skipif(shutil.which("git") is None, reason="git is not installed")
 def test_without_a_record_the_reviewed_version_comes_from_git_history(tmp_path):
     d = _copy(tmp_path)
+    (d / "reviews" / "THSA-SAF-011.json").unlink(missing_ok=True)  # the shipped item may carry a record: this test is without
     git = ["git", "-c", "user.name=t", "-c", "user.email=t@t", "-C", str(d)]
     subprocess.run(git[:5] + ["init", "-q", str(d)], check=True)
     subprocess.run(git + ["add", "."], check=True)

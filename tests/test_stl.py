@@ -277,7 +277,8 @@ def test_saf001_counterexample_broke_only_the_old_deadline_and_passes_the_travel
     assert "found-thsa-saf-001-91bd4005" not in by["fail-frozen-after-jam"].cases   # judged on the travel bound only
     run = run_case(case)
     travel = monitor(by["fail-frozen-within-travel"], run.result, case)
-    assert travel.status == PASS and travel.robustness == pytest.approx((5.5 - 4.32) / 5.5, abs=0.01)
+    # 4.32 mm when the scope was decided (limiter 185 N*m); 4.40 mm with the 192 N*m of THSA-SAF-004's third round
+    assert travel.status == PASS and travel.robustness == pytest.approx((5.5 - 4.40) / 5.5, abs=0.01)
     old = monitor(by["fail-frozen-after-jam"], run.result, case)   # the former deadline, applied at 10 mm/s
     assert old.status == FAIL and old.explanation[-1]["formula"] == "brakes_both"
     assert old.explanation[-1]["t"] == pytest.approx(2.55, abs=2e-3)
@@ -306,7 +307,8 @@ def test_verify_run_on_a_late_brake_turns_the_stl_verdict_red_with_the_time_in_t
     # ... and the bound from the jam monitor's decision catches it on every case, the slow-trim counterexample too.
     after = {c["case"]: c for c in saf1["criteria"] if c["metric"] == "stl:fail-frozen-after-detection"}
     assert len(after) == 7 and {c["status"] for c in after.values()} == {FAIL}
-    assert after["found-thsa-saf-001-91bd4005"]["stl"]["t_worst"] == pytest.approx(2.538, abs=2e-3)
+    # the jam monitor's decision: 2.538 s with the 185 N*m limiter, 2.546 s with 192 N*m (THSA-SAF-004, third round)
+    assert after["found-thsa-saf-001-91bd4005"]["stl"]["t_worst"] == pytest.approx(2.546, abs=2e-3)
     jam = next(c for c in rows if c["case"] == "jam-up-tension")
     assert jam["stl"]["t_worst"] == pytest.approx(3.0, abs=1e-3) and jam["normalised_margin"] == -1.0
     assert len(jam["stl"]["series"]["t"]) <= 300 and min(jam["stl"]["series"]["robustness"]) == -1.0

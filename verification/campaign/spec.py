@@ -38,6 +38,13 @@ defaults to a third of the half-width, ``mean`` to the nominal value); triangula
 ``mode`` (default the nominal value). The nominal value is the one of the spec's ``config``
 (default ``full``). A sampled value is applied after the case's own ``sets``.
 
+A normal parameter may carry an acceptance ``screen``: every unit is measured (``sigma`` the
+measurement's standard deviation, absolute or ``%`` of nominal) and rejected above ``limit`` (file
+unit), so the drawn law is the process law times P(measurement <= limit), on the bounds::
+
+      noback.mu_s: {distribution: normal, sigma: 2.333e-4, bounds: [6.3e-3, 7.455e-3],
+                    screen: {limit: 7.35e-3, sigma: 0.5%}}
+
 ``design: saltelli`` draws the A, B and AB_i matrices of Saltelli's scheme from one scrambled
 Sobol sequence, so the statistics also give first-order and total Sobol indices of each margin;
 ``samples`` must then be n x (variables + 2) with n a power of two. Every row is still a draw
@@ -95,6 +102,8 @@ class Distribution:
     sigma: float | None = None  # normal
     mode: float | None = None   # triangular
     reason: str = ""
+    screen_limit: float | None = None  # normal, screened: units whose measured value exceeds this are rejected
+    screen_sigma: float | None = None  # the standard deviation of that acceptance measurement
 
     def ppf(self, u: np.ndarray) -> np.ndarray:
         """Values for unit-interval points ``u`` (inverse CDF), always within [low, high]."""
@@ -106,23 +115,38 @@ class Distribution:
         elif self.kind == "triangular":
             width = self.high - self.low
             x = stats.triang.ppf(u, (self.mode - self.low) / width, loc=self.low, scale=width)
+        elif self.screen_limit is not None:
+            x = np.interp(u, *self._screened_cdf())
         else:
             a, b = (self.low - self.mean) / self.sigma, (self.high - self.mean) / self.sigma
             x = stats.truncnorm.ppf(u, a, b, loc=self.mean, scale=self.sigma)
         return np.clip(x, self.low, self.high)
+
+    def _screened_cdf(self, n: int = 4001) -> tuple[np.ndarray, np.ndarray]:
+        """(CDF, x) on [low, high] of the units an acceptance screen lets through: the process density
+        N(mean, sigma) times the probability that a measurement x + N(0, screen_sigma) is at most screen_limit."""
+        from scipy import stats
+
+        x = np.linspace(self.low, self.high, n)
+        pdf = stats.norm.pdf(x, self.mean, self.sigma) * stats.norm.cdf((self.screen_limit - x) / self.screen_sigma)
+        cdf = np.concatenate(([0.0], np.cumsum(0.5 * (pdf[1:] + pdf[:-1]) * np.diff(x))))
+        return cdf / cdf[-1], x
 
     def describe(self) -> str:
         if self.kind == "triangular":
             law = f"triangular, mode {self.mode:.6g}"
         elif self.kind == "normal":
             law = f"normal, mean {self.mean:.6g}, sigma {self.sigma:.4g}, truncated"
+            if self.screen_limit is not None:
+                law += f", screened: measured <= {self.screen_limit:.6g} (measurement sigma {self.screen_sigma:.4g})"
         else:
             law = "uniform"
         return f"{self.key}: {law} on [{self.low:.6g}, {self.high:.6g}] {self.unit} (nominal {self.nominal:.6g})"
 
     def as_dict(self) -> dict:
         return {"key": self.key, "distribution": self.kind, "nominal": self.nominal, "unit": self.unit,
-                "low": self.low, "high": self.high, "mean": self.mean, "sigma": self.sigma, "mode": self.mode}
+                "low": self.low, "high": self.high, "mean": self.mean, "sigma": self.sigma, "mode": self.mode,
+                "screen_limit": self.screen_limit, "screen_sigma": self.screen_sigma}
 
 
 @dataclass(frozen=True)
@@ -286,10 +310,20 @@ class ConditionFile(BaseModel):
     reason: str = ""
 
 
+class ScreenFile(BaseModel):
+    """An acceptance screen of a normal parameter: units measured above ``limit`` are rejected."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    limit: Annotated[float, _NUMBER]
+    sigma: Annotated[Any, _NUMBER_OR_PERCENT]
+
+
 class DistributionFile(ConditionFile):
     """A toleranced parameter: its law, and either a tolerance about the nominal value or bounds."""
 
     tolerance: Annotated[Any, _NUMBER_OR_PERCENT] | None = None
+    screen: ScreenFile | None = None
 
 
 class TargetFile(BaseModel):
@@ -369,7 +403,17 @@ def _distribution(key: str, raw: Any, cfg, w: _Where) -> Distribution:
         mode = float(raw.get("mode", nominal))
         if not low <= mode <= high:
             raise w.error(f"mode {mode:g} lies outside [{low:g}, {high:g}]", *where, "mode")
-    return Distribution(key, kind, nominal, p.unit, low, high, mean, sigma, mode, str(raw.get("reason", "")))
+    screen_limit = screen_sigma = None
+    if "screen" in raw:
+        if kind != "normal":
+            raise w.error(f"'screen' belongs to a normal distribution, not a {kind} one", *where, "screen")
+        screen_limit = float(raw["screen"]["limit"])
+        screen_sigma = _amount(raw["screen"]["sigma"], nominal, w, *where, "screen", "sigma")
+        if not low < screen_limit < high:
+            raise w.error(f"screen limit {screen_limit:g} lies outside ({low:g}, {high:g}): the bounds must leave room for "
+                          "the units the measurement's error lets through", *where, "screen", "limit")
+    return Distribution(key, kind, nominal, p.unit, low, high, mean, sigma, mode, str(raw.get("reason", "")),
+                        screen_limit, screen_sigma)
 
 
 def vary_case(case: Case, conditions: dict[str, float]) -> Case:

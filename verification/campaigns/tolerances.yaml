@@ -17,6 +17,7 @@ requirements:
   THSA-PER-001: {target: 1.0e-3, confidence: 0.95}   # speed tracking
   THSA-SAF-003: {target: 1.0e-3, confidence: 0.95}   # irreversibility
   THSA-SAF-004: {target: 1.0e-3, confidence: 0.95}   # no false alarm of the monitors
+  THSA-SAF-011: {target: 1.0e-3, confidence: 0.95}   # external jam detected by the jam monitor (the limiter / tie-bar budget's other side)
 scenarios:
   - paper-5.1-triangular-load
   - paper-5.2-triangular-speed
@@ -26,21 +27,31 @@ scenarios:
   - track-down-compression
   - hold-tension-limit-load
   - hold-compression-limit-load
+  # The jam side of the torque-limiter budget (THSA-SAF-011): the limiter's high end and the soft load-path corner deflect the
+  # primary path furthest towards the LVDT threshold and the tie bar; down loads the softer upper no-back contact, and 5 mm/s is
+  # where the LVDT sees that deflection longest before the jam monitor decides.
+  - jam-down-tension
+  - jam-down-tension-slow
 parameters:
-  # Design decision (THSA-SAF-004, issue 11), second round. First round: lining 10 % (3 sigma) after run-in, not 20 % (at 20 % the
-  # campaign found P(false alarm) ~0.06). Its 3000-sample run (seed 20261212) still gave 2/3000 false alarms (upper bound
-  # 0.0021 > 1e-3), both on 5.2 with mu_s +9.2-9.7 % and screw.f_c +19.5-20 %: the screw-nut friction adds to the no-back's
-  # breakaway at the 29 kN reversal, the 185 N*m limiter slips 1.7 deg and the jam monitor's 2 deg position criterion fires.
-  # Budget with f_c in it (5.2, dt 5e-5): f_c +20 % -> the limiter slips from mu_s +8 %, the alarm fires from +9.3 %.
-  # Decision: every no-back's breakaway torque is screened at acceptance (after run-in) to <= nominal +7 %; with 1 % for the
-  # measurement, no accepted unit exceeds +8 %. The lining process keeps its 10 % at 3 sigma (sigma 3.33 %); the screen cuts
-  # the high tail, so mu_s is drawn normal, sigma 2.333e-4 m, truncated at [-10 %, +8 %]. T_tl cannot rise instead: 195 N*m
-  # lets a jam deflect the primary path 2.38 mm, past the 2.3 mm LVDT threshold (THSA-SAF-011 needs the jam monitor).
-  # Result after both decisions (3000 samples, seed 20261212, 2026-12-15, 1311 s on 2 workers): SAF-004 demonstrated, 0/3000,
-  # P <= 0.000998 at 95 % (29 samples drew mu_s above +7 %, 7 of them with f_c above +15 %; max mu_s +7.99 %);
-  # PER-001 demonstrated, 0/3000 (worst: sample 484, d_ds 2.89e4, E_vmax 39.1 % on 5.1, margin +0.022; d_ds rho +0.93);
-  # SAF-003 demonstrated, 0/3000. No sample errored.
-  noback.mu_s:     {distribution: normal, bounds: [6.3e-3, 7.56e-3], sigma: 2.333e-4, reason: "friction disk lining, static: process 3 sigma = 10 % after run-in; breakaway torque screened at acceptance to <= +7 % (+1 % measurement), so truncated at -10 % / +8 % (THSA-SAF-004)"}
+  # Design decision (THSA-SAF-004, issue 11), third round. Rounds 1-2 (lining 10 % at 3 sigma; breakaway screened to +7 %, +1 %
+  # measurement) demonstrated SAF-004 only with the torque limiter exactly at its 185 N*m: at the screened corner (mu_s +8 %, f_c
+  # +20 %) the 5.2 breakaway reaches 185.0 N*m, and a limiter 1.6 % low (182 N*m) slips and the jam monitor fires. That slip is not
+  # bounded: with the position criterion off it runs to 17 deg and the speed criterion fires, i.e. the drive cannot break the
+  # no-back loose, so no jam criterion can call it harmless. And the jam side had no room either: with the load-path tolerances at
+  # their soft corner (k_p_u, k_p_l -15 %, b_pb 0.85 mm) a jam at 185 N*m deflects the primary path 2.61 mm, past Table 2's 2.5 mm
+  # tie-bar clearance, and at 5 mm/s (jam-down-tension-slow) the LVDT stays above 2.3 mm for 88 ms before the limiter slips, so the
+  # load-path monitor declared the jam (against THSA-SAF-011). Decision (dt 5e-5 s figures in full.yaml):
+  #   - gearbox.T_tl 192 N*m, set on a torque bench at acceptance to +/-3 % (uniform below, the setting's own tolerance);
+  #   - breakaway screened at acceptance to nominal +5 % (was +7 %), the measurement N(0, 0.5 %): mu_s below is the lining's
+  #     process law times P(measured <= +5 %); bounded at +6.5 % (the screen plus 3 measurement sigma); the 5.2 breakaway with
+  #     f_c +20 % is 179.7 N*m at +5 %, 182.7 N*m at +6.5 %, under the limiter's low end 186.2 N*m;
+  #   - load_path.b_tb 3.2 mm (Table 2: 2.5) and monitor.lvdt_threshold 2.9 mm (was 2.3): the worst jam deflection at the limiter's
+  #     high end (197.8 N*m) with the soft corner is 2.73 mm (jam-down-tension-slow), travel 5.12 mm <= 5.5 mm; a primary failure
+  #     is detected in 0.057 s.
+  # Gear efficiency is drawn too (fitted: 0.589 on 5.1 alone, 0.658 on 5.2 alone; +/-0.035 about 0.625).
+  gearbox.T_tl:    {distribution: uniform, tolerance: 3%, reason: "torque limiter slip torque, set on a torque bench at acceptance to +/-3 % (THSA-SAF-004 design decision)"}
+  gearbox.eta:     {distribution: uniform, tolerance: 0.035, reason: "gear efficiency, fitted (tools/calibrate.py --cross: 0.589 on 5.1, 0.658 on 5.2); the half spread of the two fits"}
+  noback.mu_s:     {distribution: normal, sigma: 2.333e-4, bounds: [6.3e-3, 7.455e-3], screen: {limit: 7.35e-3, sigma: 0.5%}, reason: "friction disk lining, static: process 3 sigma = 10 % after run-in (truncated at -10 %); breakaway measured at acceptance (sigma 0.5 %) and accepted up to nominal +5 %; bounded at the screen plus 3 measurement sigma (THSA-SAF-004)"}
   noback.mu_c:     {distribution: normal, tolerance: 10%, reason: "friction disk lining, kinetic; 3 sigma = 10 % (same specification)"}
   noback.F_p:      {distribution: uniform, tolerance: 10%, reason: "disk spring preload, set at assembly"}
   load_path.b_pb:  {distribution: uniform, bounds: [0.65, 0.85], reason: "load-path backlash within its drawing tolerance (mm)"}

@@ -17,7 +17,7 @@ mutants:
     change: {scale: {gearbox.T_tl: 1.3}}
     fault: >-
       The friction limiter's spring pack is shimmed to 1.3 x the setting at assembly (or the disks glaze):
-      the limiter lets through 240 N*m, more than the screw, the no-back and the load path are sized for in a jam.
+      the limiter lets through 250 N*m, more than the screw, the no-back and the load path are sized for in a jam.
   - id: backup-brake-late
     title: Backup power-off brake engages 50 ms late
     change: {add: {brake.t_engage_backup: 0.05}}
@@ -33,8 +33,8 @@ mutants:
     equivalent: >-
       The preload acts only while |F_L| < 2 F_p (eq. 7), 1 kN nominal, 0.5 kN here: below it the disk springs, not the
       load, press the friction disks. The evidence moves by less than its resolution (verify mutate figures: PER-001
-      worst E_vmax 35.138 -> 35.138 %, E_vmean 0.496 -> 0.498 % of 1 %; SAF-011 worst detection travel 4.297 -> 4.310 mm of
-      5.5 mm; SAF-002 secondary path peak 77.8 -> 77.1 kN, required >= 29 kN; hold drift 0 um at +/-40 kN; SAF-013 lost motion at a
+      worst E_vmax 35.138 -> 35.138 %, E_vmean 0.496 -> 0.498 % of 1 %; SAF-011 worst detection travel 4.550 -> 4.559 mm of
+      5.5 mm; SAF-002 secondary path peak 97.5 -> 97.9 kN, required >= 29 kN; hold drift 0 um at +/-40 kN; SAF-013 lost motion at a
       limit-load reversal 0.2103 -> 0.2103 mm of 0.30 mm), and no requirement states a behaviour at loads below 1 kN, so it
       violates no requirement's intent.
   - id: disk-friction-low
@@ -63,7 +63,7 @@ mutants:
       (a units or scaling error in the EMCU software): a jam is seen later or only through the position criterion.
     equivalent: >-
       Every jam of the evidence is still detected by the jam monitor at the same instant (SAF-011 worst detection time
-      0.2928 s of 0.4 s and travel 4.297 mm of 5.5 mm, unchanged; SAF-012 0.0048 s of 0.2 s, unchanged): its position
+      0.2985 s of 0.4 s and travel 4.550 mm of 5.5 mm, unchanged; SAF-012 0.0047 s of 0.2 s, unchanged): its position
       criterion (2 deg of motor / RVDT angle discrepancy) fires then whatever the speed threshold, and no nominal run comes
       near either criterion (SAF-004: 0 false alarms; SAF-013 lost motion 0.2103 mm, unchanged: the drive is off there). It
       violates no requirement's intent; it shows that on these cases the
@@ -108,8 +108,8 @@ mutants:
     title: Load path monitor threshold 60 % low
     change: {scale: {monitor.lvdt_threshold: 0.4}}
     fault: >-
-      The LVDT monitor's clearance-variation threshold is configured at 0.92 mm instead of 2.3 mm (a wrong constant, or the
-      LVDTs rigged with their null 1.4 mm off): the primary path's normal deflection under load is then taken for a failure.
+      The LVDT monitor's clearance-variation threshold is configured at 1.16 mm instead of 2.9 mm (a wrong constant, or the
+      LVDTs rigged with their null 1.7 mm off): the primary path's normal deflection under load is then taken for a failure.
   - id: disk-springs-undamped
     title: Disk-spring stacks with 30 % of the specified damping
     change: {scale: {load_path.d_ds: 0.3}}
