@@ -190,7 +190,7 @@ class Reference:
         self.cmd = sample(scenario.command, t_ctrl, 1e-3, scenario.duration_s).tolist()
         self.load = sample(scenario.load, t_ctrl, 1.0, scenario.duration_s).tolist()
         # Initial state from the kernel's static equilibrium, in this module's coordinates.
-        x0 = initial_state(p, float(self.load[0]), scenario.initial_gap_fraction)
+        x0 = initial_state(p, float(self.load[0]), scenario.initial_gap_fraction, scenario.initial_mesh)
         self.x0 = x0
         y0 = np.zeros(N)
         ds0 = self.a_th * x0["th_s"] + self.a_x * x0["x_s"]

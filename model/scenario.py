@@ -42,4 +42,7 @@ class Scenario:
     brakes_engaged: bool = False  # True: both POBs engaged from t = 0
     monitors: bool = True
     initial_gap_fraction: tuple[float, float] | None = None  # (upper, lower) pawl free play / clearance
+    # Gear mesh start in its backlash, a fraction of half the backlash: 0 centred, +1 / -1 on the flank that drives
+    # the screw positive / negative (where a trim in that direction leaves it when the brakes engage).
+    initial_mesh: float = 0.0
     extras: dict = field(default_factory=dict)

@@ -90,7 +90,7 @@ def build_parameters(cfg: Config, dt: float | None = None, drive: bool = True, b
     return p, design
 
 
-def initial_state(p: np.ndarray, F0: float, gap_fraction=None) -> np.ndarray:
+def initial_state(p: np.ndarray, F0: float, gap_fraction=None, mesh: float = 0.0) -> np.ndarray:
     """Static equilibrium under the initial load F0 (N, tensile positive), everything at rest.
 
     The load path (eq. 7) carries F0; the balls carry it in their normal contacts; the screw torque
@@ -127,6 +127,9 @@ def initial_state(p: np.ndarray, F0: float, gap_fraction=None) -> np.ndarray:
     fu, fl = gap_fraction if gap_fraction is not None else (1.0, 1.0)
     x["ref_u"] = fu * c
     x["ref_l"] = -fl * c
+    # The gear mesh at ``mesh`` x half its backlash (0: centred; +1: the flank that drives the screw positive), set
+    # through the motor angle: delta = th_m / i - th_s (drivetrain.gear_train) starts at that flank, unloaded.
+    x["th_m"] = p["gearbox"]["i"] * mesh * p["derived"]["half_backlash_g"]
     if tau > 0:                         # tension: the lower ratchet holds
         x["F_dl"] = -tau
         x["ref_l"] = tau / p["noback"]["k_p"]
@@ -178,7 +181,7 @@ def simulate(cfg: Config, scenario: Scenario, dt: float | None = None, solver: s
     t_ctrl = np.arange(n_ctrl) * dt_ctrl
     cmd = sample(scenario.command, t_ctrl, 1e-3, scenario.duration_s)
     load = sample(scenario.load, t_ctrl, 1.0, scenario.duration_s)
-    x0 = initial_state(p, float(load[0]), scenario.initial_gap_fraction)
+    x0 = initial_state(p, float(load[0]), scenario.initial_gap_fraction, scenario.initial_mesh)
     faults = fault_array(scenario, x0)
     log_every = int(p["run"]["log_every"])
     n_log = n_steps // log_every + 1

@@ -1,10 +1,9 @@
 id: THSA-PER-003
 title: Damping of the disk-spring stacks of the primary load path
 text: >-
-  Each preload disk-spring stack of the no-back (upper and lower) shall have an equivalent viscous
-  damping of at least 3.0e4 N*s/m: the primary load path, both stacks in parallel inside the preload
-  zone, shall show an equivalent viscous damping of at least 6.0e4 N*s/m in a sinusoidal load test at
-  the axial mode (15 Hz, +/-500 N, drive held by the power-off brakes).
+  The preload disk-spring stacks of the no-back (upper and lower), in parallel inside the preload
+  zone, shall give the primary load path an equivalent viscous damping of at least 6.0e4 N*s/m in a
+  sinusoidal load test at the axial mode (15 Hz, +/-500 N, drive held by the power-off brakes).
 rationale: >-
   Derived requirement: a design decision, not a requirement of the aircraft. THSA-PER-001's E_vmax on
   the paper's section 5.1 scenario is decided by the damping of the disk-spring stacks: in the
@@ -30,7 +29,11 @@ rationale: >-
   stack must pass, where the interleaf friction is hysteretic and its equivalent damping depends on
   amplitude and frequency, which is why the test fixes both at the mode and at a preload-zone
   amplitude. If PER-001's threshold or the 5.1 scenario change, the minimum is re-derived the same
-  way.
+  way. The text states what the test measures, the pair in parallel (it said "each stack ... at
+  least 3.0e4 N*s/m: the primary load path ... at least 6.0e4", while the criterion judged the sum):
+  the 3.0e4 per stack is the allocation to the stack's own component specification, checked on a
+  fixture at the stack supplier, which this model cannot show because its two stacks share one
+  load_path.d_ds.
 type: performance
 level: subsystem
 method: test
@@ -45,4 +48,12 @@ criteria:
 verified_by:
   - load-path-damping-test
 depends_on: [load_path.d_ds, load_path.k_ds, noback.F_p, control.a_cmd]
-reviewed: "d6eb6ecb07a7cfa7"
+model_evidence:
+  kind: readback
+  reason: >-
+    On the model the test reads the stand-in back: the stacks are linear dampers, so the hysteresis loop gives
+    c_eq = 2 load_path.d_ds whatever the design, and only a change of that parameter (the disk-springs-undamped
+    mutant) can fail it. The pass says the shipped stand-in meets the specification, not that a stack does; the
+    evidence that the minimum is enough is THSA-PER-001 over the admitted range (campaign tolerances), and the
+    evidence that a stack meets it is this test on the real stack pair at acceptance.
+reviewed: "3fa518a556fc1774"

@@ -19,14 +19,15 @@ rationale: >-
   angle), the state the surface flies in, is a build-up of the drive train at its wear limit, not a
   figure of any model run or mutant: the ball nut is preloaded (no backlash, screw.b_sn = 0); the
   gearbox output backlash is assumed 0.5 deg new (gearbox.backlash) with a wear limit of twice that,
-  1.0 deg, which a reversal crosses flank to flank (1.0 / 360 x 12 mm lead = 0.033 mm); the mesh and
-  brake compliance under a limit-load reversal adds 0.006 mm (Table 2's k_g, the shipped model's
-  figure); sum 0.039 mm, allocated 0.05 mm with 25 % for the spread of the compliances. The
-  gear-backlash-3deg mutant (three times the wear limit) exceeds it in the worst case by a factor 2
-  (0.106 mm flank to flank); the braked case shows it at 0.055 mm because the model starts with the
-  mesh centred in its backlash and, with the drive off throughout, crosses half of it (a case that
-  trims, stops and engages the brakes would leave the mesh on a flank; the case format has no such
-  sequence yet). 0.30 mm (9 deg of
+  1.0 deg (gearbox.backlash_wear_limit, a parameter), which a reversal crosses flank to flank (1.0 /
+  360 x 12 mm lead = 0.033 mm); the mesh and brake compliance under a limit-load reversal adds
+  0.006 mm (Table 2's k_g); sum 0.039 mm, allocated 0.05 mm with 25 % for the spread of the
+  compliances. The build-up is evidence, not only arithmetic: analysis-braked-free-play-worn runs the
+  braked reversal at the wear limit with the mesh starting on each flank in turn (where a trim in
+  either direction leaves it when the brakes engage; the case field initial.mesh) and gives 0.0386 mm
+  on the worse flank (0.0061 mm on the other); freeplay-braked-reversal runs the shipped gear train
+  with the mesh centred. A wear limit of 1.5 deg would fail it (0.0551 mm); the gear-backlash-3deg
+  mutant (three times the wear limit) fails it by a factor 2 (0.105 mm). 0.30 mm (9 deg of
   screw angle) for the no-back alone is a failure-condition allocation: the no-back holds alone only
   after both brakes have lost their hold (or in the ground test of the no-back), for which the
   flutter clearance is shown with the larger free play of the failed state (25.629(d)). The item
@@ -45,7 +46,7 @@ criteria:
     op: "<="
     threshold: 0.05
     unit: mm
-    cases: [freeplay-braked-reversal]
+    cases: [freeplay-braked-reversal, analysis-braked-free-play-worn]
   - metric: reversal_lost_motion_mm
     op: "<="
     threshold: 0.30
@@ -53,8 +54,9 @@ criteria:
     cases: [freeplay-noback-tension-to-compression, freeplay-noback-compression-to-tension, freeplay-noback-slow-take-up]
 verified_by:
   - freeplay-braked-reversal
+  - analysis-braked-free-play-worn
   - freeplay-noback-tension-to-compression
   - freeplay-noback-compression-to-tension
   - freeplay-noback-slow-take-up
-depends_on: [noback.clearance, gearbox.backlash, noback.T_rw, gearbox.k_g, screw.b_sn]   # the rationale quotes the clearance, the freewheel friction and the braked build-up
-reviewed: "4cbf85ed4b94e4aa"
+depends_on: [noback.clearance, gearbox.backlash, gearbox.backlash_wear_limit, noback.T_rw, gearbox.k_g, screw.b_sn]   # the rationale quotes the clearance, the freewheel friction and the braked build-up
+reviewed: "e35327a976955af7"

@@ -108,3 +108,35 @@ def test_every_fitted_parameter_declares_what_it_was_fitted_against_and_its_unce
     raw = yaml.safe_load((ROOT / "model" / "parameters" / "full.yaml").read_text())["parameters"]
     said = {f"{g}.{k}" for g, entries in raw.items() for k, spec in entries.items() if "calibrated" in spec["source"]}
     assert said <= set(rows)  # none says "calibrated" in its prose only
+
+
+def test_a_readback_is_labelled_as_such_and_the_label_is_reviewed(tmp_path):
+    # THSA-PER-003's model run reads its stand-in back (c_eq = 2 d_ds): the item says so in model_evidence, which
+    # the review stamp covers, results.json carries and a kind outside the list is an error at its line.
+    from thsa_verify.verification.requirements.fingerprint import review_stamp
+    from thsa_verify.verification.requirements.items import load_requirements
+
+    reqs = {r.id: r for r in load_requirements(ROOT / "requirements").requirements}
+    assert reqs["THSA-PER-003"].model_evidence["kind"] == "readback"
+    assert "c_eq = 2 load_path.d_ds" in reqs["THSA-PER-003"].model_evidence["reason"]
+    assert all(r.model_evidence is None for rid, r in reqs.items() if rid != "THSA-PER-003")
+    (tmp_path / "a").mkdir()
+    _item(tmp_path / "a", "model_evidence: {kind: readback, reason: the run reads the stand-in back}\n")
+    (r,) = load_requirements(tmp_path / "a").requirements
+    stamped = review_stamp(r)
+    _item(tmp_path / "a", "")
+    (plain,) = load_requirements(tmp_path / "a").requirements
+    assert review_stamp(plain) != stamped
+    (tmp_path / "b").mkdir()
+    _item(tmp_path / "b", "model_evidence: {kind: guess, reason: r}\n")
+    probs = [str(p) for p in load_requirements(tmp_path / "b").problems if p.level == "error"]
+    assert any("model_evidence.kind" in p and "readback" in p for p in probs), probs
+
+
+def test_per_003s_text_states_the_pair_the_criterion_judges():
+    import yaml
+
+    item = yaml.safe_load((ROOT / "requirements" / "THSA-PER-003.yaml").read_text())
+    (crit,) = item["criteria"]
+    assert crit["metric"] == "load_path_damping_Ns_m" and "6.0e4 N*s/m" in item["text"] and crit["threshold"] == 6.0e4
+    assert "each" not in item["text"].lower()   # the per-stack figure is the stack's component allocation (rationale)

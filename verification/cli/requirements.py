@@ -243,6 +243,8 @@ def cmd_run(args) -> int:
     for r in results["requirements"]:
         m = "—" if r["margin"] is None else "0.000" if r["margin"] == 0 else f"{r['margin']:+.3f}"
         flag = " [suspect]" if r["suspect"] else ""
+        if r.get("model_evidence"):   # the model run reads a stand-in back: a pass that says little about the design
+            flag += f" [model evidence: {r['model_evidence']['kind']}]"
         why = f"  ({r['reason']})" if r["status"] != "pass" and r["reason"] else ""
         print(f"{r['status']:>9}  {m:>8}  {r['id']}  {r['title']}{flag}{why}")
     s = results["summary"]

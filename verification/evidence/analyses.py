@@ -8,6 +8,9 @@
   *slow-slip* (a slow sustained limiter slip the position criterion of the jam monitor catches
   within 10 s) or *undetected-harmful* (none of these). The boundary between harmless and detected is refined by
   bisection. The requirement is that no magnitude is undetected-harmful.
+- ``braked_free_play_worn``: the braked limit-load reversal (case freeplay-braked-reversal) with the gear
+  train at its wear limit (``gearbox.backlash_wear_limit``) and the mesh starting on either flank; the worse
+  flank's lost motion (THSA-SAF-013).
 """
 from __future__ import annotations
 
@@ -94,4 +97,46 @@ def internal_jam_boundary(cfg: Config, max_force_N: float = 40000.0, grid: int =
     }
 
 
-ANALYSES = {"speed_loop_margins": speed_loop_margins, "internal_jam_boundary": internal_jam_boundary}
+BRAKED_REVERSAL_CASE = "freeplay-braked-reversal"   # the braked limit-load reversal this analysis runs worn
+
+
+def braked_free_play_worn(cfg: Config) -> dict:
+    """Lost motion of the braked actuator at a limit-load reversal with the gear train at its wear limit.
+
+    The scenario is the case ``freeplay-braked-reversal`` (motor off, both POBs engaged, +40 kN to -40 kN and
+    back). The gear mesh backlash is the larger of the wear limit ``gearbox.backlash_wear_limit`` and the
+    configuration's own backlash when its ``gear_backlash`` effect is on (a worse gear train stays worse), and
+    the run is made with the mesh starting on either flank (``Scenario.initial_mesh`` = +1, -1: where a trim in
+    either direction leaves it when the brakes engage); the worse flank is the figure, since the shipped case
+    starts the mesh centred and so crosses half the backlash only.
+    """
+    import dataclasses
+
+    from thsa_verify.verification.evidence.case_run import lost_motion_mm
+    from thsa_verify.verification.evidence.cases import load_case
+    from thsa_verify.verification.model_under_test.model import current as model_under_test
+
+    limit, own = cfg.params["gearbox.backlash_wear_limit"], cfg.params["gearbox.backlash"]
+    if limit.unit != own.unit:
+        raise EvidenceError(f"gearbox.backlash_wear_limit is in {limit.unit}, gearbox.backlash in {own.unit}: give both in deg")
+    backlash = max(limit.value, own.value if cfg.effects.get("gear_backlash", False) else 0.0)
+    worn = cfg.copy()
+    worn.effects["gear_backlash"] = True
+    worn.set("gearbox.backlash", backlash, origin="gearbox.backlash_wear_limit")
+    base = load_case(BRAKED_REVERSAL_CASE).scenario
+    model = model_under_test()
+    by_flank = {}
+    for mesh in (1.0, -1.0):
+        sc = dataclasses.replace(base, initial_mesh=mesh)
+        model.check_case(worn, sc)
+        r = model.simulate(worn, sc)
+        lm = lost_motion_mm(r, worn.si("screw.l_s"))
+        if lm is None:
+            raise EvidenceError(f"braked reversal with the mesh on flank {mesh:+.0f}: no lost motion could be computed")
+        by_flank[f"{mesh:+.0f}"] = round(lm, 6)
+    return {"reversal_lost_motion_mm": max(by_flank.values()), "gear_backlash_deg": backlash,
+            "lost_motion_by_flank_mm": by_flank}
+
+
+ANALYSES = {"speed_loop_margins": speed_loop_margins, "internal_jam_boundary": internal_jam_boundary,
+            "braked_free_play_worn": braked_free_play_worn}

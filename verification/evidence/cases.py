@@ -44,13 +44,13 @@ TOP_FIELDS = {
     "kind": "simulation | analysis", "source": "paper section or reason", "config": "full | baseline | FILE",
     "duration_s": "simulated time", "command": "trim speed profile (mm/s)", "load": "load profile (N)",
     "faults": "list of fault records", "drive": "on | off", "brakes": "released | engaged",
-    "monitors": "true | false", "initial": "initial pawl free play", "sets": "parameter overrides",
+    "monitors": "true | false", "initial": "initial pawl free play (gap_fraction) and gear mesh position (mesh)", "sets": "parameter overrides",
     "withs": "effects switched on", "hold_window_s": "[start, end] of the drift window", "verifies": "requirement ids",
     "analysis": "analysis name (kind: analysis)", "seed": "seed of a generated case", "generated_by": "provenance",
     "amplitude_mm_s": "command amplitude for normalising tracking errors",
 }
 SIM_REQUIRED = ("duration_s", "command", "load")
-ANALYSES = ("speed_loop_margins", "internal_jam_boundary")
+ANALYSES = ("speed_loop_margins", "internal_jam_boundary", "braked_free_play_worn")
 
 
 @dataclass(frozen=True)
@@ -117,7 +117,10 @@ class GapFraction(_Strict):
 
 
 class Initial(_Strict):
-    gap_fraction: GapFraction
+    gap_fraction: GapFraction | None = None
+    # Where the gear mesh starts in its backlash, as a fraction of half the backlash: 0 centred, +1 / -1 on the
+    # flank that drives the screw positive / negative (the state a trim leaves it in before the brakes engage).
+    mesh: Annotated[Number, Field(ge=-1, le=1)] = 0.0
 
 
 class CaseFile(_Strict):
@@ -147,7 +150,7 @@ class CaseFile(_Strict):
     amplitude_mm_s: Number | None = None
 
 
-HINTS = {(): list(TOP_FIELDS), ("initial",): ["gap_fraction"], ("initial", "gap_fraction"): ["upper", "lower"]}
+HINTS = {(): list(TOP_FIELDS), ("initial",): ["gap_fraction", "mesh"], ("initial", "gap_fraction"): ["upper", "lower"]}
 MESSAGES = {  # clearer words than pydantic's for the fields users get wrong most
     "kind": "expected 'simulation' or 'analysis'",
     "drive": "expected 'on' or 'off'",
@@ -261,10 +264,12 @@ def case_problems(raw, path: Path, lines=None) -> tuple[list[Problem], Case | No
     if cf.kind == "analysis":
         return [], Case(id=str(cf.id), title=str(cf.title), path=path, kind=cf.kind, verifies=verifies,
                         config=config, duration_s=0.0, raw=raw, lines=top)
-    gap = (cf.initial.gap_fraction.upper, cf.initial.gap_fraction.lower) if cf.initial else None
+    gf = cf.initial.gap_fraction if cf.initial else None
+    gap = (gf.upper, gf.lower) if gf is not None else None
     scenario = Scenario(duration_s=float(cf.duration_s), command=raw["command"], load=raw["load"],
                         faults=tuple(faults), drive=cf.drive in ("on", True), brakes_engaged=cf.brakes == "engaged",
-                        monitors=cf.monitors, initial_gap_fraction=gap)
+                        monitors=cf.monitors, initial_gap_fraction=gap,
+                        initial_mesh=float(cf.initial.mesh) if cf.initial else 0.0)
     return [], Case(id=str(cf.id), title=str(cf.title), path=path, kind=cf.kind, verifies=verifies, config=config,
                     duration_s=float(cf.duration_s), raw=raw, lines=top, scenario=scenario,
                     sets=tuple(f"{k}={v}" for k, v in (cf.sets or {}).items()), withs=tuple(cf.withs or ()))

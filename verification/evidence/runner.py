@@ -293,6 +293,7 @@ def results_dict(ev: Evaluation, checked: Checked, generated_at: str | None = No
             "scope_decisions": [dict(d) for d in getattr(r, "scope_decisions", ())],
             "depends_on": sorted(getattr(r, "depends_on", ())),
             "mutation_justification": getattr(r, "mutation_justification", None),
+            "model_evidence": getattr(r, "model_evidence", None),
         })
     cases = []
     for cid, oc in ev.outcomes.items():

@@ -34,7 +34,7 @@ class KernelStepper:
         self.dt = float(p["run"]["dt"])
         self.ctrl_every = int(p["derived"]["ctrl_every"])
         self.log_every = int(p["run"]["log_every"])
-        x0 = initial_state(p, float(F0), scenario.initial_gap_fraction)
+        x0 = initial_state(p, float(F0), scenario.initial_gap_fraction, scenario.initial_mesh)
         self.faults = fault_array(scenario, x0)
         self.state = _copy(x0, L.STATE_DTYPE)
         self.ctl = np.zeros(1, L.CONTROLLER_DTYPE)[0]

@@ -61,6 +61,8 @@ def normative_content(req: Requirement) -> dict:
         out["depends_on"] = parameter_values(tuple(sorted(req.depends_on)))
     if getattr(req, "mutation_justification", None):
         out["mutation_justification"] = req.mutation_justification
+    if getattr(req, "model_evidence", None):
+        out["model_evidence"] = req.model_evidence
     return out
 
 

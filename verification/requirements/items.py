@@ -110,6 +110,7 @@ class Requirement:
     mutation_justification: str | None = None   # why no design-fault mutant should fail the evidence
     scope_decisions: tuple = ()                 # ({counterexample, old, new, reason}, ...)
     depends_on: tuple[str, ...] = ()            # model parameters the criteria's thresholds rest on
+    model_evidence: dict | None = None          # {kind: readback, reason}: the model run reads a stand-in back
     lines: dict = field(default_factory=dict, compare=False, hash=False)
 
     def line(self, key: str) -> int | None:
@@ -241,6 +242,18 @@ class ScopeDecisionFile(_Strict):
     reason: RequiredText
 
 
+MODEL_EVIDENCE_KINDS = ("readback",)
+
+
+class ModelEvidenceFile(_Strict):
+    """What the model's evidence for the item is when it is not a test of the design: ``readback`` = the run reads a
+    stand-in parameter back (only a change of that parameter can fail it), with the reason and where the real
+    evidence is."""
+
+    kind: Annotated[str, BeforeValidator(_choice(MODEL_EVIDENCE_KINDS))]
+    reason: RequiredText
+
+
 class ThresholdCriterionFile(_Strict):
     """``metric op threshold [unit]``; the metric's registry entry is checked after the model."""
 
@@ -277,6 +290,7 @@ class ItemFile(_Strict):
         lambda v: v if isinstance(v, str) and v.strip() else _bad_mutation_justification())] | None = None
     scope_decision: Annotated[list[ScopeDecisionFile], BeforeValidator(_one_or_list)] | None = None
     depends_on: IdList | None = None
+    model_evidence: Annotated[ModelEvidenceFile, BeforeValidator(_of_type(dict, "must be a mapping with kind and reason"))] | None = None
 
 
 def _bad_mutation_justification():
@@ -458,6 +472,7 @@ def parse_requirement(data: Any, doc: Document | None, path: Path) -> tuple[Requ
     j = model.justification if model is not None else None
     mj = field_ok("mutation_justification")
     sd = model.scope_decision if model is not None else None
+    me = model.model_evidence if model is not None else None
     req = Requirement(
         id=item, title=s("title"), text=s("text"), rationale=s("rationale"), type=s("type"), level=s("level"),
         method=s("method"), source=s("source"), path=path, parents=parents,
@@ -467,7 +482,8 @@ def parse_requirement(data: Any, doc: Document | None, path: Path) -> tuple[Requ
         explore=field_ok("exploration"),
         mutation_justification=" ".join(mj.split()) if isinstance(mj, str) else None,
         scope_decisions=tuple({k: " ".join(getattr(d, k).split()) for k in SCOPE_DECISION_FIELDS} for d in sd or ()),
-        depends_on=depends_on, lines=lines)
+        depends_on=depends_on, lines=lines,
+        model_evidence={"kind": me.kind, "reason": " ".join(me.reason.split())} if me else None)
     return req, probs
 
 
