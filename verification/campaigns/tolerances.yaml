@@ -49,6 +49,12 @@ parameters:
   #     high end (197.8 N*m) with the soft corner is 2.73 mm (jam-down-tension-slow), travel 5.12 mm <= 5.5 mm; a primary failure
   #     is detected in 0.057 s.
   # Gear efficiency is drawn too (fitted: 0.589 on 5.1 alone, 0.658 on 5.2 alone; +/-0.035 about 0.625).
+  # Result after the third round (3000 samples, seed 20261212, 2026-12-15, 1315 s on 2 workers, `verify campaign tolerances
+  # --jobs 2`): PER-001, SAF-003, SAF-004 and SAF-011 each 0/3000, P(violation) <= 0.000998 at 95 %, demonstrated; no sample
+  # errored. SAF-004: 21 samples drew mu_s above the +5 % screen (max +5.99 %), the closest to the limiter (186.8 N*m with
+  # mu_s +5.45 %, f_c +14.5 %) raised no alarm. SAF-011: every jam declared by the jam monitor; worst travel 5.04 mm of 5.5
+  # (sample 1310: jam-down-tension-slow, T_tl 196.7, b_pb 0.84 mm, k_p_u -12 %; b_pb rho -0.73, k_p_u +0.50, T_tl -0.24);
+  # 15 mm/s detection at most 0.331 s of 0.4. PER-001 worst E_vmax 39.16 % (sample 424, d_ds 2.88e4).
   gearbox.T_tl:    {distribution: uniform, tolerance: 3%, reason: "torque limiter slip torque, set on a torque bench at acceptance to +/-3 % (THSA-SAF-004 design decision)"}
   gearbox.eta:     {distribution: uniform, tolerance: 0.035, reason: "gear efficiency, fitted (tools/calibrate.py --cross: 0.589 on 5.1, 0.658 on 5.2); the half spread of the two fits"}
   noback.mu_s:     {distribution: normal, sigma: 2.333e-4, bounds: [6.3e-3, 7.455e-3], screen: {limit: 7.35e-3, sigma: 0.5%}, reason: "friction disk lining, static: process 3 sigma = 10 % after run-in (truncated at -10 %); breakaway measured at acceptance (sigma 0.5 %) and accepted up to nominal +5 %; bounded at the screen plus 3 measurement sigma (THSA-SAF-004)"}
