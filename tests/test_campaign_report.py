@@ -34,3 +34,11 @@ def test_report_shows_the_verdict_plots_and_replayable_worst_samples():
     assert all(cls == ("fail" if w["failed"] else "pass") for (cls, _), w in zip(rows, st["worst"]))
     top = st["sensitivity"][0]
     assert f"{top['parameter']}</span> (rho {top['rho']:+.3f}, p " in html  # with its significance
+
+
+def test_a_screened_parameter_shows_its_screen_and_a_plain_normal_does_not():
+    res = results()
+    res["campaign"]["parameters"][0].update(distribution="normal", mean=0.5, sigma=0.1, screen_limit=0.55, screen_sigma=0.005)
+    res["campaign"]["parameters"][1].update(distribution="normal", mean=0.5, sigma=0.1)
+    html = render_campaign(res, {"R-1": []})
+    assert html.count("screened at acceptance") == 1 and "measured &le; 0.55" in html
