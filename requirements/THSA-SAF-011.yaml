@@ -10,8 +10,14 @@ rationale: >-
   path (eq. 7: up to 2 x b_pb of backlash on the disk springs, then the no-back contact stiffness)
   until its thrust reaches the torque-limiter setting; only then does the limiter slip and the
   RVDT / motor-speed discrepancy appear. At 15 mm/s that walk takes up to (2 b_pb + 2.3 mm) / 15 mm/s
-  ~ 0.25 s; the monitor then needs 10 r/min held for 0.02 s behind a 5 ms filter (parameter file,
-  assumed). The walk ends when the thrust through the primary path reaches what the limiter lets
+  ~ 0.25 s. The jam monitor has two criteria on the RVDT and motor sensors; on every case of this item
+  the position criterion (2 deg of motor / RVDT angle discrepancy, monitor.jam_angle_threshold) is the
+  one that detects, @D1@ before the speed criterion (10 r/min held for 0.02 s behind a 5 ms filter)
+  would (worst case @WC@: @T1@ s by position, @T2@ s by speed alone, measured with the
+  position criterion set out of reach; internal jam @I1@ s vs @I2@ s), so the speed persistence
+  never decides here (the jam-persistence-x10 mutant changes no figure) and the 0.4 s bound is not a
+  bound on the monitor's latency, which is 5 to 25 ms of it: the mutant that removes both criteria
+  (jam-monitor-inhibited) is what fails it. The walk ends when the thrust through the primary path reaches what the limiter lets
   through: 2 b_pb of backlash plus the path's deflection at that thrust, 4.2-4.4 mm on the shipped
   cases and at most 5.12 mm at the limiter's +3 % with the load-path tolerances at their soft corner
   (k_p -15 %, b_pb 0.85 mm; jam-down-tension-slow, 5 mm/s, 29 kN); 5.5 mm bounds that with the

@@ -71,6 +71,49 @@ def test_kills_gaps_and_constant_metrics_on_fake_outcomes():
     assert res["summary"]["exit_status"] == 1
 
 
+def test_a_parents_own_criteria_need_their_own_kills(tmp_path):
+    """Finding 3 of the trust review: SAF-002 killed only through its child SAF-006 still has own criteria no
+    mutant fails; they are listed per criterion and the run is not adequate until each is killed or justified."""
+    checked = check()
+    cases = ["paper-5.3-load-path-failure"] + [c for c in checked.by_id["THSA-SAF-006"].verified_by if c != "paper-5.3-load-path-failure"]
+    good = {"detected": True, "monitor": "load_path", "detection_time_s": 0.05, "frozen": True, "post_freeze_drift_mm": 0.01,
+            "secondary_path_peak_force_N": 30000.0}
+    stl = {c.key: {"status": "pass", "robustness": 1.0} for c in checked.by_id["THSA-SAF-002"].criteria
+           if getattr(c, "compiled", None) is not None}
+    nominal = {c: _outcome(c, stl, brake_engage_skew_worst_s=0.0008, **good) for c in cases}
+    moved = dict(good, detection_time_s=0.06, post_freeze_drift_mm=0.02, secondary_path_peak_force_N=31000.0)
+    late = {c: _outcome(c, stl, brake_engage_skew_worst_s=0.0504, **moved) for c in cases}  # moves, fails nothing of its own
+    blind = {c: _outcome(c, stl, brake_engage_skew_worst_s=0.0008, **dict(good, detected=False)) for c in cases}
+    m_late, m_blind = Mutant("late", "t", "f"), Mutant("blind", "t", "f")
+    only = {"THSA-SAF-006", "THSA-SAF-002"}
+    res = kill_matrix(checked, [m_late], {NOMINAL: nominal, "late": late}, only=only)
+    r = res["requirements"]["THSA-SAF-002"]
+    assert r["killed_by"] == ["late"] and r["verdict"] == "criterion cannot fail"
+    assert r["criteria"]["detected"] == {"killed_by": [], "justification": None, "verdict": "criterion cannot fail"}
+    assert "THSA-SAF-002 detected" in res["summary"]["criteria_cannot_fail"] and res["summary"]["exit_status"] == 1
+    assert res["requirements"]["THSA-SAF-006"]["criteria"]["brake_engage_skew_worst_s"]["killed_by"] == ["late"]
+    # a mutant that fails the criterion kills it; a catalogue justification covers one criterion, not the others
+    res = kill_matrix(checked, [m_late, m_blind], {NOMINAL: nominal, "late": late, "blind": blind}, only=only,
+                      justified={"THSA-SAF-002 monitor": "because"})
+    r = res["requirements"]["THSA-SAF-002"]
+    assert r["criteria"]["detected"]["killed_by"] == ["blind"] and r["criteria"]["monitor"]["verdict"] == "justified"
+    assert "THSA-SAF-002 detected" not in res["summary"]["criteria_cannot_fail"]
+    assert "frozen" in r["criteria_cannot_fail"] and "THSA-SAF-002 frozen" in res["summary"]["criteria_cannot_fail"]
+
+
+def test_criterion_justifications_are_read_from_the_catalogue(tmp_path):
+    from thsa_verify.verification.mutation.catalogue import load_justified
+
+    f = tmp_path / "m.yaml"
+    f.write_text("mutants:\n  - {id: a, title: t, fault: f, change: {scale: {gearbox.T_tl: 2}}}\n"
+                 "justified_criteria:\n  THSA-PER-002 gain_margin_db: >-\n    no gain error\n    reaches it\n")
+    assert load_justified(f) == {"THSA-PER-002 gain_margin_db": "no gain error reaches it"}
+    f.write_text("mutants:\n  - {id: a, title: t, fault: f, change: {scale: {gearbox.T_tl: 2}}}\n"
+                 "justified_criteria:\n  THSA-PER-002: because\n")
+    with pytest.raises(InputError):
+        load_justified(f)
+
+
 def test_verify_mutate_kills_the_brake_skew_requirement_with_the_late_brake(capsys):
     status = cli.main(["mutate", "--only", "THSA-SAF-006", "--mutants", "backup-brake-late", "noback-preload-low",
                        "--json", "--jobs", "2"])

@@ -66,6 +66,10 @@ def format_text(res: dict) -> str:
         flag = "" if r["verdict"] == "killed" else f"  [{r['verdict']}]"
         const = f"  constant: {', '.join(r['constant_metrics'])}" if r["constant_metrics"] else ""
         lines.append(f"  {rid:<14} {what}{flag}{const}")
+        for key, c in (r.get("criteria") or {}).items():
+            if c["verdict"] != "killed" or len(r["criteria"]) > 1:
+                cflag = "" if c["verdict"] == "killed" else f"  [{c['verdict']}]"
+                lines.append(f"    {key:<34} {', '.join(c['killed_by']) or '-'}{cflag}")
     lines.append("Mutants (kills):")
     for mid, m in res["mutants"].items():
         what = ", ".join(m["kills"]) or "-"
@@ -75,6 +79,9 @@ def format_text(res: dict) -> str:
     s = res["summary"]
     lines.append(f"{s['killed']} killed, {s['justified']} justified, {len(s['cannot_fail'])} whose evidence cannot fail"
                  f" {s['cannot_fail'] or ''}; {s['mutants']} mutants, {len(s['gaps'])} gap(s) {s['gaps'] or ''}".rstrip())
+    if "criteria" in s:
+        lines.append(f"criteria: {s['criteria_killed']} of {s['criteria']} killed, {s['criteria_justified']} justified,"
+                     f" {len(s['criteria_cannot_fail'])} that cannot fail {s['criteria_cannot_fail'] or ''}".rstrip())
     return "\n".join(lines)
 
 
@@ -95,7 +102,10 @@ def cmd_mutate(args) -> int:
         raise InputError("--jobs must be at least 1", field="--jobs")
     mutants = select(args, checked)
     progress = None if args.json else (lambda msg: print(msg, file=sys.stderr, flush=True))
-    res = mutation(checked, mutants, only=args.only, jobs=args.jobs, progress=progress)
+    from thsa_verify.verification.mutation.catalogue import load_justified
+
+    res = mutation(checked, mutants, only=args.only, jobs=args.jobs, progress=progress,
+                   justified=load_justified(args.catalogue))
     text = json.dumps(res, indent=2, sort_keys=True) + "\n"
     if args.out is not None:
         try:

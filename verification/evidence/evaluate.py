@@ -266,10 +266,12 @@ def _mutation_verdict(req: Requirement, row: Mapping) -> CriterionVerdict:
     if row.get("nominal") not in (PASS, None):
         return CriterionVerdict(req.id, crit, MUTATION, NOT_RUN, len(kills),
                                 reason="mutation adequacy not assessed: the evidence does not pass on the shipped model")
-    if kills and not const:
+    unkilled = list(row.get("criteria_cannot_fail") or [])  # own criteria no mutant fails (children do not count)
+    if kills and not const and not unkilled:
         return CriterionVerdict(req.id, crit, MUTATION, PASS, len(kills), None, None, "")
     why = ("evidence cannot fail: no mutant of the catalogue fails it" if not kills else
-           f"evidence cannot fail: metric(s) {', '.join(const)} take one value on every case and mutant")
+           f"evidence cannot fail: metric(s) {', '.join(const)} take one value on every case and mutant" if const else
+           f"criterion cannot fail: no mutant of the catalogue fails its own criterion(s) {', '.join(unkilled)}")
     if req.mutation_justification:
         return CriterionVerdict(req.id, crit, MUTATION, JUSTIFIED, len(kills), None, None,
                                 f"{why}; justified: {req.mutation_justification}")

@@ -142,3 +142,30 @@ def check_against(mutants: list[Mutant], cfg) -> None:
             m.overrides(cfg)
         except ConfigError as exc:
             raise InputError(f"mutant '{m.id}': {exc}", line=m.line, field="change.with") from None
+
+
+def load_justified(path: Path | None = None) -> dict[str, str]:
+    """The catalogue's ``justified_criteria``: {"<requirement> <criterion>": why no design fault of the
+    catalogue should fail that one criterion, with its figures}. Absent: none."""
+    path = Path(path) if path is not None else DEFAULT
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (OSError, yaml.YAMLError):
+        load_catalogue(path)  # the same clear error as the mutants' reading
+        raise
+    raw = data.get("justified_criteria") if isinstance(data, dict) else None
+    if raw is None:
+        return {}
+    if not isinstance(raw, dict):
+        raise InputError("justified_criteria must be a mapping of '<requirement> <criterion>': reason", path=str(path),
+                         field="justified_criteria")
+    out = {}
+    for k, v in raw.items():
+        if not isinstance(k, str) or len(k.split(None, 1)) != 2:
+            raise InputError(f"justified_criteria key {k!r} must be '<requirement> <criterion>'", path=str(path),
+                             field="justified_criteria")
+        if not isinstance(v, str) or not v.strip():
+            raise InputError(f"justified_criteria['{k}'] must be the reason (with its figures) no mutant should fail it",
+                             path=str(path), field=f"justified_criteria.{k}")
+        out[" ".join(k.split())] = " ".join(v.split())
+    return out

@@ -11,6 +11,11 @@
 # A mutant that is known to violate no requirement's intent is declared `equivalent:` with the reason and
 # the figures that show it; a mutant that kills nothing without that is reported as a gap in the
 # requirements.
+#
+# Adequacy is judged per criterion as well: each of a requirement's own criteria needs a mutant that fails
+# it (its children's kills do not count for it), or a reason under `justified_criteria:` at the end of
+# this file ("<requirement> <criterion>": why no design fault should fail it, with the figures), or the
+# item's own `mutation_justification:`; otherwise `verify mutate` lists it as "criterion cannot fail".
 mutants:
   - id: limiter-high
     title: Torque limiter set 30 % high
@@ -117,3 +122,43 @@ mutants:
       The no-back's preload disk-spring stacks are assembled greased (or stacked in series where parallel pairs were
       specified), so the interleaf friction that damps the THS mass on the stacks falls to about 30 % (1.2e4 N*s/m per
       stack): the surface speed rings at every speed or load step in the preload zone.
+  - id: jam-angle-threshold-x3
+    title: Jam monitor position threshold 3 x nominal
+    change: {scale: {monitor.jam_angle_threshold: 3.0}}
+    fault: >-
+      The jam monitor's motor / RVDT position discrepancy threshold is configured at 6 deg instead of 2 deg (a units
+      or scaling error in the EMCU software): the position criterion, which catches a slow sustained limiter slip,
+      fires later, and a jam is left to the speed criterion.
+    equivalent: >-
+      The jam monitor has two criteria on the same two sensors, and on every jam of the evidence the 2 deg position
+      criterion decides first; at 6 deg the speed criterion (10 r/min held 0.02 s) decides instead, 12.7 ms later on the
+      external jams and 9.8 ms later on the internal one (verify mutate figures: SAF-011 worst detection time 0.2928 ->
+      0.3055 s of 0.4 s, travel 4.297 -> 4.379 mm of 5.5 mm; SAF-012 0.0048 -> 0.0146 s of 0.2 s; the internal-jam sweep
+      still finds no undetected-harmful magnitude). Every jam is still detected by the jam monitor within its bounds, so
+      it violates no requirement's intent; the mutant jam-monitor-inhibited, which removes both criteria, is killed.
+  - id: jam-persistence-x10
+    title: Jam monitor persistence 10 x nominal
+    change: {scale: {monitor.jam_time_threshold: 10.0}}
+    fault: >-
+      The jam monitor's confirmation time is 0.2 s instead of 0.02 s (a wrong software constant): the speed
+      discrepancy must be held ten times longer before the speed criterion declares a jam.
+    equivalent: >-
+      The persistence belongs to the speed criterion only, and on every jam of the evidence the 2 deg position criterion
+      decides first (THSA-SAF-011's rationale): every detection time and travel is unchanged to the last digit (SAF-011
+      worst 0.2928 s, 4.297 mm; SAF-012 0.0048 s), and no nominal run comes near the speed threshold (SAF-004: no false
+      alarm). With the position criterion removed as well the speed path alone detects 12.7 ms after it (SAF-011's
+      rationale), so a 0.2 s persistence would then matter; as a single fault it violates no requirement's intent.
+  - id: jam-monitor-inhibited
+    title: Jam monitor inhibited (neither criterion can fire)
+    change: {set: {monitor.jam_speed_threshold: 1000000.0, monitor.jam_angle_threshold: 1000000.0}}
+    fault: >-
+      The EMCU flight software is loaded with the jam monitor inhibited (a ground-test or maintenance configuration
+      left in, or both thresholds at their out-of-range default): neither the speed nor the position discrepancy can
+      declare a jam, so a jam is seen, if at all, by the load path monitor once the primary path has deflected.
+  - id: load-path-monitor-inhibited
+    title: Load path monitor inhibited
+    change: {set: {monitor.lvdt_threshold: 1000000.0}}
+    fault: >-
+      The EMCU flight software is loaded with the LVDT load path monitor inhibited (a ground-test configuration left
+      in, or the threshold at its out-of-range default): a primary load path failure is never declared by it, and the
+      surface moves on the secondary path's clearances unless another monitor freezes it.

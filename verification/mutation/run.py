@@ -135,9 +135,58 @@ def worst_values(ev, nominal_ev) -> dict:
     return out
 
 
+def criterion_key(c) -> str:
+    """A criterion's name in the kill matrix: its metric (an STL criterion's is ``stl:<name>``), with the
+    operator and threshold when the item states the same metric twice."""
+    return c.metric
+
+
+def _criterion_keys(req) -> dict:
+    """{criterion: key} over a requirement's own criteria (pseudo-columns have no Criterion of the item)."""
+    names = [criterion_key(c) for c in req.criteria]
+    return {c: (criterion_key(c) if names.count(criterion_key(c)) == 1 else f"{criterion_key(c)} {c.op} {c.threshold}")
+            for c in req.criteria}
+
+
+def _failed_keys(verdict, keys: Mapping) -> set[str]:
+    return {keys[c.criterion] for c in verdict.criteria if c.status == FAIL and c.criterion in keys}
+
+
+def criterion_rows(checked: Checked, evs: Mapping, mutants: list[Mutant], justified: Mapping[str, str]) -> dict:
+    """{requirement: {criterion: row}}: per own criterion of each requirement (cases only: not its children,
+    exploration, campaigns), the mutants that fail it where it passes on the shipped model. A criterion no
+    mutant fails is 'criterion cannot fail' unless the item's ``mutation_justification`` or the catalogue's
+    ``justified_criteria`` (``"<requirement> <criterion>": reason``) says why; one that does not pass on the
+    shipped model is not assessed."""
+    nominal = evs[NOMINAL].by_id
+    out: dict = {}
+    for rid, v in sorted(nominal.items()):
+        req = v.requirement
+        keys = _criterion_keys(req)
+        nominal_failed = {keys[c.criterion] for c in v.criteria if c.status != PASS and c.criterion in keys}
+        rows = {}
+        for crit, key in keys.items():
+            killers = sorted(m.id for m in mutants if rid in evs[m.id].by_id
+                             and key in _failed_keys(evs[m.id].by_id[rid], keys))
+            just = justified.get(f"{rid} {key}") or req.mutation_justification
+            if key in nominal_failed:
+                verdict = "not passing on the shipped model"
+            elif killers:
+                verdict = "killed"
+            elif just:
+                verdict = "justified"
+            else:
+                verdict = "criterion cannot fail"
+            rows[key] = {"killed_by": killers, "justification": just if not killers else None, "verdict": verdict}
+        out[rid] = rows
+    return out
+
+
 def kill_matrix(checked: Checked, mutants: list[Mutant], outcomes: Mapping[str, Mapping[str, CaseOutcome]],
-                only: set[str] | None = None) -> dict:
-    """The JSON of ``verify mutate``: per requirement its killers, per mutant its kills (module docstring)."""
+                only: set[str] | None = None, justified: Mapping[str, str] | None = None) -> dict:
+    """The JSON of ``verify mutate``: per requirement its killers and per criterion its killers, per mutant
+    its kills (module docstring). A requirement is killed only when each of its own criteria is killed (or
+    justified): its children's kills do not stand for its own criteria."""
     evs = {mid: evaluate(checked, oc, only) for mid, oc in outcomes.items()}
     nominal = evs[NOMINAL].by_id
     reqs: dict[str, dict] = {}
@@ -154,35 +203,48 @@ def kill_matrix(checked: Checked, mutants: list[Mutant], outcomes: Mapping[str, 
                       "failed_criteria": {rid: sorted({f"{c.case}: {c.reason}" for c in v.criteria if c.status == FAIL})
                                           for rid, v in sorted(ev.items()) if rid in kills}}
     kids = children_of(checked.requirements)
+    per_criterion = criterion_rows(checked, evs, mutants, justified or {})
     for rid, v in sorted(nominal.items()):
         req = v.requirement
         killed_by = sorted(mid for mid, row in muts.items() if rid in row["kills"])
         const = constant_metrics(evs, rid)
         own_const = [c for c in const]
+        crit_rows = per_criterion.get(rid, {})
+        unkilled = sorted(k for k, row in crit_rows.items() if row["verdict"] == "criterion cannot fail")
         just = getattr(req, "mutation_justification", None)
         if v.evidence_status != PASS:
             verdict = "not passing on the shipped model"
-        elif killed_by and not own_const:
+        elif killed_by and not own_const and not unkilled:
             verdict = "killed"
+        elif killed_by and not own_const:
+            verdict = "criterion cannot fail"
         elif just:
             verdict = "justified"
         else:
             verdict = "evidence cannot fail"
         reqs[rid] = {"title": req.title, "nominal": v.evidence_status, "nominal_margin": None if v.margin is None else round(v.margin, 6),
                      "killed_by": killed_by, "justification": just, "constant_metrics": own_const,
+                     "criteria": crit_rows, "criteria_cannot_fail": unkilled,
                      "children": sorted(kids.get(rid, [])), "verdict": verdict}
     weak = sorted(r for r, row in reqs.items() if row["verdict"] in ("evidence cannot fail", "not passing on the shipped model"))
+    weak_criteria = sorted(f"{rid} {k}" for rid, row in reqs.items() for k in row["criteria_cannot_fail"])
     gaps = sorted(m for m, row in muts.items() if row["gap"])
-    return {"schema": "thsa-verify-mutation/1", "requirements": reqs, "mutants": muts,
+    n_crit = sum(len(row["criteria"]) for row in reqs.values())
+    return {"schema": "thsa-verify-mutation/2", "requirements": reqs, "mutants": muts,
             "summary": {"requirements": len(reqs), "killed": sum(r["verdict"] == "killed" for r in reqs.values()),
                         "justified": sum(r["verdict"] == "justified" for r in reqs.values()),
                         "cannot_fail": weak, "mutants": len(muts), "gaps": gaps,
+                        "criteria": n_crit,
+                        "criteria_killed": sum(c["verdict"] == "killed" for r in reqs.values() for c in r["criteria"].values()),
+                        "criteria_justified": sum(c["verdict"] == "justified" for r in reqs.values() for c in r["criteria"].values()),
+                        "criteria_cannot_fail": weak_criteria,
                         "equivalent": sorted(m for m, row in muts.items() if row["equivalent"]),
-                        "exit_status": 1 if (weak or gaps) else 0}}
+                        "exit_status": 1 if (weak or gaps or weak_criteria) else 0}}
 
 
 def mutation(checked: Checked, mutants: list[Mutant], *, only: list[str] | None = None, jobs: int | None = None,
-             nominal: Mapping | None = None, progress: Callable[[str], None] | None = None) -> dict:
+             nominal: Mapping | None = None, progress: Callable[[str], None] | None = None,
+             justified: Mapping[str, str] | None = None) -> dict:
     """Run the mutants on the selected requirements' cases and return the kill matrix."""
     kids = children_of(checked.requirements)
     selected = closure(set(only), kids) if only else {r.id for r in checked.requirements}
@@ -193,4 +255,8 @@ def mutation(checked: Checked, mutants: list[Mutant], *, only: list[str] | None 
         if missing:
             nominal = None  # not every case was run on the shipped model: run them all again here
     outcomes = run_outcomes(checked, mutants, ids, nominal=nominal, jobs=jobs, progress=progress)
-    return kill_matrix(checked, mutants, outcomes, set(only) if only else None)
+    if justified is None:
+        from thsa_verify.verification.mutation.catalogue import load_justified
+
+        justified = load_justified()
+    return kill_matrix(checked, mutants, outcomes, set(only) if only else None, justified)
