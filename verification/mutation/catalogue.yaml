@@ -109,6 +109,13 @@ mutants:
     fault: >-
       A leaking seal floods the no-back's dry friction disks with grease or hydraulic fluid: their friction falls to
       about a fifth (0.2 x mu_s, mu_c), below what it takes to hold the back-driving torque of the limit load.
+  - id: noback-disks-glazed
+    title: No-back friction disks glazed (0.25 x friction)
+    change: {scale: {noback.mu_s: 0.25, noback.mu_c: 0.25}}
+    fault: >-
+      Partly contaminated or glazed no-back friction disks: static and kinetic friction fall to a quarter, just
+      below what holds the back-driving torque of the limit load, so the surface creeps (about 10 um/s at 40 kN)
+      rather than running away as with the oiled disks: the hold drift is a graded figure, not 0 or a runaway.
   - id: lvdt-threshold-low
     title: Load path monitor threshold 60 % low
     change: {scale: {monitor.lvdt_threshold: 0.4}}
