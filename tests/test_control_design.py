@@ -34,3 +34,20 @@ def test_a_slower_loop_has_smaller_gains():
     fast = speed_loop(load_config("full"))
     slow = speed_loop(resolve("full", sets=["control.omega_c=30"]))
     assert slow.Kp < fast.Kp and slow.Ki < fast.Ki
+
+
+def test_the_margins_are_judged_with_frozen_gains_on_the_compliant_plant():
+    """Trust review finding 4: on the rigid design plant the phase margin is its own target (60 deg whatever the
+    inertia); with the gains frozen on the compliant plant a plant that differs from the one designed for moves it."""
+    from thsa_verify.model.params import resolve
+    from thsa_verify.verification.evidence.analyses import speed_loop_margins
+
+    shipped = speed_loop_margins(resolve("full"))
+    assert shipped["design_phase_margin_deg"] == pytest.approx(60.0, abs=1e-6)
+    assert 13.0 < shipped["axial_mode_hz"] < 16.0  # the THS mass on both disk-spring stacks
+    assert abs(shipped["phase_margin_deg"] - 60.0) < 2.0 and shipped["gain_margin_db"] > 30.0
+    heavy = speed_loop_margins(resolve("full", sets=["motor.J_m=1.8e-3"]))
+    assert heavy["design_phase_margin_deg"] == pytest.approx(60.0, abs=1e-6)  # re-designed: reads its target back
+    assert heavy["phase_margin_deg"] < 45.0  # the gains as loaded: fails PER-002
+    slow = speed_loop_margins(resolve("full", sets=["control.dt_ctrl=5e-4"]))
+    assert slow["gain_margin_db"] < shipped["gain_margin_db"] - 10.0

@@ -41,8 +41,31 @@ MAX_LATE_DETECTION_S = 10.0 # a sustained slow slip must be detected within this
 
 
 def speed_loop_margins(cfg: Config) -> dict:
+    """Margins of the speed loop (THSA-PER-002). ``design_*``: on the rigid plant the PI is placed on (the
+    phase margin there is the design target read back, a design value, not evidence); the evidence is the
+    loop with those gains frozen on the compliant plant (model.control_design.compliant_plant: the gear
+    mesh k_g, the screw-nut k_sn and the disk springs k_ds, whose axial mode is near 15 Hz)."""
+    from thsa_verify.model.control_design import compliant_margins
+    from thsa_verify.model.params import resolve
+
     d = speed_loop(cfg)
-    return {"phase_margin_deg": d.phase_margin_deg, "gain_margin_db": d.gain_margin_db, "crossover_rad_s": d.omega_c}
+    # The gains are frozen: designed once on the shipped parameters of this configuration (what is loaded
+    # into the EMCU), then run on this configuration's plant, so a plant parameter that differs from the
+    # one designed for moves the margins (speed_loop would re-design the PI for it and read 60 deg back).
+    shipped = speed_loop(resolve(cfg.path or cfg.name)) if (cfg.path or cfg.name) else d
+    scale = cfg.params["control.speed_gain_scale"].value if "control.speed_gain_scale" in cfg.params else 1.0
+    Kp, Ki = shipped.Kp * scale, shipped.Ki * scale
+    e = cfg.effective
+    n = e("motor.n_rotors")
+    c = compliant_margins(Kp, Ki, J_M=n * e("motor.J_m"), b_m=n * e("motor.f_v"), k_t=e("motor.k_t"),
+                          omega_i=e("control.omega_i"), T_s=e("control.dt_ctrl"), i_g=e("gearbox.i"),
+                          k_g=e("gearbox.k_g"), d_g=e("gearbox.d_g"), J_sc=e("screw.J_s") + e("noback.J_rw"),
+                          l2pi=e("screw.l_s") / (2.0 * np.pi), k_sn=e("screw.k_sn"), d_sn=e("screw.d_sn"),
+                          m_hs=e("ths.m_hs"), m_st=e("load_path.m_st"), k_lp=2.0 * e("load_path.k_ds"),
+                          d_lp=2.0 * e("load_path.d_ds"))
+    return {"phase_margin_deg": c.phase_margin_deg, "gain_margin_db": c.gain_margin_db, "crossover_rad_s": c.omega_c,
+            "design_phase_margin_deg": d.phase_margin_deg, "design_gain_margin_db": d.gain_margin_db,
+            "design_crossover_rad_s": d.omega_c, "axial_mode_hz": c.axial_mode_hz}
 
 
 def _simulate_jam(cfg: Config, force_N: float, dt: float, hold_s: float | None = None):

@@ -169,3 +169,13 @@ mutants:
       The EMCU flight software is loaded with the LVDT load path monitor inhibited (a ground-test configuration left
       in, or the threshold at its out-of-range default): a primary load path failure is never declared by it, and the
       surface moves on the secondary path's clearances unless another monitor freezes it.
+
+# Criteria no mutant of this catalogue should fail, each with the figures that say why (verify mutate lists
+# every other unfailed criterion as "criterion cannot fail").
+justified_criteria:
+  THSA-PER-002 gain_margin_db: >-
+    The loop's gain margin is 36.2 dB on the compliant plant with the gains as loaded (the 180 deg crossing lies
+    above the current loop and the EMCU delay), so only a loop gain about 65 x too high reaches the 6 dB limit. The
+    design faults that move it stay far from that (analysis-speed-loop-margins): speed gains x3 26.7 dB, a third
+    45.8 dB, the EMCU sample period x5 23.5 dB, a motor inertia a tenth of Table 2's 17.2 dB; the phase margin of the
+    same analysis is what the gain error speed-gain-third fails (41.1 deg of 45).
