@@ -140,3 +140,36 @@ def test_per_003s_text_states_the_pair_the_criterion_judges():
     (crit,) = item["criteria"]
     assert crit["metric"] == "load_path_damping_Ns_m" and "6.0e4 N*s/m" in item["text"] and crit["threshold"] == 6.0e4
     assert "each" not in item["text"].lower()   # the per-stack figure is the stack's component allocation (rationale)
+
+
+def test_a_case_field_fitted_to_a_table_is_listed_with_the_fitted_parameters():
+    """Trust review finding 5: the 5.1 load generator's lag (0.75 s) is fitted to Table 3's t_bf,l."""
+    from thsa_verify.verification.evidence.credibility import credibility
+
+    rows = {r["key"]: r for r in credibility()["calibrated"]}
+    row = rows["paper-5.1-triangular-load: load.delay_s"]
+    assert row["value"] == 0.75 and "t_bf,l" in row["against"] and row["method"] and row["uncertainty"]
+
+
+def test_a_stale_cross_table_is_suspect_in_the_results(tmp_path, monkeypatch):
+    """A cross-prediction table computed on another configuration is not this model's out-of-sample evidence:
+    results.json's credibility and summary count it as suspect (and the shipped table is current)."""
+    import json
+
+    from thsa_verify.verification.evidence import credibility as cred
+
+    assert cred.credibility()["suspect"] is False, "regenerate: python tools/calibrate.py --cross --write"
+    data = json.loads(cred.CROSS_FILE.read_text())
+    data["config_fingerprint"] = "0" * 16
+    stale = tmp_path / "cross.json"
+    stale.write_text(json.dumps(data))
+    monkeypatch.setattr(cred, "CROSS_FILE", stale)
+    c = cred.credibility()
+    assert c["suspect"] and "stale" in c["suspect_reasons"][0]
+    from thsa_verify.verification.evidence.evaluate import Evaluation
+    from thsa_verify.verification.evidence.runner import results_dict
+    from thsa_verify.verification.requirements.integrity import check
+
+    out = results_dict(Evaluation([], {}), check())
+    assert out["credibility"]["suspect"] and out["summary"]["suspect"] == 1
+    assert "stale" in out["summary"]["suspect_reasons"][0]

@@ -15,5 +15,7 @@ command: {shape: trapezoid, amplitude: -15.0, accel: 30.0, start_s: 1.0, hold_s:
 # t_bf,l of Table 3 (assumed, see tools/calibrate.py). A stand-in with no physical basis of its own: the
 # tolerance campaign draws it uniform [0, 1.5] s (verification/campaigns/tolerances.yaml), so no verdict rests on it.
 load: {shape: triangle, amplitude: 29000.0, period_s: 15.0, start_s: 1.0, delay_s: 0.75}
+calibrated:
+  load.delay_s: {unit: s, against: "Table 3 full-model row, t_bf,l (9.36 s)", method: "one-at-a-time sweep over 0, 0.5, 0.75, 1.0 s (tools/calibrate.py delay)", uncertainty: {range: "0 to 1.5 s", basis: "the tolerance campaign draws it uniform over that range, so no verdict rests on 0.75 s"}}
 faults: []
 verifies: [THSA-FUN-001, THSA-PER-001, THSA-SAF-004]

@@ -48,6 +48,7 @@ TOP_FIELDS = {
     "withs": "effects switched on", "hold_window_s": "[start, end] of the drift window", "verifies": "requirement ids",
     "analysis": "analysis name (kind: analysis)", "seed": "seed of a generated case", "generated_by": "provenance",
     "amplitude_mm_s": "command amplitude for normalising tracking errors",
+    "calibrated": "fields of this case fitted to a table: {field: {against, method, uncertainty}} (model credibility)",
 }
 SIM_REQUIRED = ("duration_s", "command", "load")
 ANALYSES = ("speed_loop_margins", "internal_jam_boundary", "braked_free_play_worn")
@@ -148,6 +149,7 @@ class CaseFile(_Strict):
     seed: Any = None
     generated_by: Any = None
     amplitude_mm_s: Number | None = None
+    calibrated: dict[str, dict[str, Any]] | None = None
 
 
 HINTS = {(): list(TOP_FIELDS), ("initial",): ["gap_fraction", "mesh"], ("initial", "gap_fraction"): ["upper", "lower"]}

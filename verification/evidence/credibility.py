@@ -52,5 +52,45 @@ def cross_prediction(config: str = "full") -> dict | None:
     return data
 
 
+def calibrated_case_fields(cases_dir: Path | None = None) -> list[dict]:
+    """Rows like :func:`calibrated_parameters` for the case fields a case declares ``calibrated:`` (a value
+    chosen to reproduce a table, e.g. the 5.1 load generator's lag fitted to Table 3's t_bf,l)."""
+    from thsa_verify.verification.evidence.cases import project_cases_dir
+
+    d = Path(cases_dir) if cases_dir is not None else project_cases_dir()
+    rows = []
+    for path in sorted(d.glob("*.yaml")):
+        try:
+            raw = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+        except (OSError, yaml.YAMLError):
+            continue  # verify check reports a bad case file; the credibility list does not
+        for fld, cal in sorted((raw.get("calibrated") or {}).items()) if isinstance(raw, dict) else ():
+            if not isinstance(cal, dict):
+                continue
+            node = raw
+            for part in fld.split("."):
+                node = node.get(part) if isinstance(node, dict) else None
+            rows.append({"key": f"{raw.get('id', path.stem)}: {fld}", "value": node, "unit": str(cal.get("unit", "")),
+                         "against": str(cal.get("against", "")), "method": str(cal.get("method", "")),
+                         "uncertainty": cal.get("uncertainty"), "source": "case", "file": path.name})
+    return rows
+
+
+def suspect_reasons(cred: dict) -> list[str]:
+    """Why the credibility evidence is not as stored: a cross-prediction table computed on another
+    configuration than the one the run uses (its out-of-sample figures are then not this model's)."""
+    x = cred.get("cross")
+    if x is None:
+        return ["credibility: no cross-prediction table (python tools/calibrate.py --cross --write)"]
+    if x.get("stale"):
+        return [f"credibility: calibration_cross.json is stale: computed on configuration "
+                f"{str(x.get('config_fingerprint'))[:12]}, not the current one; re-run python tools/calibrate.py --cross --write"]
+    return []
+
+
 def credibility(config: str = "full") -> dict:
-    return {"config": config, "calibrated": calibrated_parameters(config), "cross": cross_prediction(config)}
+    out = {"config": config, "calibrated": calibrated_parameters(config) + calibrated_case_fields(),
+           "cross": cross_prediction(config)}
+    out["suspect_reasons"] = suspect_reasons(out)
+    out["suspect"] = bool(out["suspect_reasons"])
+    return out

@@ -328,7 +328,11 @@ def results_dict(ev: Evaluation, checked: Checked, generated_at: str | None = No
 
         out["credibility"] = _finite(credibility())
     except Exception as exc:  # the report still renders; it says why the section is empty
-        out["credibility"] = {"error": f"{type(exc).__name__}: {exc}", "calibrated": [], "cross": None}
+        out["credibility"] = {"error": f"{type(exc).__name__}: {exc}", "calibrated": [], "cross": None,
+                              "suspect": True, "suspect_reasons": [f"credibility: could not be read ({exc})"]}
+    if out["credibility"].get("suspect"):  # a stale cross table is suspect evidence too (trust review finding 5)
+        summary["suspect"] += 1
+        summary["suspect_reasons"] = list(out["credibility"].get("suspect_reasons") or [])
     return out
 
 
