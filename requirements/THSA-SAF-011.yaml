@@ -12,9 +12,9 @@ rationale: >-
   RVDT / motor-speed discrepancy appear. At 15 mm/s that walk takes up to (2 b_pb + 2.3 mm) / 15 mm/s
   ~ 0.25 s. The jam monitor has two criteria on the RVDT and motor sensors; on every case of this item
   the position criterion (2 deg of motor / RVDT angle discrepancy, monitor.jam_angle_threshold) is the
-  one that detects, @D1@ before the speed criterion (10 r/min held for 0.02 s behind a 5 ms filter)
-  would (worst case @WC@: @T1@ s by position, @T2@ s by speed alone, measured with the
-  position criterion set out of reach; internal jam @I1@ s vs @I2@ s), so the speed persistence
+  one that detects, 12.8 ms before the speed criterion (10 r/min held for 0.02 s behind a 5 ms filter)
+  would (worst case jam-down-tension: 0.2985 s by position, 0.3113 s by speed alone, measured with the
+  position criterion set out of reach; internal jam 0.0047 s vs 0.0210 s), so the speed persistence
   never decides here (the jam-persistence-x10 mutant changes no figure) and the 0.4 s bound is not a
   bound on the monitor's latency, which is 5 to 25 ms of it: the mutant that removes both criteria
   (jam-monitor-inhibited) is what fails it. The walk ends when the thrust through the primary path reaches what the limiter lets

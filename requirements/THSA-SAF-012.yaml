@@ -60,23 +60,24 @@ verified_by:
   - internal-jam-screw-nut
   - analysis-internal-jam-boundary
 scope_decision:
-  - counterexample: "analysis-internal-jam-boundary: internal jams of 2031 N and 2070 N at 2.0 s (15 mm/s, 15 kN), not detected, slip the torque limiter 1.20 and 1.57 deg when the command stops"
+  - counterexample: "analysis-internal-jam-boundary: internal jams at 2.0 s (15 mm/s, 15 kN), not detected, that slip the torque limiter when the command stops: 2031 N and 2070 N by 1.20 and 1.57 deg at the former 185 N*m setting, 2188 N by 1.47 deg at 192 N*m"
     old: "... an internal jam too small to be detected shall be harmless (no torque-limiter slip, current within I_max, tracking kept)."
     new: "... shall be harmless (no torque-limiter slip while the trim runs or at rest, current within I_max, tracking kept); a single limiter slip when the drive stops, which ends within 0.1 s and stays below 2 deg (the jam monitor's position threshold), is admitted."
     reason: >-
-      The sweep had labelled these two magnitudes 'slow-slip' by projecting the slip of the last 0.5 s of the run to a
+      The sweep had labelled such magnitudes 'slow-slip' by projecting the slip of the last 0.5 s of the run to a
       detection within 10 s (trust review finding 2); that slip was the stop at the end of the command. Simulated (the
-      sweep's run now rests 1.5 s after the stop, and a 12 s run rests 6.5 s):
-      no slip while the trim runs (0.000 and 0.001 deg over the cruise), one slip of 1.20 / 1.57 deg within 0.1 s of the
-      stop, then none (0.000 deg over the rest), and no detection. Kept, not hidden: at the limiter setting that slip
-      dissipates 185 N*m x 0.027 rad = 5 J once (no heating), the RVDT sits after the limiter so no surface position is
-      lost, and the discrepancy it leaves stays on the jam monitor's position criterion, so when the trim starts again
-      the jam is detected and the surface frozen (the same jams with a second command 1 s after the stop: detected
-      0.058 / 0.042 s after the restart). The requirement's concern, a limiter that keeps slipping undetected, is still
-      judged with no allowance: a slip over the cruise or at rest is undetected-harmful, and a sustained slip is
-      simulated on until detection. The sweep reports stop_slip_jams and max_stop_slip_deg.
+      sweep's run now rests 1.5 s after the stop, and a 12 s run rests 6.5 s), at the 185 N*m setting: no slip while the
+      trim runs (0.000 and 0.001 deg over the cruise), one slip of 1.20 / 1.57 deg within 0.1 s of the stop, then none
+      (0.000 deg at rest), and no detection; at 192 N*m the sweep's one such magnitude, 2188 N, slips 1.47 deg (2031 and
+      2070 N now only 0.21 / 0.47 deg). Kept, not hidden: at the limiter setting that slip dissipates about 192 N*m x
+      0.026 rad = 5 J once (no heating), the RVDT sits after the limiter so no surface position is lost, and the
+      discrepancy it leaves stays on the jam monitor's position criterion, so when the trim starts again the jam is
+      detected and the surface frozen (the same jams with a second command 1 s after the stop: 2188 N detected 0.048 s
+      after the restart; 2031 / 2070 N 0.080 / 0.075 s). The requirement's concern, a limiter that keeps slipping
+      undetected, is still judged with no allowance: a slip over the cruise or at rest is undetected-harmful, and a
+      sustained slip is simulated on until detection. The sweep reports stop_slip_jams and max_stop_slip_deg.
 depends_on: [gearbox.T_tl, monitor.jam_angle_threshold]
-reviewed: "434c8a8013bdf7c7"
+reviewed: "f40f4dbd974d0782"
 exploration:
   strategy: fault
   duration_s: 5

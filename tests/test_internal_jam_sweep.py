@@ -13,12 +13,12 @@ def cfg():
 
 
 def test_the_slip_at_the_stop_is_measured_apart_from_the_cruise(cfg):
-    """2070 N was 'slow-slip' by projecting the stop's slip; simulated, the limiter holds through the cruise,
-    slips once at the stop (1.57 deg) and then holds at rest, and no monitor fires."""
+    """Such a jam was 'slow-slip' by projecting the stop's slip; simulated, the limiter holds through the cruise,
+    slips once at the stop (2188 N: 1.47 deg at the 192 N*m setting) and then holds at rest, and no monitor fires."""
     detail: dict = {}
-    assert analyses.classify_internal_jam(cfg, 2070.3125, detail=detail) == "stop-slip"
+    assert analyses.classify_internal_jam(cfg, 2187.5, detail=detail) == "stop-slip"
     assert detail["cruise"] <= analyses.SLIP_TOLERANCE_DEG and detail["rest"] <= analyses.SLIP_TOLERANCE_DEG
-    assert 1.4 < detail["stop"] < 1.8
+    assert 1.0 < detail["stop"] < analyses.STOP_SLIP_LIMIT_DEG
 
 
 def test_a_jam_below_the_stop_slip_is_harmless_and_a_large_one_detected(cfg):
@@ -28,9 +28,9 @@ def test_a_jam_below_the_stop_slip_is_harmless_and_a_large_one_detected(cfg):
 
 def test_a_stop_slip_past_the_position_threshold_is_harmful(cfg):
     """The scope decision admits a slip at the stop only below the jam monitor's 2 deg position threshold: with
-    the jam monitor inhibited, 2500 N slips 11.5 deg at the stop undetected, which is undetected-harmful."""
+    the jam monitor inhibited, 2500 N slips several degrees at the stop undetected, which is undetected-harmful."""
     blind = resolve("full", sets=["monitor.jam_angle_threshold=1000", "monitor.jam_speed_threshold=1000000"])
     detail: dict = {}
     assert analyses.classify_internal_jam(blind, 2500.0, detail=detail) == "undetected-harmful"
-    assert detail["stop"] > 10.0 and detail["cruise"] <= analyses.SLIP_TOLERANCE_DEG
+    assert detail["stop"] > analyses.STOP_SLIP_LIMIT_DEG and detail["cruise"] <= analyses.SLIP_TOLERANCE_DEG
     assert analyses.classify_internal_jam(cfg, 2500.0) == "detected"

@@ -138,9 +138,9 @@ mutants:
       fires later, and a jam is left to the speed criterion.
     equivalent: >-
       The jam monitor has two criteria on the same two sensors, and on every jam of the evidence the 2 deg position
-      criterion decides first; at 6 deg the speed criterion (10 r/min held 0.02 s) decides instead, 12.7 ms later on the
-      external jams and 9.8 ms later on the internal one (verify mutate figures: SAF-011 worst detection time 0.2928 ->
-      0.3055 s of 0.4 s, travel 4.297 -> 4.379 mm of 5.5 mm; SAF-012 0.0048 -> 0.0146 s of 0.2 s; the internal-jam sweep
+      criterion decides first; at 6 deg the speed criterion (10 r/min held 0.02 s) decides instead, 12.8 ms later on the
+      external jams and 9.9 ms later on the internal one (verify mutate figures: SAF-011 worst detection time 0.2985 ->
+      0.3113 s of 0.4 s, travel 4.383 -> 4.464 mm of 5.5 mm; SAF-012 0.0047 -> 0.0146 s of 0.2 s; the internal-jam sweep
       still finds no undetected-harmful magnitude). Every jam is still detected by the jam monitor within its bounds, so
       it violates no requirement's intent; the mutant jam-monitor-inhibited, which removes both criteria, is killed.
   - id: jam-persistence-x10
@@ -152,8 +152,8 @@ mutants:
     equivalent: >-
       The persistence belongs to the speed criterion only, and on every jam of the evidence the 2 deg position criterion
       decides first (THSA-SAF-011's rationale): every detection time and travel is unchanged to the last digit (SAF-011
-      worst 0.2928 s, 4.297 mm; SAF-012 0.0048 s), and no nominal run comes near the speed threshold (SAF-004: no false
-      alarm). With the position criterion removed as well the speed path alone detects 12.7 ms after it (SAF-011's
+      worst 0.2985 s, 4.383 mm; SAF-012 0.0047 s), and no nominal run comes near the speed threshold (SAF-004: no false
+      alarm). With the position criterion removed as well the speed path alone detects 12.8 ms after it (SAF-011's
       rationale), so a 0.2 s persistence would then matter; as a single fault it violates no requirement's intent.
   - id: jam-monitor-inhibited
     title: Jam monitor inhibited (neither criterion can fire)
