@@ -81,3 +81,17 @@ def test_a_malformed_fault_record_gets_one_clear_error_naming_the_field(record, 
 def test_did_you_mean_for_a_misspelt_fault_kind():
     with pytest.raises(InputError, match="did you mean 'external_jam'"):
         scenario(1, 0.0, [{"kind": "externel_jam", "time_s": 1.0}])
+
+
+def test_the_secondary_path_held_force_is_the_load_it_carries_not_the_impact_of_closing():
+    """After the primary path fails, the secondary path holds the surface: the force it carries while held is the
+    applied load (statics), whatever the impact when its clearance closed. With a tenth of the load, the peak
+    stays an impact figure; the held force drops with the load, so a weakened case cannot pass for one at 29 kN."""
+    case = load_case("paper-5.3-load-path-failure")
+    full = run_case(case).metrics
+    raw = {**case.raw, "load": {**case.raw["load"], "value": 2900.0}}
+    light = run_case(parse_case(raw, path=case.path)).metrics
+    assert full["secondary_path_held_force_N"] == pytest.approx(29000.0, rel=1e-3)
+    assert light["secondary_path_held_force_N"] == pytest.approx(2900.0, rel=1e-3)
+    assert full["secondary_path_peak_force_N"] > 29000.0 and light["secondary_path_peak_force_N"] > 2900.0
+    assert run_case(load_case("paper-5.2-triangular-speed")).metrics["secondary_path_held_force_N"] is None  # never frozen

@@ -131,6 +131,21 @@ def load_path_damping(res: SimResult, load: dict, skip_cycles: int = 3) -> float
     return energy / (math.pi * (2.0 * math.pi / period) * amp * amp)
 
 
+HOLD_SETTLE_S = 0.1  # the freeze's own transient (brakes engaged, clearance closed) left out of the held force
+
+
+def held_force(res: SimResult, channel: str) -> float | None:
+    """Smallest |force| in ``channel`` (N) while the surface is held frozen, from ``HOLD_SETTLE_S`` after
+    both brakes engaged to the end of the run: the load that path carries in the held state, which its
+    peak (the impact as a clearance closes) does not tell. None when the run never froze, or froze less
+    than ``HOLD_SETTLE_S`` before its end."""
+    frozen = np.flatnonzero(res["frozen"] > 0.5)
+    if not frozen.size:
+        return None
+    w = res.t >= res.t[frozen[0]] + HOLD_SETTLE_S - M.LOG_TIME_EPS_S
+    return float(np.min(np.abs(res[channel][w]))) if w.any() else None
+
+
 def simulation_metrics(case: Case, cfg: Config, res: SimResult) -> dict:
     amp = case.amplitude_mm_s
     s = res.summary
@@ -143,6 +158,7 @@ def simulation_metrics(case: Case, cfg: Config, res: SimResult) -> dict:
     out["torque_limiter_setting_Nm"] = _r(cfg.si("gearbox.T_tl"))
     out["torque_limiter_slip_deg"] = _r(math.degrees(s["slip_total"]))
     out["secondary_path_peak_force_N"] = _r(s["peak_F_sec"])
+    out["secondary_path_held_force_N"] = _r(held_force(res, "secondary_path_force_N"))
     out["primary_path_peak_force_N"] = _r(s["peak_F_prim"])
     out["max_lvdt_variation_mm"] = _r(s["max_lvdt"] * 1e3)
     out["max_speed_discrepancy_rpm"] = _r(s["max_disc"] * 60.0 / (2 * math.pi))

@@ -46,6 +46,7 @@ METRICS: dict[str, MetricInfo] = {m.name: m for m in [
     _m("reversal_lost_motion_mm", "mm", "float", "Peak-to-peak screw rotation as nut travel (RVDT angle x l_s / 2 pi) in a run with no trim commanded: the drive train's lost motion (pawl clearance, gear backlash) as the load reverses; none when a trim is commanded."),
     _m("load_path_damping_Ns_m", "N*s/m", "float", "Equivalent viscous damping of the primary load path from a sinusoidal load test with no trim: energy dissipated per cycle over pi omega X^2 (primary-path force against the screw's axial deflection); none for any other run."),
     _m("secondary_path_peak_force_N", "N", "float", "Largest magnitude of the force carried by the secondary load path."),
+    _m("secondary_path_held_force_N", "N", "float", "Smallest magnitude of the secondary load path's force while the surface is held frozen (from 0.1 s after both brakes engaged to the end of the run): the load it carries, not the impact of its clearance closing."),
     _m("primary_path_peak_force_N", "N", "float", "Largest magnitude of the force carried by the primary load path."),
     _m("max_lvdt_variation_mm", "mm", "float", "Largest secondary-path clearance variation seen by the LVDTs."),
     _m("max_speed_discrepancy_rpm", "rpm", "float", "Largest |RVDT speed - motor speed / i| seen by the jam monitor, screw side."),
