@@ -60,7 +60,7 @@ def test_a_planted_design_defect_fails_the_suite(tmp_path):
 
 def test_run_writes_every_artifact_and_verdicts_with_margins(full_run):
     proc, out = full_run
-    assert proc.returncode in (0, 1), proc.stderr[-2000:]
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]   # the shipped suite passes, unreviewed nothing
     assert "Traceback" not in proc.stderr
     res = json.loads((out / "results.json").read_text())
     reqs = {r["id"]: r for r in res["requirements"]}
