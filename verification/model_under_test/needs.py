@@ -61,6 +61,7 @@ METRIC_NEEDS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "peak_motor_torque_Nm": ((), ("peak_T_em",)), "peak_screw_torque_Nm": ((), ("peak_T_tl",)),
     "torque_limiter_setting_Nm": ((), ()), "torque_limiter_slip_deg": ((), ("slip_total",)),
     "secondary_path_peak_force_N": ((), ("peak_F_sec",)), "primary_path_peak_force_N": ((), ("peak_F_prim",)),
+    "secondary_path_held_force_N": (("frozen", "secondary_path_force_N"), ()),
     "max_lvdt_variation_mm": ((), ("max_lvdt",)), "max_speed_discrepancy_rpm": ((), ("max_disc",)),
     "max_hold_drift_um": (("nut_position_mm",), ()),
     "reversal_lost_motion_mm": (("speed_cmd_mm_s", "rvdt_speed_rpm"), ()),
