@@ -11,10 +11,13 @@ rationale: >-
   time to travel the clearance under load (about 7 ms at 29 kN) plus 0.05 s: 0.057 s in paper-5.3,
   inside 0.1 s. The failure is dormant-critical (the secondary path has no further redundancy), so the
   surface must be frozen at once; 0.1 mm is the same hold limit as for jams. The secondary path must
-  then carry the load: in the paper-5.3 case the applied load is a constant 29 kN tension, so the
-  force through the secondary path must reach at least 29 kN (the peak also holds the impact when the
-  tie-bar clearance closes); a secondary path that stays unloaded means the surface is held by
-  something the design does not count on.
+  then carry the limit load while the surface is held: in the paper-5.3 case the applied load is a
+  constant 29 kN tension, so the smallest force through the secondary path from 0.1 s after both
+  brakes engaged to the end of the run must be at least 95 % of 29 kN (27.55 kN; 5 % for what is left
+  of the freeze's transient and for the load measurement of a rig). A secondary path that carries less
+  means the surface is held by something the design does not count on, or the case no longer applies
+  the limit load. The path's peak force is not the criterion: it is the impact as the tie-bar clearance
+  closes (77.8 kN here, and 31 kN even with a tenth of the load), so it passed a weakened case.
 type: safety
 level: system
 method: test
@@ -37,9 +40,9 @@ criteria:
     op: "<="
     threshold: 0.1
     unit: mm
-  - metric: secondary_path_peak_force_N
+  - metric: secondary_path_held_force_N
     op: ">="
-    threshold: 29000.0
+    threshold: 27550.0
     unit: N
     cases:
       - paper-5.3-load-path-failure
@@ -59,4 +62,4 @@ criteria:
 verified_by:
   - paper-5.3-load-path-failure
 depends_on: [monitor.lvdt_threshold, monitor.lvdt_time_threshold, load_path.b_tb]
-reviewed: "c790abe9f8b3c531"
+reviewed: "bc043cd249993058"
