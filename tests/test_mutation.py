@@ -51,7 +51,7 @@ def test_kills_gaps_and_constant_metrics_on_fake_outcomes():
     checked = check()
     cases = ["paper-5.3-load-path-failure"] + [c for c in checked.by_id["THSA-SAF-006"].verified_by if c != "paper-5.3-load-path-failure"]
     good = {"detected": True, "monitor": "load_path", "detection_time_s": 0.05, "frozen": True, "post_freeze_drift_mm": 0.01,
-            "secondary_path_peak_force_N": 30000.0}
+            "secondary_path_peak_force_N": 30000.0, "secondary_path_held_force_N": 29000.0}
     # SAF-002's STL criteria (issue 15) are judged on monitor records: passing ones on every outcome
     stl = {c.key: {"status": "pass", "robustness": 1.0} for c in checked.by_id["THSA-SAF-002"].criteria
            if getattr(c, "compiled", None) is not None}
