@@ -70,13 +70,14 @@ def design_speed_pi(J_eq, b_eq, k_t, omega_i, T_s, omega_c, pm_deg) -> SpeedLoop
 
 
 @lru_cache(maxsize=256)
-def scaled_speed_pi(design: SpeedLoopDesign, scale: float, k_t, omega_i, T_s) -> SpeedLoopDesign:
+def scaled_speed_pi(design: SpeedLoopDesign, scale: float, k_t, omega_i, T_s, ki_scale: float = 1.0) -> SpeedLoopDesign:
     """The loop as implemented when the gains loaded into the EMCU are ``scale`` x the designed ones
-    (a gain scaling error): the same plant, Kp and Ki scaled, margins and crossover recomputed."""
+    (a gain scaling error), the integral gain a further ``ki_scale`` x (0: the integrator lost, e.g. clamped
+    by a wrong anti-windup limit): the same plant, margins and crossover recomputed."""
     import control
 
     P = plant(design.J_eq, design.b_eq, k_t, omega_i, T_s)
-    Kp, Ki = design.Kp * scale, design.Ki * scale
+    Kp, Ki = design.Kp * scale, design.Ki * scale * ki_scale
     L = control.tf([Kp, Ki], [1.0, 0.0]) * P
     gm, pm, _wcg, wcp = control.margin(L)
     gm_db = 20.0 * math.log10(gm) if np.isfinite(gm) and gm > 0 else math.inf

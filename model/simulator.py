@@ -37,9 +37,10 @@ def speed_loop(cfg: Config):
     design = design_speed_pi(J_eq, b_eq, e("motor.k_t"), e("control.omega_i"), e("control.dt_ctrl"),
                              e("control.omega_c"), cfg.params["control.pm_target"].value)
     scale = cfg.params["control.speed_gain_scale"].value if "control.speed_gain_scale" in cfg.params else 1.0
-    if scale == 1.0:
+    ki_scale = cfg.params["control.speed_integral_scale"].value if "control.speed_integral_scale" in cfg.params else 1.0
+    if scale == 1.0 and ki_scale == 1.0:
         return design
-    return scaled_speed_pi(design, scale, e("motor.k_t"), e("control.omega_i"), e("control.dt_ctrl"))
+    return scaled_speed_pi(design, scale, e("motor.k_t"), e("control.omega_i"), e("control.dt_ctrl"), ki_scale)
 
 
 def derived_values(p, dt: float, dt_ctrl: float, design) -> dict[str, float]:

@@ -54,7 +54,8 @@ def speed_loop_margins(cfg: Config) -> dict:
     # one designed for moves the margins (speed_loop would re-design the PI for it and read 60 deg back).
     shipped = speed_loop(resolve(cfg.path or cfg.name)) if (cfg.path or cfg.name) else d
     scale = cfg.params["control.speed_gain_scale"].value if "control.speed_gain_scale" in cfg.params else 1.0
-    Kp, Ki = shipped.Kp * scale, shipped.Ki * scale
+    ki_scale = cfg.params["control.speed_integral_scale"].value if "control.speed_integral_scale" in cfg.params else 1.0
+    Kp, Ki = shipped.Kp * scale, shipped.Ki * scale * ki_scale
     e = cfg.effective
     n = e("motor.n_rotors")
     c = compliant_margins(Kp, Ki, J_M=n * e("motor.J_m"), b_m=n * e("motor.f_v"), k_t=e("motor.k_t"),

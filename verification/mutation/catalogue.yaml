@@ -85,6 +85,13 @@ mutants:
     fault: >-
       The speed PI gains loaded into the EMCU are a third of the designed ones (a gain scaling error): the loop crosses
       over lower with the PI zero where it was, so it lags the command and loses phase margin.
+  - id: speed-integral-lost
+    title: Speed-loop integral action lost
+    change: {set: {control.speed_integral_scale: 0.0}}
+    fault: >-
+      The speed PI's integrator is clamped at zero (an anti-windup limit configured as 0, or the integral gain not
+      loaded): the loop is proportional only, so under load it holds a steady speed error proportional to the load
+      torque instead of driving it to zero, while its dynamics and margins barely change.
   - id: current-limit-low
     title: Drive current limit 40 % low
     change: {scale: {motor.I_max: 0.6}}
@@ -179,3 +186,11 @@ justified_criteria:
     design faults that move it stay far from that (analysis-speed-loop-margins): speed gains x3 26.7 dB, a third
     45.8 dB, the EMCU sample period x5 23.5 dB, a motor inertia a tenth of Table 2's 17.2 dB; the phase margin of the
     same analysis is what the gain error speed-gain-third fails (41.1 deg of 45).
+  THSA-SAF-005 peak_motor_torque_Nm: >-
+    Two independent protections hold the motor torque at a jam, and no single design fault defeats both: the torque
+    limiter slips first (5.18 N*m at the motor on the worst jam case, jam-up-compression; 5.77 N*m with the limiter
+    set 30 % high, limiter-high), and the current limit caps k_t * i at 5.7 N*m (limiter seized, gearbox.T_tl = 10 kN*m:
+    5.89 N*m at 15.5 A, the current loop's 3 % overshoot). The 6.27 N*m bound is exceeded only when both fail
+    (limiter seized and the current limit 30 % high: 7.55 N*m at 19.9 A, paper-5.3-jam), a double fault outside a
+    single-mutant catalogue. The criterion stays as the check of that double barrier (verify simulate paper-5.3-jam
+    --set gearbox.T_tl=10000 --set motor.I_max=19.5).
