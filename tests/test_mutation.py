@@ -77,11 +77,12 @@ def test_a_parents_own_criteria_need_their_own_kills(tmp_path):
     checked = check()
     cases = ["paper-5.3-load-path-failure"] + [c for c in checked.by_id["THSA-SAF-006"].verified_by if c != "paper-5.3-load-path-failure"]
     good = {"detected": True, "monitor": "load_path", "detection_time_s": 0.05, "frozen": True, "post_freeze_drift_mm": 0.01,
-            "secondary_path_peak_force_N": 30000.0}
+            "secondary_path_peak_force_N": 30000.0, "secondary_path_held_force_N": 29000.0}
     stl = {c.key: {"status": "pass", "robustness": 1.0} for c in checked.by_id["THSA-SAF-002"].criteria
            if getattr(c, "compiled", None) is not None}
     nominal = {c: _outcome(c, stl, brake_engage_skew_worst_s=0.0008, **good) for c in cases}
-    moved = dict(good, detection_time_s=0.06, post_freeze_drift_mm=0.02, secondary_path_peak_force_N=31000.0)
+    moved = dict(good, detection_time_s=0.06, post_freeze_drift_mm=0.02, secondary_path_peak_force_N=31000.0,
+                 secondary_path_held_force_N=29500.0)
     late = {c: _outcome(c, stl, brake_engage_skew_worst_s=0.0504, **moved) for c in cases}  # moves, fails nothing of its own
     blind = {c: _outcome(c, stl, brake_engage_skew_worst_s=0.0008, **dict(good, detected=False)) for c in cases}
     m_late, m_blind = Mutant("late", "t", "f"), Mutant("blind", "t", "f")
