@@ -40,4 +40,4 @@ mutation_justification: >-
   limit caps it at 9 A. A fault of the current loop itself (sensor gain) would be the mutant that kills it; the
   model has no current-sensor error yet.
 depends_on: [motor.I_max, gearbox.T_tl]
-reviewed: "13ff84bbcb8ff481"
+reviewed: "08948207bf9f3f2f"

@@ -74,7 +74,7 @@ scope_decision:
       reaching 46 %); the shaper does not follow them by design, so they were taken out of scope (commit 66e3fa3).
       The quadrant cases then still commanded 30 mm/s^2 ramps, outside the new scope: issue 11 moved them to 26 mm/s^2.
 depends_on: [control.a_cmd, control.omega_c, control.speed_gain_scale, load_path.d_ds]
-reviewed: "3be090f7d85758c1"
+reviewed: "43f5e4ffe12f2d78"
 exploration:
   strategy: tracking
   duration_s: [6, 10]

@@ -36,4 +36,4 @@ criteria:
     unit: dB
 verified_by:
   - analysis-speed-loop-margins
-reviewed: "9fa63dcf767dcc86"
+reviewed: "4d83b6c3435dd812"

@@ -56,4 +56,4 @@ model_evidence:
     mutant) can fail it. The pass says the shipped stand-in meets the specification, not that a stack does; the
     evidence that the minimum is enough is THSA-PER-001 over the admitted range (campaign tolerances), and the
     evidence that a stack meets it is this test on the real stack pair at acceptance.
-reviewed: "3fa518a556fc1774"
+reviewed: "320c4546339f3d7e"

@@ -74,4 +74,4 @@ scope_decision:
       time bound plus the brake response, applied at every speed, so the parent claimed more than its child; it now
       states SAF-011's bounds, a travel at every speed and the time on the 15 mm/s cases, and runs the counterexample
       as a case (1.18 mm of travel margin).
-reviewed: "8a6b177e10b92517"
+reviewed: "3bc02dadeb89ead7"

@@ -62,4 +62,4 @@ criteria:
 verified_by:
   - paper-5.3-load-path-failure
 depends_on: [monitor.lvdt_threshold, monitor.lvdt_time_threshold, load_path.b_tb]
-reviewed: "bc043cd249993058"
+reviewed: "8815389a1573a83c"

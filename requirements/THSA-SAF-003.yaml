@@ -58,7 +58,7 @@ scope_decision:
       (THSA-SAF-013, which runs this counterexample as a case); the domain still draws every sign, level and rate of a
       load history that keeps its sign.
 depends_on: [noback.clearance, noback.T_rw]   # the rationale quotes them (the take-up at a reversal)
-reviewed: "1b1fe729b9607811"
+reviewed: "af319b105c7bd471"
 exploration:
   strategy: hold
   load_reversals: false   # a reversal through zero before the hold is THSA-SAF-013's scope (scope decision above)

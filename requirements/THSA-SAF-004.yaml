@@ -54,7 +54,7 @@ verified_by:
   - track-up-compression
   - track-down-compression
 depends_on: [gearbox.T_tl, noback.mu_s, screw.f_c, load_path.b_tb, load_path.k_p_u, load_path.k_p_l, load_path.b_pb, monitor.jam_angle_threshold, monitor.jam_speed_threshold, monitor.lvdt_threshold]
-reviewed: "0df7ae26bc6bc2cb"
+reviewed: "cb6e9f640b55115e"
 exploration:
   strategy: nominal
   duration_s: [5, 10]

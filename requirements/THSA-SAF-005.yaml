@@ -40,4 +40,4 @@ verified_by:
   - jam-down-compression
   - internal-jam-screw-nut
 depends_on: [gearbox.T_tl, motor.k_t, motor.I_max]
-reviewed: "51ba89487806b93c"
+reviewed: "cf69a703e8d7235d"

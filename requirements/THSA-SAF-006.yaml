@@ -33,4 +33,4 @@ verified_by:
   - internal-jam-screw-nut
   - paper-5.3-load-path-failure
 depends_on: [brake.t_engage, brake.t_engage_backup, brake.t_engage_tol, control.ccdl_period]
-reviewed: 1512e02a2a047e61
+reviewed: "5ef9d14260bdcb87"

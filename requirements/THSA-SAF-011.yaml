@@ -76,7 +76,7 @@ scope_decision:
       monitor latency) with the 0.4 s kept for the 15 mm/s cases (commit 66e3fa3); the time bound is still explored,
       on the scope of those cases (15 mm/s, +/-20 kN).
 depends_on: [monitor.jam_speed_threshold, monitor.jam_time_threshold, monitor.jam_angle_threshold, monitor.lvdt_threshold, monitor.lvdt_time_threshold, gearbox.T_tl, load_path.b_tb, load_path.b_pb]
-reviewed: "5a5edd7e9e6b2575"
+reviewed: "34a508658183a096"
 exploration:
   strategy: fault
   duration_s: 5

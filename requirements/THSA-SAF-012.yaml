@@ -77,7 +77,7 @@ scope_decision:
       undetected, is still judged with no allowance: a slip over the cruise or at rest is undetected-harmful, and a
       sustained slip is simulated on until detection. The sweep reports stop_slip_jams and max_stop_slip_deg.
 depends_on: [gearbox.T_tl, monitor.jam_angle_threshold]
-reviewed: "f40f4dbd974d0782"
+reviewed: "731c48cffd80b461"
 exploration:
   strategy: fault
   duration_s: 5

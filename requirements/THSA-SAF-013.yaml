@@ -59,4 +59,4 @@ verified_by:
   - freeplay-noback-compression-to-tension
   - freeplay-noback-slow-take-up
 depends_on: [noback.clearance, gearbox.backlash, gearbox.backlash_wear_limit, noback.T_rw, gearbox.k_g, screw.b_sn]   # the rationale quotes the clearance, the freewheel friction and the braked build-up
-reviewed: "e35327a976955af7"
+reviewed: "0f46bbf8a21db714"

@@ -136,7 +136,9 @@ def test_fault_strategy_needs_kinds_and_a_time_band_that_leaves_room_to_freeze(t
         domain_of(req)
 
 
-def test_an_exploration_block_is_not_normative_content_and_leaves_the_review_stamp(tmp_path):
+def test_an_exploration_block_is_normative_content_so_dropping_it_makes_the_item_suspect(tmp_path):
+    """Where an item is explored is part of its verification: removing (or thinning) the exploration is a
+    narrowing of the evidence that must be reviewed, so it changes the stamp (it used to leave it)."""
     from thsa_verify.verification.requirements.fingerprint import review_stamp
 
     shipped = next(r for r in load_requirements().requirements if r.id == "THSA-SAF-003")
@@ -147,4 +149,4 @@ def test_an_exploration_block_is_not_normative_content_and_leaves_the_review_sta
     (d / "THSA-SAF-003.yaml").write_text(text.split("\nexploration:\n")[0] + "\n")
     (bare,) = load_requirements(d).requirements
     assert bare.explore is None and shipped.explore is not None
-    assert review_stamp(bare) == review_stamp(shipped) == shipped.reviewed
+    assert review_stamp(shipped) == shipped.reviewed and review_stamp(bare) != shipped.reviewed

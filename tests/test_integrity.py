@@ -90,7 +90,7 @@ def test_editing_normative_content_makes_the_item_and_its_links_suspect(tmp_path
     checked = check(tmp_path, cases=cases)
     assert msgs(checked) == []
     assert set(checked.suspects) == {"THSA-SAF-001", "THSA-SAF-011"}
-    assert "changed (text, criteria or links)" in checked.suspects["THSA-SAF-001"][0]
+    assert "changed (text, criteria, links" in checked.suspects["THSA-SAF-001"][0]
     assert "link to parent 'THSA-SAF-001' is suspect" in checked.suspects["THSA-SAF-011"][0]
     assert any("suspect" in m for m in msgs(checked, "warning"))
 
@@ -181,3 +181,34 @@ def test_one_bad_case_file_is_one_error_and_the_other_cases_still_load(tmp_path)
     assert [(p.code, Path(p.path).name) for p in errors] == [("bad-case", "paper-5.3-jam.yaml")]
     assert errors[0].line is not None and str(bad) not in errors[0].message   # the location is printed once
     assert len(checked.cases) == len(list(cases.glob("*.yaml"))) - 1
+
+
+def test_weakening_a_linked_case_or_the_exploration_makes_the_item_suspect(tmp_path, monkeypatch):
+    """The review found the load-path failure case cut from 29 kN to 2.9 kN with SAF-002 still reviewed and
+    green. A stamp covers what the evidence runs: a case's scenario and the item's exploration domain; a
+    case's title is not normative."""
+    import shutil
+
+    root = Path(__file__).resolve().parents[1]
+    shutil.copytree(root / "requirements", tmp_path / "requirements")
+    shutil.copytree(root / "verification" / "cases", tmp_path / "cases")
+    (tmp_path / "thsa-verify.toml").write_text('[project]\nname = "t"\nrequirements = "requirements"\ncases = "cases"\n')
+    monkeypatch.setenv("THSA_VERIFY_PROJECT", str(tmp_path))
+    req = tmp_path / "requirements"
+    stamp_all(req)
+    assert check(req, tmp_path / "cases").suspects == {}
+    case = tmp_path / "cases" / "paper-5.3-load-path-failure.yaml"
+    text = case.read_text()
+    case.write_text(text.replace("title:", "title: (retitled)", 1))
+    assert check(req, tmp_path / "cases").suspects == {}                       # a title says nothing of the run
+    assert "value: 29000.0" in text
+    case.write_text(text.replace("value: 29000.0", "value: 2900.0", 1))
+    suspects = check(req, tmp_path / "cases").suspects
+    assert "THSA-SAF-002" in suspects and "linked case's scenario" in suspects["THSA-SAF-002"][0]
+    case.write_text(text)
+    assert check(req, tmp_path / "cases").suspects == {}
+    item = req / "THSA-SAF-003.yaml"
+    y = item.read_text()
+    assert "examples: {ci: 30, deep: 2000}" in y
+    item.write_text(y.replace("examples: {ci: 30, deep: 2000}", "examples: {ci: 3, deep: 20}"))
+    assert "THSA-SAF-003" in check(req, tmp_path / "cases").suspects          # a thinner exploration is reviewed

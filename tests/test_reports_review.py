@@ -54,7 +54,7 @@ def test_without_a_record_the_reviewed_version_comes_from_git_history(tmp_path):
     subprocess.run(git + ["add", "."], check=True)
     subprocess.run(git + ["commit", "-q", "-m", "reviewed items"], check=True)
     req = _item(d, "THSA-SAF-011")
-    req.path.write_text(req.path.read_text().replace("within 0.4 s", "within 0.5 s"))
+    req.path.write_text(req.path.read_text().replace("within 0.4 s", "within 0.5 s", 1))  # the text, not the scope decision
     info = review_info(_item(d, "THSA-SAF-011"))
     assert info["changed"] and info["by"] is None and info["diff_source"].startswith("git commit ")
     (row,) = info["diff"]

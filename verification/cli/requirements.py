@@ -77,7 +77,8 @@ def register(sub) -> None:
     p = sub.add_parser("review", help="record a review: re-stamp items (only their 'reviewed:' line) and log reviewer and date",
                        description="After reviewing an item (typically a suspect one), record it: the item's 'reviewed:' "
                                    "line gets the stamp of its current normative content (text, criteria, links, "
-                                   "justification); every other byte of the file stays. The reviewer, the UTC date and "
+                                   "justification, depends_on parameters, exploration domain, scope decisions and the "
+                                   "linked cases' scenarios); every other byte of the file stays. The reviewer, the UTC date and "
                                    "the reviewed content go to reviews/ID.json beside the item, so a later change shows "
                                    "as a diff against what was reviewed.",
                        epilog="example: verify review THSA-SAF-011 --by 'A. Reviewer'", formatter_class=Help)

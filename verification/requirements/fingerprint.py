@@ -1,8 +1,10 @@
 """Fingerprints: review stamps of requirement items and evidence fingerprints of verdicts.
 
 A review stamp hashes an item's *normative* content only: its text, criteria, links (parents and
-verified_by) and justification. Editing the title or the rationale does not make an item suspect;
-changing what it demands, or what it is traced to, does.
+verified_by), justification, the parameters its thresholds rest on (depends_on), its exploration domain
+and scope decisions, and the definitions of the cases it is verified on. Editing the title or the
+rationale does not make an item suspect; changing what it demands, what it is traced to, or what that
+evidence runs, does.
 """
 from __future__ import annotations
 
@@ -46,6 +48,40 @@ def parameter_values(keys: tuple[str, ...]) -> dict:
     return out
 
 
+UNSTAMPED_CASE_KEYS = ("title", "description")   # what a case says about itself, not what it runs
+
+
+_CASE_FP: dict = {}   # (path, mtime) -> fingerprint: items share cases, and the stamp is checked often
+
+
+def case_definitions(ids) -> dict:
+    """{case id: fingerprint of what the case runs (its definition less its title), None when it cannot be
+    read}: a change of the scenario an item is verified on (a lighter load, a later fault, a shorter run)
+    changes the item's stamp, so weakened evidence turns the item suspect until it is reviewed."""
+    try:
+        from thsa_verify.verification.errors import InputError
+        from thsa_verify.verification.evidence.cases import load_case, project_cases_dir
+    except ImportError:  # the requirement side without the case loader: the item alone
+        return {}
+    out: dict = {}
+    d = project_cases_dir()
+    for cid in sorted(set(ids)):
+        path = d / f"{cid}.yaml"
+        try:
+            key = (str(path), path.stat().st_mtime_ns)
+        except OSError:
+            out[cid] = None
+            continue
+        if key not in _CASE_FP:
+            try:
+                raw = load_case(cid).raw
+                _CASE_FP[key] = digest({k: v for k, v in raw.items() if k not in UNSTAMPED_CASE_KEYS}, STAMP_LENGTH)
+            except InputError:
+                _CASE_FP[key] = None
+        out[cid] = _CASE_FP[key]
+    return out
+
+
 def normative_content(req: Requirement) -> dict:
     j = req.justification
     out = {
@@ -63,6 +99,13 @@ def normative_content(req: Requirement) -> dict:
         out["mutation_justification"] = req.mutation_justification
     if getattr(req, "model_evidence", None):
         out["model_evidence"] = req.model_evidence
+    # What the evidence is run on, and where it is explored: a narrowed exploration domain, a scope decision
+    # or a case's changed scenario is a change of the verification, reviewed like one of the item's text.
+    out["cases"] = case_definitions(list(req.verified_by) + [cid for c in req.criteria for cid in (c.cases or ())])
+    if getattr(req, "explore", None):
+        out["exploration"] = req.explore
+    if getattr(req, "scope_decisions", ()):
+        out["scope_decisions"] = [dict(d) if isinstance(d, dict) else d for d in req.scope_decisions]
     return out
 
 

@@ -180,7 +180,7 @@ def suspect_items(reqs: list[Requirement]) -> dict[str, list[str]]:
         if r.reviewed is None:
             changed[r.id] = "was never reviewed (no 'reviewed' stamp)"
         elif r.reviewed != review_stamp(r):
-            changed[r.id] = "changed (text, criteria or links) since its review stamp"
+            changed[r.id] = "changed (text, criteria, links, exploration or a linked case's scenario) since its review stamp"
     out: dict[str, list[str]] = {rid: [f"'{rid}' {why} (`verify review {rid}`)"] for rid, why in changed.items()}
     kids = children_of(reqs)
     for r in reqs:
