@@ -47,15 +47,21 @@ def _outcome(cid, stl=None, **metrics):
     return CaseOutcome(cid, "ran", metrics=metrics, stl=dict(stl or {}))
 
 
-def test_kills_gaps_and_constant_metrics_on_fake_outcomes():
+def _saf002_world():
+    """The checked shipped items, SAF-002's and SAF-006's cases, passing SAF-002 metrics and STL records (SAF-002's
+    STL criteria, issue 15, are judged on monitor records), and the nominal outcomes built from them."""
     checked = check()
     cases = ["paper-5.3-load-path-failure"] + [c for c in checked.by_id["THSA-SAF-006"].verified_by if c != "paper-5.3-load-path-failure"]
     good = {"detected": True, "monitor": "load_path", "detection_time_s": 0.05, "frozen": True, "post_freeze_drift_mm": 0.01,
             "secondary_path_peak_force_N": 30000.0, "secondary_path_held_force_N": 29000.0}
-    # SAF-002's STL criteria (issue 15) are judged on monitor records: passing ones on every outcome
     stl = {c.key: {"status": "pass", "robustness": 1.0} for c in checked.by_id["THSA-SAF-002"].criteria
            if getattr(c, "compiled", None) is not None}
     nominal = {c: _outcome(c, stl, brake_engage_skew_worst_s=0.0008, **good) for c in cases}
+    return checked, cases, good, stl, nominal
+
+
+def test_kills_gaps_and_constant_metrics_on_fake_outcomes():
+    checked, cases, good, stl, nominal = _saf002_world()
     late = {c: _outcome(c, stl, brake_engage_skew_worst_s=0.0504, **good) for c in cases}
     m_late, m_none = Mutant("late", "t", "f"), Mutant("none", "t", "f")
     res = kill_matrix(checked, [m_late, m_none], {NOMINAL: nominal, "late": late, "none": dict(nominal)},
@@ -74,13 +80,7 @@ def test_kills_gaps_and_constant_metrics_on_fake_outcomes():
 def test_a_parents_own_criteria_need_their_own_kills(tmp_path):
     """Finding 3 of the trust review: SAF-002 killed only through its child SAF-006 still has own criteria no
     mutant fails; they are listed per criterion and the run is not adequate until each is killed or justified."""
-    checked = check()
-    cases = ["paper-5.3-load-path-failure"] + [c for c in checked.by_id["THSA-SAF-006"].verified_by if c != "paper-5.3-load-path-failure"]
-    good = {"detected": True, "monitor": "load_path", "detection_time_s": 0.05, "frozen": True, "post_freeze_drift_mm": 0.01,
-            "secondary_path_peak_force_N": 30000.0, "secondary_path_held_force_N": 29000.0}
-    stl = {c.key: {"status": "pass", "robustness": 1.0} for c in checked.by_id["THSA-SAF-002"].criteria
-           if getattr(c, "compiled", None) is not None}
-    nominal = {c: _outcome(c, stl, brake_engage_skew_worst_s=0.0008, **good) for c in cases}
+    checked, cases, good, stl, nominal = _saf002_world()
     moved = dict(good, detection_time_s=0.06, post_freeze_drift_mm=0.02, secondary_path_peak_force_N=31000.0,
                  secondary_path_held_force_N=29500.0)
     late = {c: _outcome(c, stl, brake_engage_skew_worst_s=0.0504, **moved) for c in cases}  # moves, fails nothing of its own
