@@ -256,8 +256,8 @@ def _state_from(v: D.Verdict, members: list[str]) -> ModelState:
     return ModelState(list(v.specs), list(fit.theta), fit.beta, members, fit.ssr, J)
 
 
-def select(eng, noise, cands, state0, seed, wins, n_rep):
-    v1 = evaluate_step(eng, noise, state0, cands, 1, seed, wins, n_rep)
+def select(eng, noise, cands, state0, seed, wins, n_rep, starts=None):
+    v1 = evaluate_step(eng, noise, state0, cands, 1, seed, wins, n_rep, starts=starts)
     verdicts = list(v1)
     acc = sorted([v for v in v1 if v.accepted], key=lambda v: -v.delta_bic)
     if not acc:
@@ -286,6 +286,20 @@ def select(eng, noise, cands, state0, seed, wins, n_rep):
             other.ambiguous_with.append(best.candidate.id)
             causes.append(other)
     return verdicts, causes, state
+
+
+RESCUE_CANDIDATES = 2   # near misses refined and started again when the selection names nothing
+
+
+def near_misses(verdicts: list) -> list:
+    """Step-1 candidates that pass every test but the cross-validation: significant, in their own signature
+    windows, away from their bounds and excluding the no-effect value. Their fit may have stopped in a
+    local minimum the calibration shares with them (a drawn rig's load-path backlash of 0.518 mm fitted at
+    0.084 mm, its held-out figure then worse than none), which refine_selected's starts and ladder leave;
+    they were given only to the selected cause. The best RESCUE_CANDIDATES by BIC gain."""
+    out = [v for v in verdicts if v.step == 1 and not v.accepted and v.significant and v.away_from_bounds
+           and v.excludes_no_effect and v.signature.get("matches", False) and v.fit[1] is not None]
+    return sorted(out, key=lambda v: -v.delta_bic)[:RESCUE_CANDIDATES]
 
 
 def refine_selected(eng: Engine, noise: NoiseModel, cal: Calibration, robust: ModelState, sel: ModelState) -> ModelState:
@@ -684,6 +698,19 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
         state0 = polish(eng, noise, state, 4)
         t_cal = time.perf_counter()
         verdicts, causes, final = select(eng, noise, cands, state0, seed, wins, n_rep)
+        if not causes:
+            # near misses: refined as a selected cause would be (calibration re-fitted with the effect in), then
+            # the selection run again from that calibration, the candidate also started from its refined value
+            for v in near_misses(verdicts):
+                cid = v.candidate.id
+                refined = refine_selected(eng, noise, cal, state, _state_from(v, [cid]))
+                again, causes, final = select(eng, noise, cands, _without(refined, cid), seed, wins, n_rep,
+                                              starts={cid: [dict(refined.assign[cid])]})
+                if causes:
+                    verdicts = verdicts + again
+                    break
+            else:
+                final = state0
         final_noise = noise
         if causes:
             final = refine_selected(eng, noise, cal, state, final)
