@@ -24,8 +24,10 @@ POSITIVE_KEYS = {
     "screw.v_slide", "noback.omega_st", "noback.T_block", "control.dt_ctrl", "control.pm_target", "control.a_cmd",
     "control.ccdl_period", "monitor.speed_filter_tau", "brake.T_POB", "dt", "log_dt",
 }
-UPPER = {"gearbox.eta": (1.0, "an efficiency is at most 1"), "screw.beta": (90.0, "a contact angle is below 90 deg"),
-         "control.pm_target": (90.0, "a PI loop's phase margin is below 90 deg")}
+# key -> (bound, whether the bound itself is admitted, why)
+UPPER = {"gearbox.eta": (1.0, True, "an efficiency is at most 1"),
+         "screw.beta": (90.0, False, "a contact angle is below 90 deg"),
+         "control.pm_target": (90.0, False, "a PI loop's phase margin is below 90 deg")}
 LOWER = {"gearbox.breakout_ratio": (1.0, "the breakout torque is at least the slip torque"),
          "motor.n_rotors": (1.0, "at least one rotor")}
 
@@ -39,9 +41,10 @@ def domain_problem(key: str, value: float, unit: str) -> str | None:
         return f"must be > 0 ({unit}); got {value:g}"
     if value < 0:
         return f"must be >= 0 ({unit}); got {value:g}"
-    if key in UPPER and not value < UPPER[key][0] + (1e-12 if key == "gearbox.eta" else 0.0):
-        bound, why = UPPER[key]
-        return f"must be {'<=' if key == 'gearbox.eta' else '<'} {bound:g} ({why}); got {value:g}"
+    if key in UPPER:
+        bound, closed, why = UPPER[key]
+        if value > bound or (value == bound and not closed):
+            return f"must be {'<=' if closed else '<'} {bound:g} ({why}); got {value:g}"
     if key in LOWER and value < LOWER[key][0]:
         bound, why = LOWER[key]
         return f"must be >= {bound:g} ({why}); got {value:g}"

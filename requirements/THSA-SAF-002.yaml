@@ -17,7 +17,8 @@ rationale: >-
   of the freeze's transient and for the load measurement of a rig). A secondary path that carries less
   means the surface is held by something the design does not count on, or the case no longer applies
   the limit load. The path's peak force is not the criterion: it is the impact as the tie-bar clearance
-  closes (77.8 kN here, and 31 kN even with a tenth of the load), so it passed a weakened case.
+  closes (97.5 kN here with the 3.2 mm tie bar, and 37.1 kN even with a tenth of the load), so it passed a
+  weakened case.
 type: safety
 level: system
 method: test

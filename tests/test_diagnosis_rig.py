@@ -143,3 +143,26 @@ def test_unexplained_discrepancy_is_reported_where_no_candidate_can_explain_it(t
     assert un is not None and un["noise_units"] > un["limit"]
     assert result["headline"].count("Unexplained discrepancy") == 1 and "noise units" in result["headline"]
     assert un["channel_noise_units"]["motor_current_A"] > un["limit"]
+
+
+@pytest.mark.slow
+def test_a_near_miss_stuck_in_a_local_minimum_is_refined_and_named():
+    """Bench seed 1000, record 22 (tools/bench_diagnose_rig.py): b_pb 0.518 mm hidden in 25 s. The screening fit
+    stopped at 0.084 mm with a simulated CV of -0.02 and nothing was named, although the candidate was significant
+    and 99 % in its load-reversal windows. Refined as a selected cause (pipeline.near_misses), it is named near its
+    true value. ~90 s."""
+    import tempfile
+
+    from thsa_verify.model.params import resolve
+    from thsa_verify.verification.diagnosis.data import read_measured
+    from thsa_verify.verification.diagnosis.pipeline import diagnose as run_diagnosis
+
+    rng = np.random.default_rng(1000 + 21)
+    case = excitation_case(int(rng.integers(1_000_000)), 25.0)
+    d = draw_rig(rng, "load_path_backlash")
+    with tempfile.TemporaryDirectory() as tmp:
+        m = read_measured(record(case, d, rng, Path(tmp) / "rig.csv"))
+    true = d.hidden[1]["b_pb_mm"]
+    dg = run_diagnosis(m, resolve("baseline"), seed=21, jobs=2)
+    assert [v.candidate.id for v in dg.causes][:1] == ["load_path_backlash"]
+    assert abs(dg.causes[0].parameters["b_pb_mm"] - true) <= 0.1 * true

@@ -60,7 +60,7 @@ def case_definitions(ids) -> dict:
     changes the item's stamp, so weakened evidence turns the item suspect until it is reviewed."""
     try:
         from thsa_verify.verification.errors import InputError
-        from thsa_verify.verification.evidence.cases import load_case, project_cases_dir
+        from thsa_verify.verification.evidence.cases import project_cases_dir, read_case_file
     except ImportError:  # the requirement side without the case loader: the item alone
         return {}
     out: dict = {}
@@ -74,8 +74,8 @@ def case_definitions(ids) -> dict:
             continue
         if key not in _CASE_FP:
             try:
-                raw = load_case(cid).raw
-                _CASE_FP[key] = digest({k: v for k, v in raw.items() if k not in UNSTAMPED_CASE_KEYS}, STAMP_LENGTH)
+                raw = read_case_file(path).raw
+                _CASE_FP[key] = case_definition_fingerprint({k: v for k, v in raw.items() if k not in UNSTAMPED_CASE_KEYS})
             except InputError:
                 _CASE_FP[key] = None
         out[cid] = _CASE_FP[key]
