@@ -59,10 +59,6 @@ class Candidate:
 # (model/effects.py: an effect with ``diagnose=None`` cannot show in the records and is no candidate).
 GRIDS = {p.name: p.grid for e in REGISTRY if e.diagnose is not None for p in e.parameters}
 SIGNATURES = {e.id: tuple(e.diagnose) for e in REGISTRY if e.diagnose is not None}
-# Coulomb friction proportional to the load also shows where it flips with the sliding direction (speed
-# reversals under load), which an efficiency error, fitted by the calibration, does not do at that instant.
-if "screw_nut_friction" in SIGNATURES and "speed_reversal" not in SIGNATURES["screw_nut_friction"]:
-    SIGNATURES["screw_nut_friction"] = SIGNATURES["screw_nut_friction"] + ("speed_reversal",)
 PHYSICS = {e.id: e.doc for e in REGISTRY if e.diagnose is not None}
 # Pairs an engineer could mistake for one another: told apart by the data or reported as ambiguous.
 CONFUSABLE = [
