@@ -94,12 +94,16 @@ REGISTRY: tuple[Effect, ...] = (
         (EffectParameter("f_c", "screw.f_c", "-", (0.0, 0.05), 0.0,
                          (0.0001, 0.0002, 0.0005, 0.001, 0.002, 0.003, 0.0045, 0.006, 0.008, 0.01, 0.013, 0.017,
                           0.022, 0.03, 0.04, 0.05)),),
-        # Where a Coulomb friction proportional to the axial load shows: under load in either power-flow
-        # phase (aiding / opposing), where it flips with the sliding direction (speed reversals under load:
-        # an efficiency error, which the calibration fits, does not flip there at that instant), and in slow
-        # motion under load, where it is speed-independent while the motor's viscous and inertial torques
-        # vanish (bench seed 1000 record 24: f_c 0.0169 hidden, 44 % of the fit's gain in low_speed windows
-        # at a mean |F| of 19.5 kN, so the candidate was suspect and nothing was named).
+        # Where a Coulomb friction proportional to the axial load acts: wherever the nut slides under load,
+        # whatever the speed. In either power-flow phase (aiding / opposing), where it flips with the sliding
+        # direction (speed reversals; the gear efficiency's power-flow switch flips there too), and in slow
+        # motion (low_speed: outside the reversals, with no load condition of its own; on the excitation
+        # records it is under load, mean |F| 19.5 kN), where the motor's viscous and inertial torques vanish.
+        # Found on bench seed 1000 record 24 (f_c 0.0169 hidden: 44 % of the fit's gain in low_speed windows,
+        # so it was suspect and nothing was named); the bench is scored on other seeds. On a loaded excitation
+        # these windows cover nearly the whole record: the signature cannot localise this candidate there
+        # (decision.LOCALISABLE_MAX_SHARE; the report says "not localised"), its naming rests on the
+        # statistical tests. A record with long low-load phases would localise it.
         ("aiding_high_load", "opposing_high_load", "speed_reversal", "low_speed"),
     ),
     Effect(

@@ -200,6 +200,20 @@ def test_signature_matches_only_when_the_removed_error_lies_in_the_expected_wind
     improvement[120:180] = 1.0
     assert D.signature_match(improvement, wins, ("speed_reversal",))["matches"]
     assert not D.signature_match(improvement, wins, ("steady",))["matches"]
+    assert D.signature_match(improvement, wins, ("speed_reversal",))["localisable"]
+
+
+def test_windows_that_cover_most_of_the_record_match_any_gain_and_are_reported_as_not_localising_it():
+    n = 1000
+    wins = {k: np.zeros(n, bool) for k in ("speed_reversal", "steady")}
+    wins["speed_reversal"][:900] = True
+    uniform = np.ones(n)
+    sig = D.signature_match(uniform, wins, ("speed_reversal",))
+    assert sig["matches"] and not sig["localisable"] and sig["time_share"] == pytest.approx(0.9)
+    # a gain entirely in the last tenth still fails: the test is weak there, not void
+    tail = np.zeros(n)
+    tail[900:] = 1.0
+    assert not D.signature_match(tail, wins, ("speed_reversal",))["matches"]
 
 
 def test_diagnosis_report_is_self_contained_and_escapes_what_it_shows():

@@ -13,8 +13,10 @@ PHYSICAL = ("noback_rotary_backlash", "load_path_backlash", "noback_stribeck", "
 def diagnose(capsys, path, *extra) -> dict:
     status = main(["diagnose", str(path), "--json", "--seed", "3", *extra])
     out = capsys.readouterr()
-    assert status == 0, out.err
-    return json.loads(out.out)
+    result = json.loads(out.out)
+    # explained: 0; a discrepancy left above the noise level: 3 (verify diagnose --help)
+    assert status == (3 if result["unexplained"] else 0), (status, out.err, result["headline"])
+    return result
 
 
 def physical(result: dict) -> list[dict]:

@@ -11,6 +11,10 @@ from thsa_verify.model.params import ConfigError, load_config
 
 from thsa_verify.verification.diagnosis.candidates import known_ids
 from thsa_verify.verification.errors import InputError
+from thsa_verify.verification.evidence.evaluate import EXIT, INCONCLUSIVE, PASS
+
+# A record whose discrepancy stays above the noise level is not a clean result: a script must tell it apart.
+EXIT_EXPLAINED, EXIT_UNEXPLAINED = EXIT[PASS], EXIT[INCONCLUSIVE]
 
 
 def register(sub) -> None:
@@ -24,7 +28,10 @@ def register(sub) -> None:
                                    "motor_current_A; optional: nut_position_mm, motor_speed_rpm, lvdt_secondary_mm, "
                                    "ratchet_upper_blocked, ratchet_lower_blocked. Signs: trim up positive, tensile load "
                                    "positive, motor current positive when it drives the trim downward. "
-                                   "`verify simulate CASE --csv FILE` writes this format.",
+                                   "`verify simulate CASE --csv FILE` writes this format.\n\n"
+                                   f"Exit status {EXIT_EXPLAINED} when the record is explained (at the noise level, by the "
+                                   f"calibration or by the named causes), {EXIT_UNEXPLAINED} when a discrepancy above the "
+                                   "noise level stays unexplained (the JSON's `unexplained`), 2 on bad input.",
                        epilog="examples:\n  verify simulate paper-5.1-triangular-load --csv rig.csv   a record to try it on\n"
                               "  verify diagnose rig.csv --out build/diagnosis        diagnosis.html + extended-config.yaml\n"
                               "  verify diagnose rig.csv --effects noback_stribeck,load_path_backlash --json",
@@ -93,4 +100,4 @@ def run(args) -> int:
         if out_dir is not None:
             print(f"wrote {out_dir / 'diagnosis.html'} and {out_dir / 'extended-config.yaml'}; the suite on the extended "
                   f"model: verify run --config {out_dir / 'extended-config.yaml'} --out DIR, then verify diff")
-    return 0
+    return EXIT_UNEXPLAINED if result["unexplained"] else EXIT_EXPLAINED

@@ -33,6 +33,10 @@ Z95 = 1.959964
 SIGNATURE_MIN_SHARE = 0.33
 SIGNATURE_MIN_ENRICHMENT = 1.0
 SIGNATURE_SLACK = 0.15
+# Windows that cover more of the record than this cannot localise a gain: the signature test still runs (a
+# gain in the rest still fails it), but the report says the candidate was not localised on this record,
+# and its naming rests on the statistical tests (significance, cross-validation, bounds, no-effect value).
+LOCALISABLE_MAX_SHARE = 0.75
 CV_MIN = 0.005               # held-out SSR must fall by at least 0.5 %
 
 
@@ -199,7 +203,7 @@ def signature_match(improvement: np.ndarray, wins: dict[str, np.ndarray], expect
         gain_by[name] = round(float(np.sum(improvement[w])), 2)
     outside = float(np.sum(improvement[~m]))
     return {"expected_windows": list(expected), "share_in_expected": round(share, 4), "time_share": round(tshare, 4),
-            "enrichment": round(enrich, 3), "matches": bool(ok), "enrichment_by_window": per,
+            "enrichment": round(enrich, 3), "matches": bool(ok), "localisable": bool(tshare <= LOCALISABLE_MAX_SHARE), "enrichment_by_window": per,
             "gain_by_window": gain_by, "gain_outside_expected": round(outside, 2)}
 
 
@@ -226,6 +230,7 @@ class Verdict:
     interval_parts: dict = field(default_factory=dict)  # final causes: how the intervals were built (method, parts)
     cv_method: str = "linearised"           # or "simulated": folds re-fitted by simulation (fitting.simulated_cv)
     cv_linear: float | None = None          # the linearised cv gain, when the simulated one replaced it
+    rescue: bool = False                    # from the near misses' second selection (pipeline.near_misses)
 
     @property
     def significant(self) -> bool:

@@ -43,12 +43,15 @@ def cause_record(v) -> dict:
         "effect": v.candidate.id,
         "parameters": v.parameters,
         "intervals": v.intervals,
-        "values": "final: the extended model's values after the final re-test (step 3)",
+        "values": ("final: the extended model's values after the final re-test (step 3)" if v.interval_parts.get("method")
+                   else f"screening fit at step {v.step}, not in the final model (ambiguous with "
+                        f"{', '.join(v.ambiguous_with) or 'a member'}); intervals from the block sandwich of its Jacobian"),
         "interval_method": v.interval_parts.get("method"),
         "interval_parts": {k: x for k, x in v.interval_parts.items() if k != "method"},
         "evidence": {
             "physics": v.candidate.physics,
             "step": v.step,
+            "rescue": v.rescue,
             "delta_bic": v.delta_bic,
             "null_threshold": v.null_threshold,
             "cv_gain": v.cv_gain,
@@ -80,6 +83,7 @@ def as_json(d: Diagnosis) -> dict:
         "calibration": d.cal_table,
         "candidates": [{"effect": v.candidate.id, "delta_bic": v.delta_bic, "null_threshold": v.null_threshold,
                         "cv_gain": v.cv_gain, "cv_method": v.cv_method, "accepted": v.accepted, "suspect": v.suspect, "step": v.step,
+                        "rescue": v.rescue,
                         "with": _with(v), "parameters": v.parameters, "dispersion": v.dispersion,
                         "gain_by_window": v.signature.get("gain_by_window", {}),
                         "gain_outside_expected": v.signature.get("gain_outside_expected"),
@@ -127,11 +131,14 @@ def summary(d: Diagnosis, data_path: str) -> str:
         L.append(f"  {r['key']:<24} {_fmt(r['value'])}{iv} {r['unit']}   file {_fmt(r['file_value'])}{flag}"
                  + (f"  ({r['note']})" if r.get("note") else ""))
     L.append("candidates, each fitted jointly with the calibration (step 1 alone, 2 paired with the best, "
-             "3 final re-test); misfit-scaled BIC gain vs null threshold, cv gain, gain share in its own windows:")
+             "3 final re-test; r: the near misses' second selection); misfit-scaled BIC gain vs null threshold, cv "
+             "gain, gain share in its own windows:")
     for v in d.verdicts:
         verdict = "ACCEPTED" if v.accepted else ("SUSPECT: " if v.suspect else "rejected: ") + "; ".join(v.failed_tests()[:2])
         own = v.signature.get("share_in_expected", 0.0)
-        L.append(f"  {v.step} {v.candidate.id:<24} {v.delta_bic:10.1f} vs {v.null_threshold:7.1f}  "
+        if v.accepted and not v.signature.get("localisable", True):
+            verdict += f" (not localised: its windows cover {v.signature['time_share']:.0%} of the record)"
+        L.append(f"  {v.step}{'r' if v.rescue else ' '}{v.candidate.id:<24} {v.delta_bic:10.1f} vs {v.null_threshold:7.1f}  "
                  f"cv {v.cv_gain:+.3f}  own windows {own:4.0%}  {verdict}")
     if d.causes:
         L.append("named causes (final values: the extended model after the step-3 re-test; 95 % profile-likelihood "
@@ -140,6 +147,8 @@ def summary(d: Diagnosis, data_path: str) -> str:
             pars = ", ".join(f"{k} = {_fmt(val)} [{_fmt(v.intervals[k][0])}, {_fmt(v.intervals[k][1])}]"
                              for k, val in v.parameters.items())
             amb = f"  AMBIGUOUS with {', '.join(v.ambiguous_with)}" if v.ambiguous_with else ""
+            if not v.interval_parts.get("method"):
+                amb += f" (screening fit at step {v.step}, not in the final model; Jacobian-sandwich interval)"
             L.append(f"  {v.candidate.id}: {pars}{amb}")
             for k in v.parameters:
                 part = v.interval_parts.get(k)

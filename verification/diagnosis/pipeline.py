@@ -51,6 +51,7 @@ from thsa_verify.verification.errors import InputError, SimulationDiverged
 PAIR_CANDIDATES = 2
 CAL_STARTS = 2          # calibration multi-start: the file values and a spread point of the box (one per core)
 CAL_NFEV = 6
+POLISH_NFEV = 4         # Levenberg-Marquardt iterations of the calibration under the coloured noise model
 JOINT_NFEV = 2         # Levenberg-Marquardt iterations of the current model at the start of each step
 CONFIRM_NFEV = 2
 FINAL_LM = 4
@@ -695,17 +696,27 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
         state = calibrate(eng, white, cal)
         Yc = apply_sensor(P, P.predict(state.assign), state.beta)
         noise = coloured_model(P.meas - Yc, P.meas, measured.dt)
-        state0 = polish(eng, noise, state, 4)
+        state0 = polish(eng, noise, state, POLISH_NFEV)
         t_cal = time.perf_counter()
         verdicts, causes, final = select(eng, noise, cands, state0, seed, wins, n_rep)
+        rescues_tried = 0
         if not causes:
             # near misses: refined as a selected cause would be (calibration re-fitted with the effect in), then
             # the selection run again from that calibration, the candidate also started from its refined value
+            # The model without the effect that the rescue compares with is the better (lower SSR) of the first
+            # calibration and the refined one less the effect, re-polished as the first was: the refined
+            # calibration was fitted with the effect in, and less it, a few iterations from there could leave
+            # it worse than the no-effect hypothesis can be, which would inflate the candidate's BIC and CV gains.
             for v in near_misses(verdicts):
+                rescues_tried += 1
                 cid = v.candidate.id
                 refined = refine_selected(eng, noise, cal, state, _state_from(v, [cid]))
-                again, causes, final = select(eng, noise, cands, _without(refined, cid), seed, wins, n_rep,
+                ref = polish(eng, noise, _without(refined, cid), POLISH_NFEV)
+                ref = ref if ref.ssr < state0.ssr else state0
+                again, causes, final = select(eng, noise, cands, ref, seed, wins, n_rep,
                                               starts={cid: [dict(refined.assign[cid])]})
+                for w in again:
+                    w.rescue = True
                 if causes:
                     verdicts = verdicts + again
                     break
@@ -779,7 +790,8 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
     series = {"t": measured.t, "measured": {ch: measured[ch] for ch in FIT_CHANNELS + ("speed_cmd_mm_s", "load_force_N")},
               "baseline": base_pred, "calibrated": cal_pred, "extended": ext_pred}
     timing = {"wall_s": round(time.perf_counter() - t_start, 3), "calibration_s": round(t_cal - t_start, 3),
-              "selection_s": round(t_sel - t_cal, 3), "simulations": n_sims, "jobs": eng.jobs}
+              "selection_s": round(t_sel - t_cal, 3), "simulations": n_sims, "jobs": eng.jobs,
+              "near_misses_refined": rescues_tried}
     return Diagnosis(measured, base, cal, noise, verdicts, causes, final, state0, gain, discrepancy, series, timing,
                      verdict, cal_table)
 
@@ -793,7 +805,7 @@ def _verdict(gain, causes, held_base, held_ext, n, wins, measured) -> dict:
         where = _where(held_ext["_r"], n, wins, measured)
         unexplained = {"noise_units": ext_err, "limit": NOISE_LEVEL_LIMIT, **where}
     physical = [c.candidate.id for c in causes]
-    if base_err <= NOISE_LEVEL_LIMIT and not physical:
+    if base_err <= NOISE_LEVEL_LIMIT and not physical and unexplained is None:
         head = f"No significant discrepancy: the file's model is at the noise level ({base_err:.2f} noise units held out)"
     else:
         parts = []
