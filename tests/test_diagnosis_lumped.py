@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from rig.lumped import LumpedRecord, LumpedRig, disk_forces, record  # noqa: E402
+from rig.lumped import LumpedRecord, LumpedRig, disk_forces, draw_lumped, record  # noqa: E402
 from rig.cli import PHYSICAL, diagnose, physical  # noqa: E402
 
 from thsa_verify.verification.diagnosis.excitation import excitation_case  # noqa: E402
@@ -59,5 +59,36 @@ def test_null_record_of_the_lumped_rig_names_nothing_physical(tmp_path, capsys):
     path = lumped_record(tmp_path, "lumped null", 0.0)
     result = diagnose(capsys, path)
     assert physical(result) == [], [(c["effect"], c["parameters"]) for c in result["causes"]]
+    # what the lumped model does differently may stay unexplained, but then the headline must say so
+    held = result["gain"]["extended"]["heldout_error"]
+    un = result["unexplained"]
+    assert (un is not None) == (held > un["limit"] if un else held > 1.5), (held, un)
+    if un is not None:
+        assert "Unexplained discrepancy" in result["headline"] and not result["headline"].startswith("No significant")
     # the calibration took up what it can (efficiency, loop tuning, delays, sensor scaling)
     assert result["gain"]["calibrated"]["heldout_error"] < result["gain"]["baseline"]["heldout_error"]
+
+
+# The lumped rig's other hidden effects, each on a rig whose own calibration quantities are drawn too
+# (rig.lumped.draw_lumped: efficiency, loop tuning, viscous loss below the hidden range, delays, sensor
+# gains and offsets, noise colour, the disk friction's sign regularisation), diagnosed against the
+# hidden effect and the two it is likeliest to be taken for.
+LUMPED_RIVALS = {
+    "screw_nut_friction": ("motor_viscous_friction", "noback_stribeck"),
+    "motor_viscous_friction": ("screw_nut_friction", "noback_stribeck"),
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("effect", list(LUMPED_RIVALS))
+def test_friction_hidden_in_a_drawn_lumped_rig_is_named_first_and_recovered(tmp_path, capsys, effect):
+    rng = np.random.default_rng(zlib.crc32(f"lumped {effect}".encode()))
+    case = excitation_case(int(rng.integers(1_000_000)), DURATION_S)
+    rig, rec, (_e, values) = draw_lumped(rng, effect)
+    path = record(case, rec, rig, rng, tmp_path / f"lumped-{effect}.csv")
+    result = diagnose(capsys, path, "--effects", ",".join((effect,) + LUMPED_RIVALS[effect]))
+    causes = physical(result)
+    assert causes, f"nothing named ({result['headline']}); {[(c['effect'], c['failed']) for c in result['candidates']]}"
+    assert causes[0]["effect"] == effect, [c["effect"] for c in causes]
+    (name, true), = values.items()
+    assert causes[0]["parameters"][name] == pytest.approx(true, rel=0.35), (causes[0]["parameters"], true)

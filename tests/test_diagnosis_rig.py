@@ -80,17 +80,20 @@ def test_hidden_effect_on_a_drawn_rig_is_named_first_and_recovered(tmp_path, cap
     causes = physical(result)
     assert causes, f"nothing named ({result['headline']}); candidates: {[(c['effect'], c['failed']) for c in result['candidates']]}"
     top = causes[0]
-    assert top["effect"] == effect or effect in top["evidence"]["ambiguous_with"], [c["effect"] for c in causes]
+    # named first: a rival on top with the hidden effect only "ambiguous with" it is not a hit
+    assert top["effect"] == effect, [(c["effect"], c["evidence"]["ambiguous_with"]) for c in causes]
     _, values = d.hidden
     checked = TOLERANCE.get(effect, {k: TOL for k in values})
-    if top["effect"] == effect:
-        for k, tol in checked.items():
-            assert top["parameters"][k] == pytest.approx(values[k], rel=tol), (k, top["parameters"][k], values[k])
+    for k, tol in checked.items():
+        assert top["parameters"][k] == pytest.approx(values[k], rel=tol), (k, top["parameters"][k], values[k])
     gain = result["gain"]
     assert gain["extended"]["heldout_error"] < gain["calibrated"]["heldout_error"]
-    # calibration absorbed the rig's efficiency: the calibrated value lies near the drawn one, not at the file's
-    eta = next(r for r in result["calibration"] if r["key"] == "gearbox.eta")
-    assert eta["file_value"] == pytest.approx(0.625)
+    # the calibration absorbed the rig's efficiency and current-sensor gain: on one load sign they trade off,
+    # their ratio is what the record fixes, and it lies near the drawn rig's (not at the file's 1 / 0.625)
+    cal = {r["key"]: r for r in result["calibration"]}
+    g, _o = d.sensor["motor_current_A"]
+    assert cal["sensor.current_gain"]["value"] / cal["gearbox.eta"]["value"] == pytest.approx(
+        g / d.sets["gearbox.eta"], rel=0.06)
     if effect == "noback_rotary_backlash":  # the outputs of --out, once: extended configuration and report
         cfg = load_config(out_dir / "extended-config.yaml")
         assert cfg.effects["noback_rotary_backlash"] is True

@@ -3,6 +3,7 @@
     python tools/bench_diagnose_rig.py                  # 30 effect records (5 per effect) + 20 nulls, 25 s at 1 kHz
     python tools/bench_diagnose_rig.py --records 12     # a subset: the first 12 of the interleaved order
     python tools/bench_diagnose_rig.py --jobs 2 --duration 25 --seed 100
+    python tools/bench_diagnose_rig.py --rig lumped --per-effect 3 --nulls 6   # the independently written rig
 
 Each record comes from tests/rig/drawn.py: our kernel with calibration quantities drawn from their
 ranges (efficiency, loop tuning, damping, viscous loss, input delays, sensor gains and offsets), the
@@ -16,7 +17,15 @@ effect at a drawn value (or none). The diagnosis gets only the CSV, against `bas
   contains the true value, printed with the median relative half-width of those intervals
   ((hi - lo) / 2 / |estimate|), so that coverage bought by widening shows;
 - wall time per record (the diagnosis only, not the rig simulation).
-Targets: hit >= 90 %, <= 1 false discovery in 20 nulls, coverage >= 85 %, <= 180 s per 25 s record.
+With --rig lumped the records come from tests/rig/lumped.py instead: a rig written from the paper without
+the project's model (one rigid body, ideal current source, quasi-static load path, scipy's RK45), its
+efficiency, loop tuning, viscous loss, delays, sensors and noise drawn too (rig.lumped.draw_lumped); it can
+hide the pawl clearance, the screw-nut friction and the motor viscous loss.
+Targets: hit >= 90 %, <= 1 false discovery in 20 nulls, coverage >= 85 %, <= 180 s per 25 s record (the
+exit status is 0 only when all four hold).
+Development seeds: the diagnosis' rules were changed after records of seeds 100, 300 and 1000 (the near-miss
+refinement after seed 1000's record 22, the screw-nut friction's slow-motion window after its record 24);
+quote the figures of a seed that was not among them.
 Records are diagnosed one after another, each with --jobs processes. The machine is shared: wall
 times measured while others work are pessimistic; the load average is printed.
 """
@@ -33,6 +42,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from rig.drawn import HIDDEN_RANGES, draw_rig, record  # noqa: E402
+from rig.lumped import LUMPED_HIDDEN, draw_lumped  # noqa: E402
+from rig.lumped import record as lumped_record  # noqa: E402
 
 from thsa_verify.model.params import resolve  # noqa: E402
 from thsa_verify.verification.diagnosis.data import read_measured  # noqa: E402
@@ -45,14 +56,15 @@ TOL = 0.35
 TARGETS = {"hit": 0.90, "false": 1, "coverage": 0.85, "wall": 180.0}
 
 
-def plan(per_effect: int, nulls: int) -> list[str | None]:
+def plan(per_effect: int, nulls: int, effects_of_rig: list[str] | None = None) -> list[str | None]:
     """Interleaved: every effect once, then a null, ... so a prefix (--records N) is balanced."""
-    effects = [e for _ in range(per_effect) for e in EFFECTS]
+    kinds = effects_of_rig or EFFECTS
+    effects = [e for _ in range(per_effect) for e in kinds]
     out: list[str | None] = []
     ni = 0
     for k, e in enumerate(effects):
         out.append(e)
-        if (k + 1) % len(EFFECTS) == 0:
+        if (k + 1) % len(kinds) == 0:
             for _ in range(max(1, nulls // max(per_effect, 1))):
                 if ni < nulls:
                     out.append(None)
@@ -69,25 +81,36 @@ def main(argv=None) -> int:
     ap.add_argument("--duration", type=float, default=25.0)
     ap.add_argument("--jobs", type=int, default=2, help="processes per diagnosis")
     ap.add_argument("--seed", type=int, default=100)
+    ap.add_argument("--rig", choices=("drawn", "lumped"), default="drawn",
+                    help="drawn: our kernel with drawn calibration quantities (tests/rig/drawn.py); lumped: the "
+                         "independently written rig (tests/rig/lumped.py)")
     args = ap.parse_args(argv)
-    todo = plan(args.per_effect, args.nulls)
+    todo = plan(args.per_effect, args.nulls, list(LUMPED_HIDDEN) if args.rig == "lumped" else None)
     if args.records is not None:
         todo = todo[:args.records]
-    hits = n_eff = false = n_null = covered = n_cov = 0
+    hits = n_eff = false = n_null = covered = n_cov = rescues = null_rescues = 0
     walls, widths, held_null = [], [], []
-    print(f"{len(todo)} records of {args.duration:g} s at 1 kHz; {args.jobs} processes per diagnosis; "
+    print(f"{len(todo)} {args.rig} rig records of {args.duration:g} s at 1 kHz; {args.jobs} processes per diagnosis; "
           f"load average {os.getloadavg()[0]:.1f}", flush=True)
     for i, hidden in enumerate(todo):
         rng = np.random.default_rng(args.seed + i)
         case = excitation_case(int(rng.integers(1_000_000)), args.duration)
-        d = draw_rig(rng, hidden)
         with tempfile.TemporaryDirectory() as tmp:
-            m = read_measured(record(case, d, rng, Path(tmp) / "rig.csv"))
+            if args.rig == "lumped":
+                rig, rec, drawn_hidden = draw_lumped(rng, hidden)
+                m = read_measured(lumped_record(case, rec, rig, rng, Path(tmp) / "rig.csv"))
+            else:
+                d = draw_rig(rng, hidden)
+                drawn_hidden = d.hidden
+                m = read_measured(record(case, d, rng, Path(tmp) / "rig.csv"))
         t0 = time.perf_counter()
         dg = diagnose(m, resolve("baseline"), seed=i, jobs=args.jobs)
         wall = time.perf_counter() - t0
         walls.append(wall)
         named = [v for v in dg.causes]
+        rescued = dg.timing["near_misses_refined"]   # near misses refined and selected again (pipeline.near_misses)
+        rescues += rescued
+        null_rescues += rescued if hidden is None else 0
         if hidden is None:
             n_null += 1
             false += bool(named)
@@ -96,7 +119,7 @@ def main(argv=None) -> int:
                     f"noise units (unexplained above NOISE_LEVEL_LIMIT {NOISE_LEVEL_LIMIT:g})")
         else:
             n_eff += 1
-            _e, values = d.hidden
+            _e, values = drawn_hidden
             scored = SCORED.get(hidden, tuple(values))
             top = named[0] if named else None
             ok = top is not None and top.candidate.id == hidden and all(
@@ -115,7 +138,7 @@ def main(argv=None) -> int:
             ivs = {k: [round(x, 5) for x in mine.intervals[k]] for k in scored} if mine else None
             line = (f"{hidden} {dict((k, values[k]) for k in scored)}: {'HIT' if ok else 'miss'}; named "
                     f"{[v.candidate.id for v in named] or 'nothing'}; fitted {got} {ivs}; covers {cov}")
-        print(f"[{i + 1:2d}/{len(todo)}] {wall:6.1f} s  {line}", flush=True)
+        print(f"[{i + 1:2d}/{len(todo)}] {wall:6.1f} s  {line}{f'  ({rescued} near miss(es) refined)' if rescued else ''}", flush=True)
     hit_rate = hits / n_eff if n_eff else float("nan")
     coverage = covered / n_cov if n_cov else float("nan")
     worst = max(walls) if walls else 0.0
@@ -124,11 +147,12 @@ def main(argv=None) -> int:
           f"{false}/{n_null} (target <= {TARGETS['false']} in 20); coverage {covered}/{n_cov} = {coverage:.0%} "
           f"(target >= {TARGETS['coverage']:.0%}), median relative half-width {half:.1%}; wall per record mean {np.mean(walls):.1f} s, max {worst:.1f} s "
           f"(target <= {TARGETS['wall']:.0f} s for 25 s); load average {os.getloadavg()[0]:.1f}")
+    print(f"near misses refined: {rescues} ({null_rescues} on nulls)")
     if held_null:
         print(f"null records' held-out error: max {max(held_null):.3f}, median {float(np.median(held_null)):.3f} noise "
               f"units (NOISE_LEVEL_LIMIT {NOISE_LEVEL_LIMIT:g})")
     ok = ((not n_eff or hit_rate >= TARGETS["hit"]) and false <= TARGETS["false"] * max(n_null, 1) / 20
-          and (not n_cov or coverage >= TARGETS["coverage"]))
+          and (not n_cov or coverage >= TARGETS["coverage"]) and worst <= TARGETS["wall"] * args.duration / 25.0)
     return 0 if ok else 1
 
 

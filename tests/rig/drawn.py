@@ -5,7 +5,8 @@ here and never told to the diagnosis.
   (crossover) +-30 % and integral time (design phase margin), disk-spring damping x0.2-5, viscous
   losses, delays of the recorded command and load 0-5 ms, current and speed sensor gain +-10 % and
   offsets;
-- other numerics: the solver's own step (20 us; the diagnosis replays at 50 us) and other contact
+- other numerics: the solver's own step (12.5 us; the diagnosis replays at 50 us and takes 20 us as its
+  finer-step model-form variant, so the rig's step is neither) and other contact
   regularisation (screw-nut sliding band, no-back and brake presliding stiffness x0.5-2);
 - coloured sensor noise (white + AR(1)) and a slow drift (a sinusoid longer than the record);
 - then at most one hidden effect at a drawn value.
@@ -25,7 +26,7 @@ from thsa_verify.model.simulator import simulate
 from thsa_verify.model import units
 from thsa_verify.model.params import EFFECTS
 
-RIG_DT = 2.0e-5
+RIG_DT = 1.25e-5   # s: divides dt_ctrl (1e-4 s) and the log period; not a step the diagnosis replays at
 WHITE = {"trim_speed_mm_s": 0.05, "motor_current_A": 0.05}
 AR1 = {"trim_speed_mm_s": (0.03, 0.95), "motor_current_A": (0.03, 0.95)}
 DRIFT = {"trim_speed_mm_s": 0.05, "motor_current_A": 0.08}   # amplitude of the slow drift
@@ -56,7 +57,7 @@ def draw_rig(rng: np.random.Generator, hidden: str | None = None) -> RigDraw:
         "gearbox.eta": eta,
         "control.omega_c": 115.0 * rng.uniform(0.75, 1.3),
         "control.pm_target": rng.uniform(50.0, 70.0),
-        "load_path.d_ds": 4.0e4 * math.exp(rng.uniform(math.log(0.25), math.log(4.0))),
+        "load_path.d_ds": 4.0e4 * math.exp(rng.uniform(math.log(0.2), math.log(5.0))),   # issue 10: x0.2-5
         "screw.v_slide": 1.0 * math.exp(rng.uniform(math.log(0.5), math.log(2.0))),
         "noback.k_stick": 2.0e5 * math.exp(rng.uniform(math.log(0.5), math.log(2.0))),
         "brake.k_stick": 500.0 * math.exp(rng.uniform(math.log(0.5), math.log(2.0))),
@@ -64,7 +65,7 @@ def draw_rig(rng: np.random.Generator, hidden: str | None = None) -> RigDraw:
     fv = rng.uniform(0.0, 3.0e-4)
     delays = {"delay_command": rng.uniform(0.0, 0.005), "delay_load": rng.uniform(0.0, 0.005)}
     sensor = {"motor_current_A": (rng.uniform(0.9, 1.1), rng.uniform(-0.15, 0.15)),
-              "trim_speed_mm_s": (rng.uniform(0.97, 1.03), rng.uniform(-0.05, 0.05))}
+              "trim_speed_mm_s": (rng.uniform(0.9, 1.1), rng.uniform(-0.05, 0.05))}   # issue 10: gains +-10 %
     h = None
     if hidden is not None:
         h = (hidden, {k: float(f"{rng.uniform(lo, hi):.4g}") for k, (lo, hi) in HIDDEN_RANGES[hidden].items()})

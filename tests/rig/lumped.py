@@ -14,6 +14,10 @@ modelling choices than the diagnosing kernel, as a real rig would differ from an
   sign); the disk's contact force is the preload-sharing of Fig. 6; the pawl circumferential
   clearance (eqs. 8-9) is a play operator on the screw angle: after a reversal the ratchet turns with
   the screw until its pawl catches;
+- the ball screw-nut's Coulomb friction (eqs. 5-6) as a torque on the screw: the ball contact force that
+  carries the axial load F is F / (cos(alpha) sin(beta)), its friction f_c times that acts along the helix,
+  so T_s gains f_c |F| R_e / sin(beta), against the screw's rotation (a tanh of the screw speed);
+- a viscous loss on the motor shaft, n_rotors f_v per rad/s (Table 2's f_v is per rotor);
 - the load path (eq. 7 without backlash): quasi-static compliance of the disk springs and no-back
   stiffness in parallel, in series with the ball contacts (eqs. 1, 3); the trim speed is the screw-driven nut speed less the load path's deflection
   rate;
@@ -60,6 +64,8 @@ class LumpedRig:
     a_cmd: float = 0.026           # m/s^2: command rate limit (assumed, as the EMCU's)
     w_eps: float = 0.02            # rad/s of the screw: sign regularisation of the disk friction
     clearance_deg: float = 0.0     # pawl circumferential clearance, screw angle (hidden effect when > 0)
+    f_c: float = 0.0               # ball screw-nut Coulomb friction factor, eq. (5) (hidden effect when > 0)
+    f_v: float = 0.0               # N m s/rad per rotor: motor viscous loss (Table 2: 3e-4; 0 = none)
 
     @property
     def J_eq(self) -> float:
@@ -96,6 +102,7 @@ def simulate_lumped(rig: LumpedRig, t_cmd: np.ndarray, v_cmd: np.ndarray, t_load
     alpha = math.atan(rig.l_s / (TWO_PI * rig.R_e))
     k_ball = 0.5 * rig.k_sn * (math.cos(alpha) * math.sin(math.radians(rig.beta_deg))) ** 2
     k_lp = 1.0 / (1.0 / (2 * rig.k_ds + rig.k_p) + 1.0 / k_ball)
+    screw_friction_arm = rig.R_e / math.sin(math.radians(rig.beta_deg))   # m: T_f = f_c |F| R_e / sin(beta)
 
     def load(t):
         return float(np.interp(t, t_load, f_load))
@@ -132,11 +139,12 @@ def simulate_lumped(rig: LumpedRig, t_cmd: np.ndarray, v_cmd: np.ndarray, t_load
         T_nb = rig.mu_c * (F_u * blk_u * up - F_l * blk_l * down) + rig.T_rw * s
         # the load's torque on the screw: tension pulls the trim down (resists upward rotation)
         T_F = F * r
-        T_s = T_F + T_nb                               # resisting torque at the screw
+        T_sn = rig.f_c * abs(F) * screw_friction_arm * s   # ball screw-nut friction, eqs. (5)-(6)
+        T_s = T_F + T_nb + T_sn                        # resisting torque at the screw
         # gear efficiency by power flow: the motor drives the screw -> /eta, the screw back-drives -> *eta
         drive = 0.5 * (1 + math.tanh(T_s * w_s / 1e-3)) if w_s != 0 else (1.0 if T_s * T_m > 0 else 0.0)
         T_ref = T_s / rig.i * (drive / rig.eta + (1 - drive) * rig.eta)
-        dw_m = (T_m - T_ref) / rig.J_eq
+        dw_m = (T_m - T_ref - rig.n_rotors * rig.f_v * w_m) / rig.J_eq
         return [dw_m, d_integ, dv_ref, dg_u, dg_l]
 
     t_out = np.arange(0.0, duration, dt_out)
@@ -158,6 +166,8 @@ def simulate_lumped(rig: LumpedRig, t_cmd: np.ndarray, v_cmd: np.ndarray, t_load
 @dataclass
 class LumpedRecord:
     clearance_deg: float = 0.0
+    f_c: float = 0.0
+    f_v: float = 0.0
     delay_command: float = 0.002      # s
     delay_load: float = 0.001         # s
     sensor: dict = field(default_factory=lambda: {"motor_current_A": (1.04, 0.05), "trim_speed_mm_s": (0.99, -0.01)})
@@ -173,7 +183,7 @@ def record(case: dict, rec: LumpedRecord, rig: LumpedRig, rng: np.random.Generat
     tc, vc = np.array(case["command"]["points"], dtype=float).T
     tl, fl = np.array(case["load"]["points"], dtype=float).T
     T = float(case["duration_s"])
-    rig = LumpedRig(**{**rig.__dict__, "clearance_deg": rec.clearance_deg})
+    rig = LumpedRig(**{**rig.__dict__, "clearance_deg": rec.clearance_deg, "f_c": rec.f_c, "f_v": rec.f_v})
     # the realised inputs lag the recorded ones: the rig runs on the records shifted later by the delays
     out = simulate_lumped(rig, tc + rec.delay_command, vc, tl + rec.delay_load, fl, T)
     t = out["time_s"]
@@ -190,3 +200,32 @@ def record(case: dict, rec: LumpedRecord, rig: LumpedRig, rng: np.random.Generat
         for row in np.column_stack(list(cols.values())):
             fh.write(",".join(f"{x:.7g}" for x in row) + "\n")
     return Path(path)
+
+
+# What the lumped rig can hide, in the diagnosis' names and units (model/effects.py): the name of the
+# rig's field and the drawn range (the same ranges as tests/rig/drawn.py's HIDDEN_RANGES).
+LUMPED_HIDDEN = {
+    "noback_rotary_backlash": ("clearance_deg", "clearance_deg", (2.5, 9.0)),
+    "screw_nut_friction": ("f_c", "f_c", (0.006, 0.02)),
+    "motor_viscous_friction": ("f_v_Nms_rad", "f_v", (9e-4, 2.0e-3)),
+}
+
+
+def draw_lumped(rng: np.random.Generator, hidden: str | None) -> tuple[LumpedRig, LumpedRecord, tuple | None]:
+    """A lumped rig with its own calibration quantities drawn (efficiency, loop tuning, viscous loss below the
+    hidden range, delays, sensor gains and offsets, noise colour) and one effect hidden at a drawn value.
+    Returns (rig, record settings, (effect, {name: value}) or None)."""
+    rig = LumpedRig(eta=0.66 * rng.uniform(0.85, 1.15), omega_c=120.0 * rng.uniform(0.75, 1.3),
+                    pm_deg=rng.uniform(50.0, 70.0), w_eps=0.02 * math.exp(rng.uniform(math.log(0.5), math.log(2.0))))
+    rec = LumpedRecord(f_v=rng.uniform(0.0, 3.0e-4), delay_command=rng.uniform(0.0, 0.005),
+                       delay_load=rng.uniform(0.0, 0.005),
+                       sensor={"motor_current_A": (rng.uniform(0.9, 1.1), rng.uniform(-0.15, 0.15)),
+                               "trim_speed_mm_s": (rng.uniform(0.9, 1.1), rng.uniform(-0.05, 0.05))},
+                       ar1=(rng.uniform(0.01, 0.03), rng.uniform(0.8, 0.95)))
+    h = None
+    if hidden is not None:
+        name, attr, (lo, hi) = LUMPED_HIDDEN[hidden]
+        value = float(f"{rng.uniform(lo, hi):.4g}")
+        setattr(rec, attr, value)
+        h = (hidden, {name: value})
+    return rig, rec, h
