@@ -286,6 +286,16 @@ def select(eng, noise, cands, state0, seed, wins, n_rep, starts=None):
             best.ambiguous_with.append(other.candidate.id)
             other.ambiguous_with.append(best.candidate.id)
             causes.append(other)
+        else:   # accepted alone, not named: say why
+            paired = next((w for w in verdicts if w.step == 2 and w.candidate.id == other.candidate.id), None)
+            if paired is None:
+                why = f"was not among the {PAIR_CANDIDATES} strongest tried alongside it"
+            elif paired.accepted:
+                why = "was accepted alongside it, but a stronger second cause was kept"
+            else:
+                why = f"was not accepted alongside it ({'; '.join(paired.failed_tests()[:2])})"
+            other.dropped_because = (f"not named: {best.candidate.id} explains the record clearly better (BIC gain "
+                                     f"{best.delta_bic:.1f} against {other.delta_bic:.1f}), and it {why}")
     return verdicts, causes, state
 
 
