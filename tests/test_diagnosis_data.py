@@ -367,3 +367,55 @@ def test_profile_refits_the_other_parameters_along_a_curved_valley_where_one_lin
     assert one_step - exact > 50.0                 # one linear step stays high on the valley's wall
     assert chords - exact < 0.02 * (one_step - exact)
     assert chords <= one_step <= ssr(a, b0)        # never a step that raises the SSR
+
+
+def test_sensor_gain_interval_includes_what_the_efficiency_it_trades_with_leaves_open():
+    """A current channel that reads eta_scale * x through a gain: only their product is fixed by the record
+    on one sign of x. Conditional on the model the gain is known to ~0.1 %; its interval must include what the
+    model parameter's own uncertainty moves it by, so it is far wider, and it must cover the truth."""
+    from types import SimpleNamespace
+
+    from thsa_verify.verification.diagnosis.candidates import ParamSpec, assignment_from
+    from thsa_verify.verification.diagnosis.fitting import residual
+    from thsa_verify.verification.diagnosis.noise import NoiseModel
+    from thsa_verify.verification.diagnosis.sensor_intervals import sensor_sd
+
+    n = 2000
+    t = np.linspace(0.0, 10.0, n)
+    x = 2.0 + np.sin(t)                                   # one sign: gain and scale trade off
+    spd = np.cos(0.7 * t)
+    rng = np.random.default_rng(4)
+
+    class Problem:
+        def __init__(self):
+            self.n = n
+            self.meas = np.vstack([spd + rng.normal(0, 0.05, n),
+                                   1.05 * (0.8 * x) + rng.normal(0, 0.05, n)])   # true gain 1.05, scale 0.8
+            self.drift_basis = [t, t ** 2]
+            self.sensor_bounds = {"trim_speed_mm_s": [], "motor_current_A": [("gain", -0.15, 0.15)]}
+            self.measured = SimpleNamespace(dt=t[1] - t[0])
+
+        def predict(self, a):
+            s = a.get("calibration", {}).get("scale", 1.0)
+            # a weak second handle on the scale (a small term the gain cannot take) keeps it identifiable
+            return np.vstack([spd, s * x + 0.02 * s ** 2 * np.sin(3 * t)])
+
+    P = Problem()
+    eng = SimpleNamespace(problem=P, predict_many=lambda assigns: [P.predict(a) for a in assigns])
+    noise = NoiseModel(sigma={"trim_speed_mm_s": 0.05, "motor_current_A": 0.05})
+    spec = ParamSpec("calibration", "scale", "-", 0.5, 1.2, None, ())
+    best = min(np.linspace(0.7, 0.9, 401), key=lambda s: float(residual(P, noise, {"calibration": {"scale": s}})[0] @
+                                                                residual(P, noise, {"calibration": {"scale": s}})[0]))
+    e, beta = residual(P, noise, assignment_from([spec], [best]))
+    h = 1e-6
+    e2, _ = residual(P, noise, assignment_from([spec], [best + h]))
+    state = SimpleNamespace(specs=[spec], theta=[best], J=((e2 - e) / h)[:, None],
+                            assign=assignment_from([spec], [best]))
+    seg = np.tile(np.arange(n) // 100, 2)
+    sd = sensor_sd(eng, noise, state, e, beta, seg)["motor_current_A"]["gain"]
+    gain = 1.0 + beta["motor_current_A"]["gain"]
+    # conditional alone (the scale held at its fit) the gain's sd would be ~1e-3 of it
+    naive, sand = D.block_sandwich(np.column_stack([x * best]) / 0.05, e[n:], seg[n:])
+    conditional = float(np.sqrt(max(naive[0, 0], sand[0, 0])))
+    assert sd > 5 * conditional
+    assert gain - 1.96 * sd <= 1.05 <= gain + 1.96 * sd

@@ -45,6 +45,7 @@ from thsa_verify.verification.diagnosis.candidates import Candidate, ParamSpec, 
 from thsa_verify.verification.diagnosis.data import Measured
 from thsa_verify.verification.diagnosis.fitting import Engine, Fit, apply_sensor, project, residual
 from thsa_verify.verification.diagnosis.noise import NoiseModel, coloured_model, white_model
+from thsa_verify.verification.diagnosis.sensor_intervals import sensor_sd
 from thsa_verify.verification.diagnosis.replay import FIT_CHANNELS, FIT_DT, REPORT_CHANNELS, configure, delays_of, replay, scenario_for
 from thsa_verify.verification.errors import InputError, SimulationDiverged
 
@@ -660,6 +661,7 @@ def _calibration_table(cal: Calibration, state: ModelState, eng: Engine, noise: 
     sand = naive = None
     if state.J is not None and state.J.shape[1]:
         naive, sand = D.block_sandwich(state.J, e, seg)
+    sd_sensor = sensor_sd(eng, noise, state, e, beta, seg)
     rows = []
     for e_ in cal.entries:
         row = {"key": e_.key, "group": e_.group, "unit": e_.unit, "file_value": e_.file_value, "bounds": [e_.lo, e_.hi],
@@ -686,7 +688,12 @@ def _calibration_table(cal: Calibration, state: ModelState, eng: Engine, noise: 
             lo_hi = (e_.lo, e_.hi)
             at = (any(min(abs(x - lo_hi[0]), abs(lo_hi[1] - x)) < 1e-6 * (lo_hi[1] - lo_hi[0]) for x in v)
                   if isinstance(v, list) else min(abs(v - lo_hi[0]), abs(lo_hi[1] - v)) < 1e-6 * (lo_hi[1] - lo_hi[0]))
-            row.update(value=v, interval=None, at_bound=bool(at))
+            sd = sd_sensor.get(ch, {}).get(term)   # gain and offset (sensor_intervals); the drift terms: none
+            iv = None
+            if sd is not None and not isinstance(v, list) and math.isfinite(sd):
+                # the gain's bounds are stated as a scale (1 + coefficient), as is its value
+                iv = [max(e_.lo, v - D.Z95 * sd), min(e_.hi, v + D.Z95 * sd)]
+            row.update(value=v, interval=iv, at_bound=bool(at))
         rows.append(row)
     return rows
 
