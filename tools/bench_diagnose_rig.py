@@ -76,6 +76,8 @@ def plan(per_effect: int, nulls: int, effects_of_rig: list[str] | None = None) -
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--records", type=int, default=None, help="run only the first N records of the plan")
+    ap.add_argument("--only", default=None, metavar="K,...",
+                    help="run only these records of the plan (numbered from 1 as printed; each is drawn as in the full run)")
     ap.add_argument("--per-effect", type=int, default=5)
     ap.add_argument("--nulls", type=int, default=20)
     ap.add_argument("--duration", type=float, default=25.0)
@@ -92,7 +94,10 @@ def main(argv=None) -> int:
     walls, widths, held_null = [], [], []
     print(f"{len(todo)} {args.rig} rig records of {args.duration:g} s at 1 kHz; {args.jobs} processes per diagnosis; "
           f"load average {os.getloadavg()[0]:.1f}", flush=True)
+    only = {int(k) - 1 for k in args.only.split(",")} if args.only else None
     for i, hidden in enumerate(todo):
+        if only is not None and i not in only:
+            continue
         rng = np.random.default_rng(args.seed + i)
         case = excitation_case(int(rng.integers(1_000_000)), args.duration)
         with tempfile.TemporaryDirectory() as tmp:

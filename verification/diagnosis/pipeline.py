@@ -347,6 +347,12 @@ def refine_selected(eng: Engine, noise: NoiseModel, cal: Calibration, robust: Mo
 # which no local step from the absorbed basin crosses.
 LADDER = (0.5, 0.7, 1.4, 2.0)
 LADDER_REFITS = 2       # the best points of the ladder carried on to a joint refit
+# The ladder moves each effect's first parameter only: its size (clearance, backlash, f_c, f_v, mu_s), the
+# one that shares a valley with the calibration. A second parameter is a shape (the Stribeck speed omega_st,
+# poorly identified: tools/bench_diagnose_rig.py does not score it); it is re-fitted at the joint refits of
+# the ladder's best points. Laddering it too doubled the Stribeck diagnosis' dearest step: 200-230 s a 25 s
+# record on bench seed 5000, against the 180 s target (the one-parameter effects: 107-178 s).
+LADDER_PARAMETERS = 1
 
 
 def _ladder_runs(eng: Engine, noise: NoiseModel, cal: Calibration, cal_specs: list, own: list) -> list:
@@ -360,7 +366,13 @@ def _ladder_runs(eng: Engine, noise: NoiseModel, cal: Calibration, cal_specs: li
     keys = [e.key for e in cal.fitted]
     starts = [[s[keys.index(p.name)] for p in cal_specs] for s in _spread_starts(cal, CAL_STARTS)]
     points = []
+    firsts = {}
+    for k, (p, _v) in enumerate(own):
+        firsts.setdefault(p.effect, []).append(k)
+    laddered = {k for ks in firsts.values() for k in ks[:LADDER_PARAMETERS]}
     for k, (p, v) in enumerate(own):
+        if k not in laddered:
+            continue
         for f in LADDER:
             x = min(max(v * f, p.lo + D.BOUND_MARGIN * p.span), p.hi - D.BOUND_MARGIN * p.span)
             if abs(x - v) <= 1e-3 * p.span:
