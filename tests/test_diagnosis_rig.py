@@ -160,11 +160,22 @@ def test_a_near_miss_stuck_in_a_local_minimum_is_refined_and_named():
     from thsa_verify.verification.diagnosis.data import read_measured
     from thsa_verify.verification.diagnosis.pipeline import diagnose as run_diagnosis
 
+    from rig.drawn import RigDraw
+
     rng = np.random.default_rng(1000 + 21)
     case = excitation_case(int(rng.integers(1_000_000)), 25.0)
-    d = draw_rig(rng, "load_path_backlash")
+    draw_rig(rng, "load_path_backlash")   # advances the generator as the bench did; the rig is pinned below
+    # the rig as drawn then (before 6e21b1c widened the damping and speed-gain ranges and changed the rig's step)
+    d = RigDraw(sets={"gearbox.eta": 0.5464096398854391, "control.omega_c": 148.96005850933997,
+                      "control.pm_target": 52.257941333437955, "load_path.d_ds": 16229.395497396952,
+                      "screw.v_slide": 1.8733069149531976, "noback.k_stick": 265190.6998318441,
+                      "brake.k_stick": 555.3505361987737},
+                delays={"delay_command": 0.0036886264229354085, "delay_load": 0.003917117566339189},
+                sensor={"motor_current_A": (0.9118037193639105, -0.01946382963610996),
+                        "trim_speed_mm_s": (1.02733160165242, 0.0025682666482994207)},
+                hidden=("load_path_backlash", {"b_pb_mm": 0.5179}), notes={"f_v": 0.00013030838091263164})
     with tempfile.TemporaryDirectory() as tmp:
-        m = read_measured(record(case, d, rng, Path(tmp) / "rig.csv"))
+        m = read_measured(record(case, d, rng, Path(tmp) / "rig.csv", dt=2.0e-5))
     true = d.hidden[1]["b_pb_mm"]
     dg = run_diagnosis(m, resolve("baseline"), seed=21, jobs=2)
     assert [v.candidate.id for v in dg.causes][:1] == ["load_path_backlash"]

@@ -87,12 +87,12 @@ def rig_config(d: RigDraw):
     return cfg
 
 
-def record(case: dict, d: RigDraw, rng: np.random.Generator, path: Path) -> Path:
+def record(case: dict, d: RigDraw, rng: np.random.Generator, path: Path, dt: float = RIG_DT) -> Path:
     """Simulate ``case`` (a case mapping with points/shape profiles) on the drawn rig and write the CSV
     a data-acquisition system would have recorded."""
     cfg = rig_config(d)
     sc = Scenario(duration_s=float(case["duration_s"]), command=case["command"], load=case["load"], monitors=False)
-    res = simulate(cfg, sc, dt=RIG_DT)
+    res = simulate(cfg, sc, dt=dt)
     t = res.t
     # recorded inputs lead the realised ones by the delays (the rig's command and load lag the records)
     cmd = np.interp(t + d.delays["delay_command"], t, res["speed_cmd_mm_s"])
