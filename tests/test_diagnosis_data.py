@@ -412,7 +412,8 @@ def test_sensor_gain_interval_includes_what_the_efficiency_it_trades_with_leaves
     state = SimpleNamespace(specs=[spec], theta=[best], J=((e2 - e) / h)[:, None],
                             assign=assignment_from([spec], [best]))
     seg = np.tile(np.arange(n) // 100, 2)
-    sd = sensor_sd(eng, noise, state, e, beta, seg)["motor_current_A"]["gain"]
+    naive_p, sand_p = D.block_sandwich(state.J, e, seg)
+    sd = sensor_sd(eng, noise, state, e, beta, seg, naive_p, sand_p)["motor_current_A"]["gain"]
     gain = 1.0 + beta["motor_current_A"]["gain"]
     # conditional alone (the scale held at its fit) the gain's sd would be ~1e-3 of it
     naive, sand = D.block_sandwich(np.column_stack([x * best]) / 0.05, e[n:], seg[n:])

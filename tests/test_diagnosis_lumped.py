@@ -23,6 +23,7 @@ from rig.lumped import LumpedRecord, LumpedRig, disk_forces, draw_lumped, record
 from rig.cli import PHYSICAL, diagnose, physical  # noqa: E402
 
 from thsa_verify.verification.diagnosis.excitation import excitation_case  # noqa: E402
+from thsa_verify.verification.diagnosis.pipeline import NOISE_LEVEL_LIMIT  # noqa: E402
 
 DURATION_S = 8.0
 
@@ -62,7 +63,7 @@ def test_null_record_of_the_lumped_rig_names_nothing_physical(tmp_path, capsys):
     # what the lumped model does differently may stay unexplained, but then the headline must say so
     held = result["gain"]["extended"]["heldout_error"]
     un = result["unexplained"]
-    assert (un is not None) == (held > un["limit"] if un else held > 1.5), (held, un)
+    assert (un is not None) == (held > NOISE_LEVEL_LIMIT), (held, un)
     if un is not None:
         assert "Unexplained discrepancy" in result["headline"] and not result["headline"].startswith("No significant")
     # the calibration took up what it can (efficiency, loop tuning, delays, sensor scaling)

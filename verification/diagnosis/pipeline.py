@@ -673,7 +673,7 @@ def _calibration_table(cal: Calibration, state: ModelState, eng: Engine, noise: 
     sand = naive = None
     if state.J is not None and state.J.shape[1]:
         naive, sand = D.block_sandwich(state.J, e, seg)
-    sd_sensor = sensor_sd(eng, noise, state, e, beta, seg)
+    sd_sensor = sensor_sd(eng, noise, state, e, beta, seg, naive, sand)
     rows = []
     for e_ in cal.entries:
         row = {"key": e_.key, "group": e_.group, "unit": e_.unit, "file_value": e_.file_value, "bounds": [e_.lo, e_.hi],

@@ -29,11 +29,11 @@ from thsa_verify.verification.diagnosis.replay import FIT_CHANNELS
 FD_STEP = 1e-3   # of each parameter's span: the finite-difference step of dc/dtheta
 
 
-def parameter_covariance(J: np.ndarray, e: np.ndarray, seg: np.ndarray) -> np.ndarray | None:
-    """The parameters' sandwich covariance with each variance at least the naive one (correlations kept)."""
-    if J is None or not J.shape[1]:
+def parameter_covariance(naive: np.ndarray | None, sand: np.ndarray | None) -> np.ndarray | None:
+    """The parameters' sandwich covariance with each variance at least the naive one (correlations kept);
+    ``naive, sand`` as decision.block_sandwich gives them for the fit's Jacobian (None: no parameters)."""
+    if naive is None or sand is None:
         return None
-    naive, sand = D.block_sandwich(J, e, seg)
     if not np.all(np.isfinite(sand)):
         return naive if np.all(np.isfinite(naive)) else None
     d_s = np.sqrt(np.maximum(np.diag(sand), 1e-300))
@@ -42,12 +42,14 @@ def parameter_covariance(J: np.ndarray, e: np.ndarray, seg: np.ndarray) -> np.nd
     return corr * np.outer(d, d)
 
 
-def sensor_sd(eng, noise, state, e: np.ndarray, beta: dict, seg: np.ndarray) -> dict[str, dict[str, float]]:
-    """{channel: {kind: standard deviation}} of the fitted sensor terms at ``state`` (see the module doc)."""
+def sensor_sd(eng, noise, state, e: np.ndarray, beta: dict, seg: np.ndarray, naive=None,
+              sand=None) -> dict[str, dict[str, float]]:
+    """{channel: {kind: standard deviation}} of the fitted sensor terms at ``state`` (see the module doc);
+    ``naive, sand``: the parameters' covariances from the fit's Jacobian (decision.block_sandwich)."""
     P = eng.problem
     n = P.n
     Y = P.predict(state.assign)
-    S = parameter_covariance(state.J, e, seg)
+    S = parameter_covariance(naive, sand)
     G: dict[str, dict[str, np.ndarray]] = {}
     if S is not None:
         steps = [FD_STEP * max(p.span, 1e-12) for p in state.specs]
