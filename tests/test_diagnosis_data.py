@@ -246,6 +246,9 @@ def test_diagnosis_report_is_self_contained_and_escapes_what_it_shows():
                               "peak_time_s": [1.0, 1.1]},
               "calibration": [{"key": "gearbox.eta", "file_value": 0.625, "value": 0.7, "interval": [0.69, 0.71], "unit": "-",
                                "bounds": [0.5, 0.85], "reason": "efficiency", "at_bound": False},
+                              {"key": "motor.f_v", "file_value": 3e-4, "value": None, "interval": None, "unit": "N*m*s/rad",
+                               "bounds": [0.0, 5e-4], "reason": "viscous", "at_bound": False,
+                               "note": "taken over by a named effect"},
                               {"key": "sensor.current_drift", "file_value": 0.0, "value": [0.01, -0.02], "interval": None,
                                "unit": "A", "bounds": [-0.3, 0.3], "reason": "drift", "at_bound": False}],
               "candidates": [{"effect": "gear_backlash", "step": 1, "with": [], "delta_bic": 10.0, "null_threshold": 2.0,
@@ -268,6 +271,7 @@ def test_diagnosis_report_is_self_contained_and_escapes_what_it_shows():
     assert "Unexplained discrepancy: 3 noise units" in html and "load_reversal" in html
     assert "verify run --config" in html and "verify diff" in html
     assert "0.625" in html and "[0.69, 0.71]" in html                # calibrated beside the file value
+    assert "taken over by a named effect" in html                     # a calibration entry a named effect fits
     assert "profile &lt;i&gt;widened&lt;/i&gt;" in html               # the interval method, escaped
     assert "profile [0.95, 1.05], model form +-0.05" in html          # and each interval's parts
     assert "suspect" in html and "<b>speed_reversal 1</b>" in html   # gain per window, own windows marked

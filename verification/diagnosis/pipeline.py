@@ -676,12 +676,13 @@ def _calibration_table(cal: Calibration, state: ModelState, eng: Engine, noise: 
     sd_sensor = sensor_sd(eng, noise, state, e, beta, seg, naive, sand)
     rows = []
     for e_ in cal.entries:
+        # every row has every key (the HTML report's template is strict): a value, its interval, whether at a bound
         row = {"key": e_.key, "group": e_.group, "unit": e_.unit, "file_value": e_.file_value, "bounds": [e_.lo, e_.hi],
-               "reason": e_.reason}
+               "reason": e_.reason, "value": None, "interval": None, "at_bound": False}
         if e_.group in ("parameters", "replay"):
             j = next((k for k, p in enumerate(state.specs) if p.effect == CAL and p.name == e_.key), None)
             if j is None:
-                row.update(value=None, interval=None, note="taken over by a named effect")
+                row.update(note="taken over by a named effect")
             else:
                 v = state.theta[j]
                 sd = math.sqrt(max(sand[j, j], naive[j, j])) if sand is not None and np.isfinite(sand[j, j]) else math.inf
