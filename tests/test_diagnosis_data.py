@@ -424,3 +424,19 @@ def test_sensor_gain_interval_includes_what_the_efficiency_it_trades_with_leaves
     conditional = float(np.sqrt(max(naive[0, 0], sand[0, 0])))
     assert sd > 5 * conditional
     assert gain - 1.96 * sd <= 1.05 <= gain + 1.96 * sd
+
+
+def test_profile_crossings_of_a_coarsely_scanned_convex_profile_are_not_too_narrow():
+    from thsa_verify.verification.diagnosis.pipeline import _crossing
+
+    # a quadratic profile (x - 1)^2 scanned at points 2.5 apart, its lowest point between them: the
+    # crossings of level 1 are 0 and 2; linear interpolation would put them at 0.29 and 1.33
+    pts = [(-4.0, 25.0), (-1.5, 6.25), (0.5, 0.25), (3.0, 4.0)]
+    k = 2
+    assert _crossing(pts, k, 2, 1, 1.0) == pytest.approx(2.0)
+    assert _crossing(pts, k, 2, -1, 1.0) == pytest.approx(0.0)
+    # further out: the bracket (-1.5, -4) and the point inward of it; level 9 -> x = -2
+    assert _crossing(pts, k, 1, -1, 9.0) == pytest.approx(-2.0)
+    # a profile that is not convex there falls back to the linear crossing, inside its bracket
+    flat = [(-1.0, 5.0), (0.0, 0.0), (1.0, 0.5), (2.0, 0.9), (3.0, 5.0)]
+    assert 2.0 <= _crossing(flat, 1, 3, 1, 1.0) <= 3.0

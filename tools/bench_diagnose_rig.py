@@ -139,8 +139,8 @@ def main(argv=None) -> int:
                     widths.append(0.5 * (hi - lo) / max(abs(mine.parameters[k]), 1e-300))
                 covered += sum(cov)
                 n_cov += len(cov)
-            got = {k: round(mine.parameters[k], 5) for k in scored} if mine else None
-            ivs = {k: [round(x, 5) for x in mine.intervals[k]] for k in scored} if mine else None
+            got = {k: float(f"{mine.parameters[k]:.5g}") for k in scored} if mine else None
+            ivs = {k: [float(f"{x:.5g}") for x in mine.intervals[k]] for k in scored} if mine else None
             line = (f"{hidden} {dict((k, values[k]) for k in scored)}: {'HIT' if ok else 'miss'}; named "
                     f"{[v.candidate.id for v in named] or 'nothing'}; fitted {got} {ivs}; covers {cov}")
         print(f"[{i + 1:2d}/{len(todo)}] {wall:6.1f} s  {line}{f'  ({rescued} near miss(es) refined)' if rescued else ''}", flush=True)

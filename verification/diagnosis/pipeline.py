@@ -429,6 +429,7 @@ def confirm(eng, cands, causes, state, seed, wins, n_rep):
 
 
 PROFILE_FACTORS = (0.5, 1.0, 2.0, 3.0, 5.0, 8.0, 13.0, 25.0)   # scan, in sandwich standard deviations
+PROFILE_NEAR = 6   # the near stage of the scan: up to 8 standard deviations
 CENTRE_STEPS = (0.01, 0.02, 0.04, 0.08, 0.16)   # relative offsets of an own parameter searched for a lower profile
 CENTRE_PASSES = 2       # a second search from the first one's point, if that was the outermost trial
 
@@ -468,11 +469,15 @@ def centre_on_profile(eng: Engine, noise: NoiseModel, state: ModelState, j: int)
     return ModelState(list(state.specs), list(f2.theta), f2.beta, list(state.members), f2.ssr, J2), outer
 
 
-def profile_interval(eng: Engine, noise: NoiseModel, state: ModelState, j: int) -> list[float]:
+def profile_interval(eng: Engine, noise: NoiseModel, state: ModelState, j: int) -> tuple[list[float], list | None]:
     """95 % profile-likelihood interval of parameter j: {v : p(v) <= min p + chi2_1(0.95) s^2 kappa}, p the
     SSR with the other parameters re-fitted by chord iterations (fitting.refit_others), s^2 the residual
     dispersion and kappa the time-block sandwich's variance inflation (>= 1); the scan runs out from the
-    estimate in steps of the sandwich's standard deviation, to the parameter's bound."""
+    estimate in steps of the sandwich's standard deviation, to the parameter's bound.
+
+    Returns the interval and, when the profile's lowest point lies so far below the state that the
+    state's own value is outside the interval, that point's full parameter vector (else None): the
+    estimate must then move there (_profile_causes), or it would be reported outside its own interval."""
     P = eng.problem
     z = noise.stack(P.meas)
     e, _ = residual(P, noise, state.assign, None, z)
@@ -488,28 +493,95 @@ def profile_interval(eng: Engine, noise: NoiseModel, state: ModelState, j: int) 
     sd = math.sqrt(max(sand[j, j], naive[j, j])) if np.isfinite(sand[j, j]) else 0.1 * p.span
     sd = min(max(sd, 1e-4 * p.span), 0.5 * p.span)
     fit = Fit(list(state.theta), ssr0, state.beta, 0, state.assign)
-    ends = []
-    for sign in (-1.0, 1.0):
-        edge = p.lo if sign < 0 else p.hi
-        vals = [x0 + sign * sd * f for f in PROFILE_FACTORS]
-        vals = [v for v in vals if (v > p.lo if sign < 0 else v < p.hi)] + [edge]
-        ends.append((sign, edge, vals))
-    prof = eng.profile_many([(noise, state.specs, fit, state.J, j, vals) for _s, _e, vals in ends])
-    pts = sorted([(x0, ssr0)] + [(v, q[0]) for (_s, _e, vals), side in zip(ends, prof) for v, q in zip(vals, side)])
+    thetas = {x0: list(state.theta)}
+    pts = [(x0, ssr0)]
+    # in two stages: the near scan on both sides at once; the far one (to the bound) only on a side whose near
+    # scan has not yet risen above the limit (a flat profile: a poorly determined or misspecified parameter)
+    open_sides = (-1.0, 1.0)
+    for stage, factors in enumerate((PROFILE_FACTORS[:PROFILE_NEAR], PROFILE_FACTORS[PROFILE_NEAR:])):
+        ends = []
+        for sign in open_sides:
+            edge = p.lo if sign < 0 else p.hi
+            vals = [v for v in (x0 + sign * sd * f for f in factors) if (v > p.lo if sign < 0 else v < p.hi)]
+            if stage == 1 or len(vals) < len(factors):
+                vals.append(edge)     # a side's scan ends at its bound
+            ends.append((sign, vals))
+        prof = eng.profile_many([(noise, state.specs, fit, state.J, j, vals) for _s, vals in ends])
+        ssr_at = {}
+        for (_s, vals), side in zip(ends, prof):
+            for v, (ssr_v, theta_v) in zip(vals, side):
+                pts.append((v, ssr_v))
+                thetas[v] = list(theta_v)
+                ssr_at[v] = ssr_v
+        low = min(q[1] for q in pts)
+        open_sides = tuple(sign for sign, vals in ends
+                           if vals[-1] not in (p.lo, p.hi) and ssr_at[vals[-1]] - low <= limit)
+        if not open_sides:
+            break
+    pts.sort()
     ssr_min = min(q[1] for q in pts)
     k = min(range(len(pts)), key=lambda i: pts[i][1])
+    lowest = thetas[pts[k][0]] if ssr0 - ssr_min > limit else None
     out = []
     for step, edge in ((-1, p.lo), (1, p.hi)):   # out from the lowest point to the first crossing of the limit
         lim, i = edge, k
         while 0 <= i + step < len(pts):
             (v0, s0), (v1, s1) = pts[i], pts[i + step]
-            if s1 - ssr_min > limit:            # linear interpolation of the crossing
-                d0, d1 = s0 - ssr_min, s1 - ssr_min
-                lim = v0 + (limit - d0) / (d1 - d0) * (v1 - v0) if d1 > d0 else v1
+            if s1 - ssr_min > limit:
+                lim = _crossing(pts, k, i, step, ssr_min + limit)
                 break
             i += step
         out.append(lim)
-    return [min(out), max(out)]
+    return [min(out), max(out)], lowest
+
+
+def _crossing(pts: list, k: int, i: int, step: int, level: float) -> float:
+    """Where the profile crosses ``level`` between pts[i] (below) and pts[i + step] (above): on the parabola
+    through those two and the point inward of them (pts[i - step], the lowest point's other neighbour when i
+    is the lowest point k) where it is convex and its root falls between them, else linearly. A convex
+    profile interpolated linearly is too narrow between scan points several standard deviations apart, as
+    when the lowest point lies far from the fit (drawn-rig seed 5000 record 16, Stribeck mu_s: [0.0091,
+    0.0091] linear, [0.00910, 0.00911] when profiled again from the lowest point)."""
+    (v0, s0), (v1, s1) = pts[i], pts[i + step]
+    linear = v0 + (level - s0) / (s1 - s0) * (v1 - v0) if s1 > s0 else v1
+    if not 0 <= i - step < len(pts):
+        return linear
+    (xa, ya), (xb, yb), (xc, yc) = pts[i - step], pts[i], pts[i + step]
+    a, b, c = np.polyfit([xa - xb, 0.0, xc - xb], [ya, yb, yc], 2)
+    if not a > 0.0:
+        return linear
+    disc = b * b - 4.0 * a * (c - level)
+    if disc < 0.0:
+        return linear
+    root = xb + (-b + math.copysign(1.0, (xc - xb) * a) * math.sqrt(disc)) / (2.0 * a)
+    return root if min(v0, v1) <= root <= max(v0, v1) else linear
+
+
+def _profile_causes(eng: Engine, noise: NoiseModel, state: ModelState, idx: list[int]) -> tuple[ModelState, dict]:
+    """Profile intervals of the named causes' own parameters ``idx``, each estimate inside its own interval.
+
+    A profile can find, with the other parameters re-fitted, a point so much lower than the joint fit that
+    the fit's value falls outside the interval (drawn-rig bench seed 5000, record 16, Stribeck: mu_s 0.00907
+    reported, its interval about [0.00910, 0.00910]; the truth 0.009105). The state then moves to that point
+    (its full parameter vector, the Jacobian there): the interval already runs out from it (profile_interval's
+    crossings next to the lowest point are quadratic), and the parameters profiled after it are profiled from
+    there. One profiled before such a move that the move took outside its interval is profiled again."""
+    intervals: dict[int, list[float]] = {}
+
+    def run(j):
+        nonlocal state
+        intervals[j], lowest = profile_interval(eng, noise, state, j)
+        if lowest is not None:
+            (f2, J2), = eng.gn_many([(noise, state.specs, lowest, 0)])
+            state = ModelState(list(state.specs), list(f2.theta), f2.beta, list(state.members), f2.ssr, J2)
+
+    for j in idx:
+        run(j)
+    for j in idx:
+        lo, hi = intervals[j]
+        if not lo <= state.theta[j] <= hi:
+            run(j)
+    return state, intervals
 
 
 CHORD_STEPS = 2   # Gauss-Newton steps on the fit's Jacobian (one simulation each) per model-form variant
@@ -768,6 +840,10 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
                         final, outer = centre_on_profile(eng, noise, final, j)
                         if not outer:
                             break
+        own = [j for j, p in enumerate(final.specs) if p.effect != CAL and any(c.candidate.id == p.effect for c in causes)]
+        profiles = {}
+        if own:
+            final, profiles = _profile_causes(eng, noise, final, own)
         shifts = model_form_shifts(eng, noise, cal, final) if causes else {}
         for c in causes:
             if c.candidate.id in final.members:
@@ -776,7 +852,7 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
                 c.intervals = {}
                 c.interval_parts = {"method": INTERVAL_METHOD}
                 for j in idx:
-                    lo, hi = profile_interval(eng, noise, final, j)
+                    lo, hi = profiles[j]
                     parts = {src: float(v[j]) for src, v in shifts.items()}
                     a = math.sqrt(sum(v * v for v in parts.values()))
                     p = final.specs[j]
