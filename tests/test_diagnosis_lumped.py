@@ -85,6 +85,17 @@ LUMPED_RIVALS = {
 # then not named, the headline an unexplained 3.10 noise units at the speed reversals (motor current); the motor
 # viscous loss is named first at 1.33e-3 N m s/rad for 0.957e-3 (+39 %): speed-proportional losses this rig
 # has and the model has not (its disk friction's tanh sign, its power-flow blend) go into f_v.
+# Session 7 (tools: the record of each test, re-fitted with the hidden value held; the calibration re-fitted 12-20 LM
+# iterations): the cause is the calibration, not the candidate. The current residual is dominated by +-4 A spikes
+# at each speed reversal (this rig's reversal transient: ideal current source, rigid body, its PI), and the
+# Gaussian criterion trades the levels for them: on the screw-nut record, with f_c held at the rig's 0.01746 the
+# calibration comes back to the rig's own values (eta 0.654 for 0.662, current gain 1.020 for 1.033), yet its
+# SSR is above that at f_c 0.0105, because inside the speed-reversal windows (54 % of the record) the SSR rises
+# with f_c (a larger current step, a larger timing misfit) while outside them it falls. On the viscous record
+# the calibration sits far from the rig (current gain 0.868 for 1.026, eta 0.52 for 0.586, phase margin at its
+# bound), so f_v x gain (1.15e-3) is near the rig's (0.98e-3) while f_v alone is +39 %. Also: at standstill this
+# rig needs motor current to hold the load (0.2-0.27 A at 20 kN after a stop: its disk friction is a tanh of the
+# speed, with no static friction), a real no-back holds without; the current drift terms reach their bounds on it.
 LUMPED_KNOWN_OPEN = {
     "screw_nut_friction": "accepted alone at step 1, not named in the end; unexplained 3.10 noise units",
     "motor_viscous_friction": "named first, f_v +39 % (the rig's other speed-proportional losses absorbed)",

@@ -428,8 +428,10 @@ def confirm(eng, cands, causes, state, seed, wins, n_rep):
     return checks, causes, state, noise
 
 
-PROFILE_FACTORS = (0.5, 1.0, 2.0, 3.0, 5.0, 8.0, 13.0, 25.0)   # scan, in sandwich standard deviations
-PROFILE_NEAR = 6   # the near stage of the scan: up to 8 standard deviations
+# The profile scan, in sandwich standard deviations, in stages: a stage runs only on a side whose scan has not
+# yet risen above the limit (the crossing lies near 2 for a well-determined parameter; the far stages serve
+# flat, poorly determined or misspecified profiles), and a side's last point is its bound.
+PROFILE_STAGES = ((0.5, 1.0, 2.0, 3.0), (5.0, 8.0), (13.0, 25.0))
 CENTRE_STEPS = (0.01, 0.02, 0.04, 0.08, 0.16)   # relative offsets of an own parameter searched for a lower profile
 CENTRE_PASSES = 2       # a second search from the first one's point, if that was the outermost trial
 
@@ -495,15 +497,13 @@ def profile_interval(eng: Engine, noise: NoiseModel, state: ModelState, j: int) 
     fit = Fit(list(state.theta), ssr0, state.beta, 0, state.assign)
     thetas = {x0: list(state.theta)}
     pts = [(x0, ssr0)]
-    # in two stages: the near scan on both sides at once; the far one (to the bound) only on a side whose near
-    # scan has not yet risen above the limit (a flat profile: a poorly determined or misspecified parameter)
-    open_sides = (-1.0, 1.0)
-    for stage, factors in enumerate((PROFILE_FACTORS[:PROFILE_NEAR], PROFILE_FACTORS[PROFILE_NEAR:])):
+    open_sides = (-1.0, 1.0)      # both sides of a stage at once (one task each)
+    for stage, factors in enumerate(PROFILE_STAGES):
         ends = []
         for sign in open_sides:
             edge = p.lo if sign < 0 else p.hi
             vals = [v for v in (x0 + sign * sd * f for f in factors) if (v > p.lo if sign < 0 else v < p.hi)]
-            if stage == 1 or len(vals) < len(factors):
+            if stage == len(PROFILE_STAGES) - 1 or len(vals) < len(factors):
                 vals.append(edge)     # a side's scan ends at its bound
             ends.append((sign, vals))
         prof = eng.profile_many([(noise, state.specs, fit, state.J, j, vals) for _s, vals in ends])
