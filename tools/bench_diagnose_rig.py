@@ -135,7 +135,7 @@ def main(argv=None) -> int:
             if mine is not None:
                 for k in scored:
                     lo, hi = mine.intervals[k]
-                    cov.append(lo <= values[k] <= hi)
+                    cov.append(bool(lo <= values[k] <= hi))
                     widths.append(0.5 * (hi - lo) / max(abs(mine.parameters[k]), 1e-300))
                 covered += sum(cov)
                 n_cov += len(cov)
