@@ -218,6 +218,8 @@ def test_windows_that_cover_most_of_the_record_match_any_gain_and_are_reported_a
 
 def test_diagnosis_report_is_self_contained_and_escapes_what_it_shows():
     from thsa_verify.reports.diagnosis_report import render_diagnosis
+    from thsa_verify.verification.diagnosis.calibration import CalEntry
+    from thsa_verify.verification.diagnosis.pipeline import TAKEN_OVER, calibration_row
 
     t = np.arange(0, 2.0, 0.001)
     ch = {"trim_speed_mm_s": np.sin(t), "motor_current_A": np.cos(t), "speed_cmd_mm_s": np.sin(t), "load_force_N": 1e3 * t}
@@ -246,9 +248,9 @@ def test_diagnosis_report_is_self_contained_and_escapes_what_it_shows():
                               "peak_time_s": [1.0, 1.1]},
               "calibration": [{"key": "gearbox.eta", "file_value": 0.625, "value": 0.7, "interval": [0.69, 0.71], "unit": "-",
                                "bounds": [0.5, 0.85], "reason": "efficiency", "at_bound": False},
-                              {"key": "motor.f_v", "file_value": 3e-4, "value": None, "interval": None, "unit": "N*m*s/rad",
-                               "bounds": [0.0, 5e-4], "reason": "viscous", "at_bound": False,
-                               "note": "taken over by a named effect"},
+                              # as the pipeline builds the row of an entry a named effect takes over
+                              {**calibration_row(CalEntry("motor.f_v", "parameters", 0.0, 5e-4, "N*m*s/rad", "viscous",
+                                                          3e-4)), "note": TAKEN_OVER},
                               {"key": "sensor.current_drift", "file_value": 0.0, "value": [0.01, -0.02], "interval": None,
                                "unit": "A", "bounds": [-0.3, 0.3], "reason": "drift", "at_bound": False}],
               "candidates": [{"effect": "gear_backlash", "step": 1, "with": [], "delta_bic": 10.0, "null_threshold": 2.0,
@@ -437,6 +439,6 @@ def test_profile_crossings_of_a_coarsely_scanned_convex_profile_are_not_too_narr
     assert _crossing(pts, k, 2, -1, 1.0) == pytest.approx(0.0)
     # further out: the bracket (-1.5, -4) and the point inward of it; level 9 -> x = -2
     assert _crossing(pts, k, 1, -1, 9.0) == pytest.approx(-2.0)
-    # a profile that is not convex there falls back to the linear crossing, inside its bracket
-    flat = [(-1.0, 5.0), (0.0, 0.0), (1.0, 0.5), (2.0, 0.9), (3.0, 5.0)]
-    assert 2.0 <= _crossing(flat, 1, 3, 1, 1.0) <= 3.0
+    # where the three points are concave the crossing is the linear one
+    concave = [(-1.0, 5.0), (0.0, 0.0), (1.0, 0.8), (2.0, 1.2)]
+    assert _crossing(concave, 1, 2, 1, 1.0) == pytest.approx(1.5)

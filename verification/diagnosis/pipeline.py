@@ -430,7 +430,8 @@ def confirm(eng, cands, causes, state, seed, wins, n_rep):
 
 # The profile scan, in sandwich standard deviations, in stages: a stage runs only on a side whose scan has not
 # yet risen above the limit (the crossing lies near 2 for a well-determined parameter; the far stages serve
-# flat, poorly determined or misspecified profiles), and a side's last point is its bound.
+# profiles that stay flat: poorly determined parameters), and a side's last point is its bound. A profile that
+# rises above the limit and falls again further out is not followed there (the scan to the bound did that).
 PROFILE_STAGES = ((0.5, 1.0, 2.0, 3.0), (5.0, 8.0), (13.0, 25.0))
 CENTRE_STEPS = (0.01, 0.02, 0.04, 0.08, 0.16)   # relative offsets of an own parameter searched for a lower profile
 CENTRE_PASSES = 2       # a second search from the first one's point, if that was the outermost trial
@@ -477,9 +478,10 @@ def profile_interval(eng: Engine, noise: NoiseModel, state: ModelState, j: int) 
     dispersion and kappa the time-block sandwich's variance inflation (>= 1); the scan runs out from the
     estimate in steps of the sandwich's standard deviation, to the parameter's bound.
 
-    Returns the interval and, when the profile's lowest point lies so far below the state that the
-    state's own value is outside the interval, that point's full parameter vector (else None): the
-    estimate must then move there (_profile_causes), or it would be reported outside its own interval."""
+    Returns the interval and, when the state's own value lies outside it (the profile found a point so
+    far below the state, or the scan crossed the limit between that point and the state), the lowest
+    point's full parameter vector (else None): the estimate must then move there (_profile_causes), or it
+    would be reported outside its own interval."""
     P = eng.problem
     z = noise.stack(P.meas)
     e, _ = residual(P, noise, state.assign, None, z)
@@ -503,9 +505,10 @@ def profile_interval(eng: Engine, noise: NoiseModel, state: ModelState, j: int) 
         for sign in open_sides:
             edge = p.lo if sign < 0 else p.hi
             vals = [v for v in (x0 + sign * sd * f for f in factors) if (v > p.lo if sign < 0 else v < p.hi)]
-            if stage == len(PROFILE_STAGES) - 1 or len(vals) < len(factors):
+            if (stage == len(PROFILE_STAGES) - 1 or len(vals) < len(factors)) and edge != x0:
                 vals.append(edge)     # a side's scan ends at its bound
-            ends.append((sign, vals))
+            if vals:
+                ends.append((sign, vals))
         prof = eng.profile_many([(noise, state.specs, fit, state.J, j, vals) for _s, vals in ends])
         ssr_at = {}
         for (_s, vals), side in zip(ends, prof):
@@ -521,7 +524,6 @@ def profile_interval(eng: Engine, noise: NoiseModel, state: ModelState, j: int) 
     pts.sort()
     ssr_min = min(q[1] for q in pts)
     k = min(range(len(pts)), key=lambda i: pts[i][1])
-    lowest = thetas[pts[k][0]] if ssr0 - ssr_min > limit else None
     out = []
     for step, edge in ((-1, p.lo), (1, p.hi)):   # out from the lowest point to the first crossing of the limit
         lim, i = edge, k
@@ -532,7 +534,9 @@ def profile_interval(eng: Engine, noise: NoiseModel, state: ModelState, j: int) 
                 break
             i += step
         out.append(lim)
-    return [min(out), max(out)], lowest
+    lo_hi = [min(out), max(out)]
+    lowest = thetas[pts[k][0]] if not lo_hi[0] <= x0 <= lo_hi[1] else None
+    return lo_hi, lowest
 
 
 def _crossing(pts: list, k: int, i: int, step: int, level: float) -> float:
@@ -557,30 +561,30 @@ def _crossing(pts: list, k: int, i: int, step: int, level: float) -> float:
     return root if min(v0, v1) <= root <= max(v0, v1) else linear
 
 
+PROFILE_PASSES = 3   # passes over the causes' parameters while a profile moves the state
+
+
 def _profile_causes(eng: Engine, noise: NoiseModel, state: ModelState, idx: list[int]) -> tuple[ModelState, dict]:
     """Profile intervals of the named causes' own parameters ``idx``, each estimate inside its own interval.
 
     A profile can find, with the other parameters re-fitted, a point so much lower than the joint fit that
     the fit's value falls outside the interval (drawn-rig bench seed 5000, record 16, Stribeck: mu_s 0.00907
     reported, its interval about [0.00910, 0.00910]; the truth 0.009105). The state then moves to that point
-    (its full parameter vector, the Jacobian there): the interval already runs out from it (profile_interval's
-    crossings next to the lowest point are quadratic), and the parameters profiled after it are profiled from
-    there. One profiled before such a move that the move took outside its interval is profiled again."""
+    (its full parameter vector, the Jacobian there), and every parameter is profiled again from there: a move
+    lowers the minimum every interval is measured from. Passes repeat while one moves the state, at most
+    PROFILE_PASSES; if the last still moves, the parameter that moved it is inside its interval (the interval
+    runs out from the point moved to), the ones profiled before it in that pass may be wider than from there."""
     intervals: dict[int, list[float]] = {}
-
-    def run(j):
-        nonlocal state
-        intervals[j], lowest = profile_interval(eng, noise, state, j)
-        if lowest is not None:
-            (f2, J2), = eng.gn_many([(noise, state.specs, lowest, 0)])
-            state = ModelState(list(state.specs), list(f2.theta), f2.beta, list(state.members), f2.ssr, J2)
-
-    for j in idx:
-        run(j)
-    for j in idx:
-        lo, hi = intervals[j]
-        if not lo <= state.theta[j] <= hi:
-            run(j)
+    for _ in range(PROFILE_PASSES):
+        moved = False
+        for j in idx:
+            intervals[j], lowest = profile_interval(eng, noise, state, j)
+            if lowest is not None:
+                (f2, J2), = eng.gn_many([(noise, state.specs, lowest, 0)])
+                state = ModelState(list(state.specs), list(f2.theta), f2.beta, list(state.members), f2.ssr, J2)
+                moved = True
+        if not moved:
+            break
     return state, intervals
 
 
@@ -737,6 +741,17 @@ def _where(r: np.ndarray, n: int, wins: dict, measured: Measured) -> dict:
             "peak_share": conc["peak_share"]}
 
 
+TAKEN_OVER = "taken over by a named effect"
+
+
+def calibration_row(entry) -> dict:
+    """A calibration table row before its value is known: every key the HTML report's (strict) template reads,
+    and as it stays for an entry a named effect takes over (its value None, a note saying so)."""
+    return {"key": entry.key, "group": entry.group, "unit": entry.unit, "file_value": entry.file_value,
+            "bounds": [entry.lo, entry.hi], "reason": entry.reason, "value": None, "interval": None,
+            "at_bound": False, "note": None}
+
+
 def _calibration_table(cal: Calibration, state: ModelState, eng: Engine, noise: NoiseModel) -> list[dict]:
     P = eng.problem
     z = noise.stack(P.meas)
@@ -748,13 +763,11 @@ def _calibration_table(cal: Calibration, state: ModelState, eng: Engine, noise: 
     sd_sensor = sensor_sd(eng, noise, state, e, beta, seg, naive, sand)
     rows = []
     for e_ in cal.entries:
-        # every row has every key (the HTML report's template is strict): a value, its interval, whether at a bound
-        row = {"key": e_.key, "group": e_.group, "unit": e_.unit, "file_value": e_.file_value, "bounds": [e_.lo, e_.hi],
-               "reason": e_.reason, "value": None, "interval": None, "at_bound": False}
+        row = calibration_row(e_)
         if e_.group in ("parameters", "replay"):
             j = next((k for k, p in enumerate(state.specs) if p.effect == CAL and p.name == e_.key), None)
             if j is None:
-                row.update(note="taken over by a named effect")
+                row.update(note=TAKEN_OVER)
             else:
                 v = state.theta[j]
                 sd = math.sqrt(max(sand[j, j], naive[j, j])) if sand is not None and np.isfinite(sand[j, j]) else math.inf
