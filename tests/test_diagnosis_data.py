@@ -433,12 +433,11 @@ def test_profile_crossings_of_a_coarsely_scanned_convex_profile_are_not_too_narr
 
     # a quadratic profile (x - 1)^2 scanned at points 2.5 apart, its lowest point between them: the
     # crossings of level 1 are 0 and 2; linear interpolation would put them at 0.29 and 1.33
-    pts = [(-4.0, 25.0), (-1.5, 6.25), (0.5, 0.25), (3.0, 4.0)]
-    k = 2
-    assert _crossing(pts, k, 2, 1, 1.0) == pytest.approx(2.0)
-    assert _crossing(pts, k, 2, -1, 1.0) == pytest.approx(0.0)
+    pts = [(-4.0, 25.0), (-1.5, 6.25), (0.5, 0.25), (3.0, 4.0)]      # the lowest point is pts[2]
+    assert _crossing(pts, 2, 1, 1.0) == pytest.approx(2.0)
+    assert _crossing(pts, 2, -1, 1.0) == pytest.approx(0.0)
     # further out: the bracket (-1.5, -4) and the point inward of it; level 9 -> x = -2
-    assert _crossing(pts, k, 1, -1, 9.0) == pytest.approx(-2.0)
+    assert _crossing(pts, 1, -1, 9.0) == pytest.approx(-2.0)
     # where the three points are concave the crossing is the linear one
     concave = [(-1.0, 5.0), (0.0, 0.0), (1.0, 0.8), (2.0, 1.2)]
-    assert _crossing(concave, 1, 2, 1, 1.0) == pytest.approx(1.5)
+    assert _crossing(concave, 2, 1, 1.0) == pytest.approx(1.5)

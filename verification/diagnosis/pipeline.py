@@ -530,7 +530,7 @@ def profile_interval(eng: Engine, noise: NoiseModel, state: ModelState, j: int) 
         while 0 <= i + step < len(pts):
             (v0, s0), (v1, s1) = pts[i], pts[i + step]
             if s1 - ssr_min > limit:
-                lim = _crossing(pts, k, i, step, ssr_min + limit)
+                lim = _crossing(pts, i, step, ssr_min + limit)
                 break
             i += step
         out.append(lim)
@@ -539,10 +539,10 @@ def profile_interval(eng: Engine, noise: NoiseModel, state: ModelState, j: int) 
     return lo_hi, lowest
 
 
-def _crossing(pts: list, k: int, i: int, step: int, level: float) -> float:
+def _crossing(pts: list, i: int, step: int, level: float) -> float:
     """Where the profile crosses ``level`` between pts[i] (below) and pts[i + step] (above): on the parabola
     through those two and the point inward of them (pts[i - step], the lowest point's other neighbour when i
-    is the lowest point k) where it is convex and its root falls between them, else linearly. A convex
+    is the lowest point) where it is convex and its root falls between them, else linearly. A convex
     profile interpolated linearly is too narrow between scan points several standard deviations apart, as
     when the lowest point lies far from the fit (drawn-rig seed 5000 record 16, Stribeck mu_s: [0.0091,
     0.0091] linear, [0.00910, 0.00911] when profiled again from the lowest point)."""
@@ -844,18 +844,18 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
             verdicts.extend(checks)
         # final values and profile intervals of the named causes, widened by the model-form allowance: the
         # final model's Jacobian under the noise model of the intervals, each own parameter moved to the
-        # lowest point of its profile (centre_on_profile), then the shifts and the profiles from there
+        # lowest point of its profile (centre_on_profile), then the profiles (which may move it again:
+        # _profile_causes) and the model-form shifts from where they leave it
+        profiles = {}
         if causes:
             final = polish(eng, noise, final, 0)
-            for j, p in enumerate(final.specs):
-                if p.effect != CAL and any(c.candidate.id == p.effect for c in causes):
-                    for _ in range(CENTRE_PASSES):
-                        final, outer = centre_on_profile(eng, noise, final, j)
-                        if not outer:
-                            break
-        own = [j for j, p in enumerate(final.specs) if p.effect != CAL and any(c.candidate.id == p.effect for c in causes)]
-        profiles = {}
-        if own:
+            named = {c.candidate.id for c in causes}
+            own = [j for j, p in enumerate(final.specs) if p.effect != CAL and p.effect in named]
+            for j in own:
+                for _ in range(CENTRE_PASSES):
+                    final, outer = centre_on_profile(eng, noise, final, j)
+                    if not outer:
+                        break
             final, profiles = _profile_causes(eng, noise, final, own)
         shifts = model_form_shifts(eng, noise, cal, final) if causes else {}
         for c in causes:

@@ -42,8 +42,7 @@ def parameter_covariance(naive: np.ndarray | None, sand: np.ndarray | None) -> n
     return corr * np.outer(d, d)
 
 
-def sensor_sd(eng, noise, state, e: np.ndarray, beta: dict, seg: np.ndarray, naive=None,
-              sand=None) -> dict[str, dict[str, float]]:
+def sensor_sd(eng, noise, state, e: np.ndarray, beta: dict, seg: np.ndarray, naive, sand) -> dict[str, dict[str, float]]:
     """{channel: {kind: standard deviation}} of the fitted sensor terms at ``state`` (see the module doc);
     ``naive, sand``: the parameters' covariances from the fit's Jacobian (decision.block_sandwich)."""
     P = eng.problem
