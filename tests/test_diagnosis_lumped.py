@@ -2,9 +2,9 @@
 
 The lumped rig is written from the paper without the project's model: one rigid rotating body, an
 ideal current source, a textbook PI speed loop, the no-back's disk friction by Table 1 and Fig. 6,
-the pawl clearance as a play operator, a quasi-static load path, scipy's RK45. The diagnosis gets
-only its CSV and the `baseline` model. A hidden pawl clearance must be named first and recovered
-within 35 %; on a record with nothing hidden no physical effect may be named (what the lumped
+the pawl clearance as a play operator, the disks' stiction as a Karnopp stick band, a quasi-static
+load path, scipy's RK45. The diagnosis gets only its CSV and the `baseline` model. A hidden pawl
+clearance must be named first and recovered within 35 %; on a record with nothing hidden no physical effect may be named (what the lumped
 model does differently from ours may remain as an unexplained discrepancy: that is the honest
 answer, not a failure). Each record is 8 s at 1 kHz; the clearance record is diagnosed against the
 clearance and the two effects it is likeliest to be taken for, the null record against all six.
@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from rig.lumped import LumpedRecord, LumpedRig, disk_forces, draw_lumped, record  # noqa: E402
+from rig.lumped import LumpedRecord, LumpedRig, disk_forces, draw_lumped, record, simulate_lumped  # noqa: E402
 from rig.cli import PHYSICAL, diagnose, physical  # noqa: E402
 
 from thsa_verify.verification.diagnosis.excitation import excitation_case  # noqa: E402
@@ -41,6 +41,25 @@ def test_disk_forces_share_the_preload_until_one_side_is_unloaded():
     assert disk_forces(600.0, 500.0) == (200.0, 800.0)
     assert disk_forces(-600.0, 500.0) == (800.0, 200.0)
     assert disk_forces(29000.0, 500.0) == (0.0, 29000.0)
+
+
+@pytest.mark.parametrize("load_N", [20000.0, -20000.0, 800.0])
+def test_the_lumped_no_back_holds_the_load_at_standstill_without_current(load_N):
+    # section 3.3, Fig. 7 (a): at rest the blocked ratchet's friction disk holds the load torque by stiction.
+    # Without the stick band the screw creeps, back-driven through the tanh of the disk friction, and the
+    # speed loop builds a holding current (0.29 A at 20 kN on the default rig, 0.2-0.27 A in the drawn records).
+    t = np.array([0.0, 2.0])
+    out = simulate_lumped(LumpedRig(), t, np.zeros(2), t, np.full(2, load_N), 2.0)
+    assert np.max(np.abs(out["motor_current_A"])) < 1e-3
+    assert np.max(np.abs(out["trim_speed_mm_s"])) < 1e-3
+
+
+def test_the_lumped_screw_breaks_away_when_the_motor_torque_exceeds_the_disk_capacity():
+    # the stick band must not hold a driven screw: a commanded 2 mm/s against 20 kN is tracked
+    t = np.array([0.0, 0.2, 2.0])
+    out = simulate_lumped(LumpedRig(), t, np.array([0.0, 2.0, 2.0]), t, np.full(3, 20000.0), 2.0)
+    late = out["time_s"] > 1.0
+    assert np.mean(out["trim_speed_mm_s"][late]) == pytest.approx(2.0, rel=0.02)
 
 
 @pytest.mark.slow
@@ -80,25 +99,22 @@ LUMPED_RIVALS = {
 }
 
 
-# Documented failures, kept visible (strict xfail: each must start passing to be removed). Measured at 9cdfa86,
-# 8 s records: on the lumped rig the screw-nut friction (f_c drawn) passes every test alone at step 1 and is
-# then not named, the headline an unexplained 3.10 noise units at the speed reversals (motor current); the motor
-# viscous loss is named first at 1.33e-3 N m s/rad for 0.957e-3 (+39 %): speed-proportional losses this rig
-# has and the model has not (its disk friction's tanh sign, its power-flow blend) go into f_v.
-# Session 7 (tools: the record of each test, re-fitted with the hidden value held; the calibration re-fitted 12-20 LM
-# iterations): the cause is the calibration, not the candidate. The current residual is dominated by +-4 A spikes
-# at each speed reversal (this rig's reversal transient: ideal current source, rigid body, its PI), and the
-# Gaussian criterion trades the levels for them: on the screw-nut record, with f_c held at the rig's 0.01746 the
-# calibration comes back to the rig's own values (eta 0.654 for 0.662, current gain 1.020 for 1.033), yet its
-# SSR is above that at f_c 0.0105, because inside the speed-reversal windows (54 % of the record) the SSR rises
-# with f_c (a larger current step, a larger timing misfit) while outside them it falls. On the viscous record
-# the calibration sits far from the rig (current gain 0.868 for 1.026, eta 0.52 for 0.586, phase margin at its
-# bound), so f_v x gain (1.15e-3) is near the rig's (0.98e-3) while f_v alone is +39 %. Also: at standstill this
-# rig needs motor current to hold the load (0.2-0.27 A at 20 kN after a stop: its disk friction is a tanh of the
-# speed, with no static friction), a real no-back holds without; the current drift terms reach their bounds on it.
+# Documented failures, kept visible (strict xfail: each must start passing to be removed).
+# Session 8: the motor viscous loss passes since the rig's no-back holds by stiction (the stick band of
+# rig.lumped): f_v 0.972e-3 [0.946e-3, 1.036e-3] for 0.957e-3, where it was named at 1.33e-3 (+39 %) with the
+# calibration pulled to its bounds by the holding current the rig needed at standstill (0.2-0.29 A at 20 kN).
+# The screw-nut friction (f_c 0.01746 hidden) still fails: accepted alone at step 1 (f_c 0.0076), dropped at
+# the final re-test (BIC gain -150, held-out gain -0.006), headline an unexplained 2.90 noise units at the
+# speed reversals (motor current). The cause, measured on this record (session 8): f_c is nearly collinear
+# with the gear efficiency and the current gain here. Every phase of this record is at |F| ~ 21 kN and in
+# both the aiding and the opposing phase the motor drives, so f_c adds a fixed ~1.75 A to |I| while 1/eta
+# and the gain scale |I|; only the aiding/opposing ratio (1.36 without f_c, 1.21 with it) tells them apart.
+# With the calibration re-fitted at each point, f_c 0.0086 and 0.0172 give whitened SSR 58.5 k and 58.6 k
+# (eta 0.517 and 0.650): the profile is flat, and the rig's reversal transients tilt it (an ideal current
+# source on a rigid body: +-4 A misfits lasting ms; the 100 ms after each reversal, 5 % of the samples, hold
+# 80 % of the SSR). Down-weighting those transients alone moved f_c to 0.006-0.015 depending on the start.
 LUMPED_KNOWN_OPEN = {
-    "screw_nut_friction": "accepted alone at step 1, not named in the end; unexplained 3.10 noise units",
-    "motor_viscous_friction": "named first, f_v +39 % (the rig's other speed-proportional losses absorbed)",
+    "screw_nut_friction": "accepted alone at step 1 (f_c 0.0076), dropped at the re-test; unexplained 2.90 noise units",
 }
 
 

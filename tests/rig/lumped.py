@@ -13,7 +13,11 @@ modelling choices than the diagnosing kernel, as a real rig would differ from an
   rotation makes its friction disk slip (eq. 10 with Coulomb mu_c, a tanh of the screw speed for the
   sign); the disk's contact force is the preload-sharing of Fig. 6; the pawl circumferential
   clearance (eqs. 8-9) is a play operator on the screw angle: after a reversal the ratchet turns with
-  the screw until its pawl catches;
+  the screw until its pawl catches; at standstill the blocked ratchet's disk holds the screw by
+  stiction (section 3.3, Fig. 7 (a): "the load torque ... is balanced by the stiction friction torque
+  produced by the upper friction disks"), a Karnopp stick band of the screw speed in which the screw
+  is held while the torque on it stays within the disks' Coulomb capacity (the Stribeck rise of eq. 10
+  is one of the effects the rig can hide, so its static level is the Coulomb one);
 - the ball screw-nut's Coulomb friction (eqs. 5-6) as a torque on the screw: the ball contact force that
   carries the axial load F is F / (cos(alpha) sin(beta)), its friction f_c times that acts along the helix,
   so T_s gains f_c |F| R_e / sin(beta), against the screw's rotation (a tanh of the screw speed);
@@ -62,7 +66,9 @@ class LumpedRig:
     omega_c: float = 120.0         # rad/s: this rig's speed-loop crossover (assumed)
     pm_deg: float = 62.0           # deg: this rig's design phase margin (assumed)
     a_cmd: float = 0.026           # m/s^2: command rate limit (assumed, as the EMCU's)
-    w_eps: float = 0.02            # rad/s of the screw: sign regularisation of the disk friction
+    w_eps: float = 0.02            # rad/s of the screw: sign regularisation of the disk friction, and the
+                                   # Karnopp stick band (|w_s| below it and the torque within capacity: held)
+    tau_stick: float = 1e-3        # s: assumed, how fast a held screw's residual speed decays (Karnopp)
     clearance_deg: float = 0.0     # pawl circumferential clearance, screw angle (hidden effect when > 0)
     f_c: float = 0.0               # ball screw-nut Coulomb friction factor, eq. (5) (hidden effect when > 0)
     f_v: float = 0.0               # N m s/rad per rotor: motor viscous loss (Table 2: 3e-4; 0 = none)
@@ -145,7 +151,22 @@ def simulate_lumped(rig: LumpedRig, t_cmd: np.ndarray, v_cmd: np.ndarray, t_load
         drive = 0.5 * (1 + math.tanh(T_s * w_s / 1e-3)) if w_s != 0 else (1.0 if T_s * T_m > 0 else 0.0)
         T_ref = T_s / rig.i * (drive / rig.eta + (1 - drive) * rig.eta)
         dw_m = (T_m - T_ref - rig.n_rotors * rig.f_v * w_m) / rig.J_eq
+        if abs(w_s) < rig.w_eps and held(T_m, F, F_u * blk_u, F_l * blk_l):
+            dw_m = -w_m / rig.tau_stick
         return [dw_m, d_integ, dv_ref, dg_u, dg_l]
+
+    def held(T_m, F, N_u, N_l):
+        """Karnopp stick (section 3.3, Fig. 7 (a)): the screw stays held while the torque the motor and the load
+        put on it is within what the friction holds: the disk of the ratchet that blocks the way it would turn
+        (normal forces N_u, N_l with their pawls' engagement), the other ratchet's pawl and the ball screw-nut."""
+        T_F = F * r
+        T_gm = T_m * rig.i
+        # no power flows at standstill; the gear passes the motor's torque with losses when the motor pushes the
+        # way the screw would turn (drives), amplified by 1/eta when it holds back a load that would turn it
+        T_g = T_gm * rig.eta if T_gm * (T_gm - T_F) >= 0 else T_gm / rig.eta
+        T_net = T_g - T_F
+        disk = rig.mu_c * (N_u if T_net > 0 else N_l)
+        return abs(T_net) <= disk + rig.T_rw + rig.f_c * abs(F) * screw_friction_arm
 
     t_out = np.arange(0.0, duration, dt_out)
     y0 = [0.0, 0.0, 0.0, c, c]
