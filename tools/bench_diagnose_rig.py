@@ -16,7 +16,8 @@ effect at a drawn value (or none). The diagnosis gets only the CSV, against `bas
 - coverage: share of the hidden parameters (of records where the effect is named) whose 95 % interval
   contains the true value, printed with the median relative half-width of those intervals
   ((hi - lo) / 2 / |estimate|), so that coverage bought by widening shows;
-- wall time per record (the diagnosis only, not the rig simulation).
+- wall time per record (the diagnosis only, not the rig simulation);
+- (not a target) how often each calibration interval holds the drawn rig's own value.
 With --rig lumped the records come from tests/rig/lumped.py instead: a rig written from the paper without
 the project's model (one rigid body, ideal current source, quasi-static load path, scipy's RK45), its
 efficiency, loop tuning, viscous loss, delays, sensors and noise drawn too (rig.lumped.draw_lumped); it can
@@ -56,6 +57,31 @@ TOL = 0.35
 TARGETS = {"hit": 0.90, "false": 1, "coverage": 0.85, "wall": 180.0}
 
 
+def calibration_truth(d) -> dict[str, float]:
+    """What the drawn rig set for each calibration entry the diagnosis fits (tests/rig/drawn.py), in the
+    calibration table's units: the model parameters it draws, its viscous loss, delays and sensor scaling.
+    (The rig's other drawn quantities, the contact regularisations, have no calibration entry.)"""
+    out = {k: float(v) for k, v in d.sets.items() if k in ("gearbox.eta", "control.omega_c", "control.pm_target",
+                                                          "load_path.d_ds")}
+    out["motor.f_v"] = float(d.notes["f_v"])
+    out.update({f"replay.{k}": float(v) for k, v in d.delays.items()})
+    for short, ch in (("current", "motor_current_A"), ("speed", "trim_speed_mm_s")):
+        g, o = d.sensor[ch]
+        out[f"sensor.{short}_gain"], out[f"sensor.{short}_offset"] = float(g), float(o)
+    return out
+
+
+def calibration_coverage(table: list[dict], truth: dict[str, float]) -> dict[str, bool]:
+    """{key: the 95 % interval contains the rig's value} for the rows with an interval and a known value."""
+    out = {}
+    for row in table:
+        k = row["key"]
+        if k in truth and row.get("interval") is not None:
+            lo, hi = row["interval"]
+            out[k] = bool(lo <= truth[k] <= hi)
+    return out
+
+
 def plan(per_effect: int, nulls: int, effects_of_rig: list[str] | None = None) -> list[str | None]:
     """Interleaved: every effect once, then a null, ... so a prefix (--records N) is balanced."""
     kinds = effects_of_rig or EFFECTS
@@ -92,6 +118,7 @@ def main(argv=None) -> int:
         todo = todo[:args.records]
     hits = n_eff = false = n_null = covered = n_cov = rescues = null_rescues = 0
     walls, widths, held_null = [], [], []
+    cal_cov: dict[str, list[bool]] = {}
     print(f"{len(todo)} {args.rig} rig records of {args.duration:g} s at 1 kHz; {args.jobs} processes per diagnosis; "
           f"load average {os.getloadavg()[0]:.1f}", flush=True)
     only = {int(k) - 1 for k in args.only.split(",")} if args.only else None
@@ -112,6 +139,9 @@ def main(argv=None) -> int:
         dg = diagnose(m, resolve("baseline"), seed=i, jobs=args.jobs)
         wall = time.perf_counter() - t0
         walls.append(wall)
+        if args.rig == "drawn":
+            for k, ok in calibration_coverage(dg.cal_table, calibration_truth(d)).items():
+                cal_cov.setdefault(k, []).append(ok)
         named = [v for v in dg.causes]
         rescued = dg.timing["near_misses_refined"]   # near misses refined and selected again (pipeline.near_misses)
         rescues += rescued
@@ -153,6 +183,11 @@ def main(argv=None) -> int:
           f"(target >= {TARGETS['coverage']:.0%}), median relative half-width {half:.1%}; wall per record mean {np.mean(walls):.1f} s, max {worst:.1f} s "
           f"(target <= {TARGETS['wall']:.0f} s for 25 s); load average {os.getloadavg()[0]:.1f}")
     print(f"near misses refined: {rescues} ({null_rescues} on nulls)")
+    if cal_cov:
+        # not a target: the calibration's intervals (Jacobian sandwich, sensor terms by sensor_intervals) are
+        # reported next to the file's values; this says how often they hold the rig's own value
+        print("calibration intervals holding the rig's value: " + ", ".join(
+            f"{k} {sum(v)}/{len(v)}" for k, v in sorted(cal_cov.items())))
     if held_null:
         print(f"null records' held-out error: max {max(held_null):.3f}, median {float(np.median(held_null)):.3f} noise "
               f"units (NOISE_LEVEL_LIMIT {NOISE_LEVEL_LIMIT:g})")
