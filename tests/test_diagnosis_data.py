@@ -441,3 +441,17 @@ def test_profile_crossings_of_a_coarsely_scanned_convex_profile_are_not_too_narr
     # where the three points are concave the crossing is the linear one
     concave = [(-1.0, 5.0), (0.0, 0.0), (1.0, 0.8), (2.0, 1.2)]
     assert _crossing(concave, 2, 1, 1.0) == pytest.approx(1.5)
+
+
+def test_the_ladder_skips_points_at_or_past_the_no_effect_value():
+    from thsa_verify.verification.diagnosis.pipeline import _past_neutral
+
+    by_id = {c.id: c for c in candidates(resolve("baseline"))}
+    mu_s = by_id["noback_stribeck"].params[0]            # no effect at mu_s = mu_c = 4.5e-3 m
+    assert mu_s.name == "mu_s_m" and mu_s.neutral == pytest.approx(4.5e-3)
+    assert _past_neutral(mu_s, 9.0e-3, 4.5e-3)           # x0.5 of 2 mu_c: the model without the effect
+    assert _past_neutral(mu_s, 8.5e-3, 4.25e-3)          # beyond it: static friction below the kinetic
+    assert not _past_neutral(mu_s, 9.0e-3, 6.3e-3)       # x0.7: still a Stribeck rise
+    assert not _past_neutral(mu_s, 9.0e-3, 18.0e-3)
+    b = by_id["load_path_backlash"].params[0]            # no effect at 0: halving never reaches it
+    assert b.neutral == 0.0 and not _past_neutral(b, 0.6, 0.3)

@@ -324,7 +324,8 @@ def refine_selected(eng: Engine, noise: NoiseModel, cal: Calibration, robust: Mo
     compensating basin, e.g. efficiency against sensor gain) with the effects' values; and each of the
     calibration's own starts (the file's values, a spread point of the box) with the effects' parameters
     line-searched there afresh (fitting.refit_from_start); and a ladder of each effect parameter's value
-    (x0.5 .. x2), the calibration re-fitted in full at each point, the best two refitted jointly."""
+    (x0.5 .. x2; none at or past the no-effect value), the calibration re-fitted in full at each point, the
+    best two refitted jointly."""
     names = [q.name for q in robust.specs]
     alt = [robust.theta[names.index(p.name)] if p.effect == CAL and p.name in names else v
            for p, v in zip(sel.specs, sel.theta)]
@@ -355,6 +356,16 @@ LADDER_REFITS = 2       # the best points of the ladder carried on to a joint re
 LADDER_PARAMETERS = 1
 
 
+def _past_neutral(p, v: float, x: float) -> bool:
+    """A ladder point at or beyond the parameter's no-effect value, seen from the estimate ``v``: the model
+    without the effect (the calibration the selection started from) or the effect reversed (the Stribeck
+    rise's x0.5 point of a mu_s below 2 mu_c: static friction at or below the kinetic). Neither is the
+    effect at another size, which is what the ladder looks for."""
+    if p.neutral is None:
+        return False
+    return (x - p.neutral) * (v - p.neutral) <= 0.0 or abs(x - p.neutral) <= D.BOUND_MARGIN * p.span
+
+
 def _ladder_runs(eng: Engine, noise: NoiseModel, cal: Calibration, cal_specs: list, own: list) -> list:
     """Each own parameter of the selected model set to LADDER multiples of its value (the others held),
     the calibration fitted afresh there (robust, from its own starts: calibrate()); the best points
@@ -375,7 +386,7 @@ def _ladder_runs(eng: Engine, noise: NoiseModel, cal: Calibration, cal_specs: li
             continue
         for f in LADDER:
             x = min(max(v * f, p.lo + D.BOUND_MARGIN * p.span), p.hi - D.BOUND_MARGIN * p.span)
-            if abs(x - v) <= 1e-3 * p.span:
+            if abs(x - v) <= 1e-3 * p.span or _past_neutral(p, v, x):
                 continue
             vals = [x if i == k else w for i, (_q, w) in enumerate(own)]
             points.append(vals)
