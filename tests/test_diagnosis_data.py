@@ -219,7 +219,7 @@ def test_windows_that_cover_most_of_the_record_match_any_gain_and_are_reported_a
 def test_diagnosis_report_is_self_contained_and_escapes_what_it_shows():
     from thsa_verify.reports.diagnosis_report import render_diagnosis
     from thsa_verify.verification.diagnosis.calibration import CalEntry
-    from thsa_verify.verification.diagnosis.pipeline import TAKEN_OVER, calibration_row
+    from thsa_verify.verification.diagnosis.pipeline import TAKEN_OVER, calibration_row, strained
 
     t = np.arange(0, 2.0, 0.001)
     ch = {"trim_speed_mm_s": np.sin(t), "motor_current_A": np.cos(t), "speed_cmd_mm_s": np.sin(t), "load_force_N": 1e3 * t}
@@ -252,13 +252,18 @@ def test_diagnosis_report_is_self_contained_and_escapes_what_it_shows():
                               {**calibration_row(CalEntry("motor.f_v", "parameters", 0.0, 5e-4, "N*m*s/rad", "viscous",
                                                           3e-4)), "note": TAKEN_OVER},
                               {"key": "sensor.current_drift", "file_value": 0.0, "value": [0.01, -0.02], "interval": None,
-                               "unit": "A", "bounds": [-0.3, 0.3], "reason": "drift", "at_bound": False}],
+                               "unit": "A", "bounds": [-0.3, 0.3], "reason": "drift", "at_bound": False},
+                              {"key": "control.omega_c", "file_value": 115.0, "value": 170.0, "interval": [160.0, 170.0],
+                               "unit": "rad/s", "bounds": [70.0, 170.0], "reason": "crossover", "at_bound": True},
+                              {"key": "replay.delay_load", "file_value": 0.0, "value": 1e-6, "interval": [0.0, 2e-4],
+                               "unit": "s", "bounds": [0.0, 0.008], "reason": "delay", "at_bound": True}],
               "candidates": [{"effect": "gear_backlash", "step": 1, "with": [], "delta_bic": 10.0, "null_threshold": 2.0,
                               "cv_gain": 0.1, "parameters": {"backlash_deg": 1.0}, "accepted": False, "suspect": True,
                               "gain_by_window": {"steady": 5.0, "speed_reversal": 1.0}, "expected_windows": ["speed_reversal"],
                               "failed": ["SUSPECT: signature"]}],
               "gain": {"baseline": entry, "calibrated": entry, "extended": {**entry, "heldout_reduction_pct": 50.0},
                        "measured": {"indexes": {}}}}
+    result["calibration_at_bounds"] = strained(result["calibration"])
     keys = ("I_mo_A", "I_ma_A", "E_vmax_pct", "E_vmean_pct", "t_bf_l_s", "t_bf_u_s", "t_fb_l_s", "t_fb_u_s")
     for e in (entry, result["gain"]["extended"], result["gain"]["measured"]):
         e["indexes"] = {k: None for k in keys}
@@ -277,6 +282,29 @@ def test_diagnosis_report_is_self_contained_and_escapes_what_it_shows():
     assert "profile &lt;i&gt;widened&lt;/i&gt;" in html               # the interval method, escaped
     assert "profile [0.95, 1.05], model form +-0.05" in html          # and each interval's parts
     assert "suspect" in html and "<b>speed_reversal 1</b>" in html   # gain per window, own windows marked
+    edge = html.split("Calibration at the edge of its declared range:")[1].split("</p>")[0]
+    assert "control.omega_c</span> 170 rad/s (range 70 to 170)" in edge and "delay_load" not in edge
+
+
+def test_a_calibration_at_the_edge_of_its_range_is_said_in_the_headline_a_physical_zero_is_not():
+    from thsa_verify.verification.diagnosis.pipeline import _verdict, strained
+
+    def row(key, value, lo, hi, at):
+        return {"key": key, "value": value, "bounds": [lo, hi], "unit": "-", "at_bound": at}
+
+    table = [row("gearbox.eta", 0.5, 0.5, 0.85, True), row("replay.delay_load", 2e-5, 0.0, 0.008, True),
+             row("motor.f_v", 0.0, 0.0, 5e-4, True), row("control.omega_c", 120.0, 70.0, 170.0, False),
+             row("sensor.current_drift", [-0.1, -0.3], -0.3, 0.3, True), row("sensor.current_gain", None, 0.85, 1.15, False)]
+    assert [e["key"] for e in strained(table)] == ["gearbox.eta", "sensor.current_drift"]
+    t = np.arange(0.0, 1.0, 0.001)
+    held = {"heldout_error": 1.0}
+    gain = {"baseline": {"heldout_error": 3.0}, "calibrated": held, "extended": held}
+    v = _verdict(gain, [], None, None, t.size, {}, None, table)
+    assert v["headline"].startswith("Calibration explains the discrepancy")
+    assert "calibration at the edge of its declared range: gearbox.eta, sensor.current_drift" in v["headline"]
+    assert [e["key"] for e in v["calibration_at_bounds"]] == ["gearbox.eta", "sensor.current_drift"]
+    clean = _verdict(gain, [], None, None, t.size, {}, None, table[1:4])
+    assert "edge" not in clean["headline"] and clean["calibration_at_bounds"] == []
 
 
 def test_model_form_constants_are_declared_with_a_factor_and_a_bad_factor_names_the_field(tmp_path):

@@ -78,6 +78,7 @@ def as_json(d: Diagnosis) -> dict:
     out = {
         "headline": d.verdict["headline"],
         "unexplained": d.verdict["unexplained"],
+        "calibration_at_bounds": d.verdict.get("calibration_at_bounds", []),
         "causes": [cause_record(v) for v in d.causes],
         "dropped": dropped,
         "calibration": d.cal_table,

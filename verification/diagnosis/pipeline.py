@@ -904,7 +904,7 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
     b, x = gain["baseline"]["heldout_error"], gain["extended"]["heldout_error"]
     gain["extended"]["heldout_reduction_pct"] = round(100.0 * (1.0 - x / b), 2) if b > 0 else 0.0
     gain["extended"]["effects"] = {e: dict(v) for e, v in final.assign.items() if e != CAL}
-    verdict = _verdict(gain, causes, held_base, held_ext, n, wins, measured)
+    verdict = _verdict(gain, causes, held_base, held_ext, n, wins, measured, cal_table)
     res_base = {ch: measured[ch] - base_pred[ch] for ch in FIT_CHANNELS}
     res_ext = {ch: measured[ch] - ext_pred[ch] for ch in FIT_CHANNELS}
     dec = max(1, int(round(0.002 / measured.dt)))
@@ -926,7 +926,28 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
                      verdict, cal_table)
 
 
-def _verdict(gain, causes, held_base, held_ext, n, wins, measured) -> dict:
+def strained(cal_table: list[dict]) -> list[dict]:
+    """Calibration entries fitted at the edge of their declared range, other than a physical zero (no delay,
+    no loss: a lower bound of 0 reached from above). A rig within the declared ranges (every drawn rig of
+    tests/rig/drawn.py) rarely puts one there; one that differs from the model beyond them does, and then
+    what the fit could not take up went elsewhere. On the lumped rig (tests/rig/lumped.py: an ideal current
+    source on a rigid body, whose current steps faster at a reversal than any speed-loop tuning of the model)
+    the crossover sits at 170 rad/s, its upper bound, on every record; the efficiency and the current gain
+    then trade with a level effect, and a hidden screw-nut friction f_c 0.0127 was named at 0.0047."""
+    out = []
+    for r in cal_table:
+        if not r.get("at_bound") or r.get("value") is None:
+            continue
+        lo, hi = r["bounds"]
+        vals = r["value"] if isinstance(r["value"], list) else [r["value"]]
+        edge = [v for v in vals if min(abs(v - lo), abs(hi - v)) < D.BOUND_MARGIN * (hi - lo)]
+        if edge and all(lo == 0.0 and abs(v - lo) < D.BOUND_MARGIN * (hi - lo) for v in edge):
+            continue
+        out.append({"key": r["key"], "value": r["value"], "bounds": [lo, hi], "unit": r["unit"]})
+    return out
+
+
+def _verdict(gain, causes, held_base, held_ext, n, wins, measured, cal_table=()) -> dict:
     base_err = gain["baseline"]["heldout_error"]
     cal_err = gain["calibrated"]["heldout_error"]
     ext_err = gain["extended"]["heldout_error"]
@@ -949,7 +970,12 @@ def _verdict(gain, causes, held_base, held_ext, n, wins, measured) -> dict:
             parts.append(f"Unexplained discrepancy: {ext_err:.2f} noise units, concentrated in {where} windows "
                          f"({unexplained['channel']}; peak {unexplained['peak_time_s'][0]:g}-{unexplained['peak_time_s'][1]:g} s)")
         head = "; ".join(parts)
-    return {"headline": head, "unexplained": unexplained}
+    edge = strained(list(cal_table))
+    if edge:
+        head += ("; calibration at the edge of its declared range: " + ", ".join(e["key"] for e in edge)
+                 + (" (the rig differs from the model beyond it; the named values' intervals do not include that)"
+                    if physical else ""))
+    return {"headline": head, "unexplained": unexplained, "calibration_at_bounds": edge}
 
 
 def _concentration_energy(measured: Measured, e: np.ndarray, n_windows: int = 20) -> dict:
