@@ -17,7 +17,8 @@ effect at a drawn value (or none). The diagnosis gets only the CSV, against `bas
   contains the true value, printed with the median relative half-width of those intervals
   ((hi - lo) / 2 / |estimate|), so that coverage bought by widening shows;
 - wall time per record (the diagnosis only, not the rig simulation);
-- (not a target) how often each calibration interval holds the drawn rig's own value.
+- (not a target) how often each calibration interval holds the drawn rig's own value, and how many records
+  end with a calibration at the edge of its declared range (the headline's caveat).
 With --rig lumped the records come from tests/rig/lumped.py instead: a rig written from the paper without
 the project's model (one rigid body, ideal current source, quasi-static load path, scipy's RK45), its
 efficiency, loop tuning, viscous loss, delays, sensors and noise drawn too (rig.lumped.draw_lumped); it can
@@ -119,6 +120,8 @@ def main(argv=None) -> int:
     hits = n_eff = false = n_null = covered = n_cov = rescues = null_rescues = 0
     walls, widths, held_null = [], [], []
     cal_cov: dict[str, list[bool]] = {}
+    at_edge: dict[str, int] = {}
+    n_edge = 0
     print(f"{len(todo)} {args.rig} rig records of {args.duration:g} s at 1 kHz; {args.jobs} processes per diagnosis; "
           f"load average {os.getloadavg()[0]:.1f}", flush=True)
     only = {int(k) - 1 for k in args.only.split(",")} if args.only else None
@@ -139,6 +142,10 @@ def main(argv=None) -> int:
         dg = diagnose(m, resolve("baseline"), seed=i, jobs=args.jobs)
         wall = time.perf_counter() - t0
         walls.append(wall)
+        edge = [e["key"] for e in dg.verdict.get("calibration_at_bounds", [])]
+        n_edge += bool(edge)
+        for k in edge:
+            at_edge[k] = at_edge.get(k, 0) + 1
         if args.rig == "drawn":
             for k, ok in calibration_coverage(dg.cal_table, calibration_truth(d)).items():
                 cal_cov.setdefault(k, []).append(ok)
@@ -173,7 +180,8 @@ def main(argv=None) -> int:
             ivs = {k: [float(f"{x:.5g}") for x in mine.intervals[k]] for k in scored} if mine else None
             line = (f"{hidden} {dict((k, values[k]) for k in scored)}: {'HIT' if ok else 'miss'}; named "
                     f"{[v.candidate.id for v in named] or 'nothing'}; fitted {got} {ivs}; covers {cov}")
-        print(f"[{i + 1:2d}/{len(todo)}] {wall:6.1f} s  {line}{f'  ({rescued} near miss(es) refined)' if rescued else ''}", flush=True)
+        print(f"[{i + 1:2d}/{len(todo)}] {wall:6.1f} s  {line}{f'  ({rescued} near miss(es) refined)' if rescued else ''}"
+              f"{f'  calibration at the edge: {edge}' if edge else ''}", flush=True)
     hit_rate = hits / n_eff if n_eff else float("nan")
     coverage = covered / n_cov if n_cov else float("nan")
     worst = max(walls) if walls else 0.0
@@ -183,6 +191,8 @@ def main(argv=None) -> int:
           f"(target >= {TARGETS['coverage']:.0%}), median relative half-width {half:.1%}; wall per record mean {np.mean(walls):.1f} s, max {worst:.1f} s "
           f"(target <= {TARGETS['wall']:.0f} s for 25 s); load average {os.getloadavg()[0]:.1f}")
     print(f"near misses refined: {rescues} ({null_rescues} on nulls)")
+    print(f"records with a calibration at the edge of its declared range: {n_edge}/{len(walls)}"
+          + (" (" + ", ".join(f"{k} {v}" for k, v in sorted(at_edge.items())) + ")" if at_edge else ""))
     if cal_cov:
         # not a target: the calibration's intervals (Jacobian sandwich, sensor terms by sensor_intervals) are
         # reported next to the file's values; this says how often they hold the rig's own value
