@@ -294,7 +294,8 @@ def test_a_calibration_at_the_edge_of_its_range_is_said_in_the_headline_a_physic
 
     table = [row("gearbox.eta", 0.5, 0.5, 0.85, True), row("replay.delay_load", 2e-5, 0.0, 0.008, True),
              row("motor.f_v", 0.0, 0.0, 5e-4, True), row("control.omega_c", 120.0, 70.0, 170.0, False),
-             row("sensor.current_drift", [-0.1, -0.3], -0.3, 0.3, True), row("sensor.current_gain", None, 0.85, 1.15, False)]
+             row("sensor.current_drift", [-0.1, -0.3], -0.3, 0.3, True), row("sensor.current_gain", None, 0.85, 1.15, False),
+             {**row("load_path.d_ds", 8000.0, 8000.0, 200000.0, True), "interval": [8000.0, 150000.0]}]  # unconstrained
     assert [e["key"] for e in strained(table)] == ["gearbox.eta", "sensor.current_drift"]
     t = np.arange(0.0, 1.0, 0.001)
     held = {"heldout_error": 1.0}
@@ -305,6 +306,10 @@ def test_a_calibration_at_the_edge_of_its_range_is_said_in_the_headline_a_physic
     assert [e["key"] for e in v["calibration_at_bounds"]] == ["gearbox.eta", "sensor.current_drift"]
     clean = _verdict(gain, [], None, None, t.size, {}, None, table[1:4])
     assert "edge" not in clean["headline"] and clean["calibration_at_bounds"] == []
+    # the file's model at the noise level: the calibration was not needed, its bounds are not a finding
+    quiet = {"baseline": held, "calibrated": held, "extended": held}
+    v = _verdict(quiet, [], None, None, t.size, {}, None, table)
+    assert v["headline"].startswith("No significant discrepancy") and "edge" not in v["headline"]
 
 
 def test_model_form_constants_are_declared_with_a_factor_and_a_bad_factor_names_the_field(tmp_path):

@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from rig.lumped import LumpedRecord, LumpedRig, disk_forces, draw_lumped, record, simulate_lumped  # noqa: E402
+from rig.lumped import LumpedRecord, LumpedRig, disk_forces, draw_lumped, held, record, simulate_lumped  # noqa: E402
 from rig.cli import PHYSICAL, diagnose, physical  # noqa: E402
 
 from thsa_verify.verification.diagnosis.excitation import excitation_case  # noqa: E402
@@ -46,12 +46,38 @@ def test_disk_forces_share_the_preload_until_one_side_is_unloaded():
 @pytest.mark.parametrize("load_N", [20000.0, -20000.0, 800.0])
 def test_the_lumped_no_back_holds_the_load_at_standstill_without_current(load_N):
     # section 3.3, Fig. 7 (a): at rest the blocked ratchet's friction disk holds the load torque by stiction.
-    # Without the stick band the screw creeps, back-driven through the tanh of the disk friction, and the
-    # speed loop builds a holding current (0.29 A at 20 kN on the default rig, 0.2-0.27 A in the drawn records).
+    # Session 7's rig had no stick band, and its blend of the two disks' friction was not zero at rest
+    # (0.5 mu_c (F_u - F_l): 45 N m at 20 kN, above the load's 38 N m), so the screw was pushed against the
+    # load and the speed loop built a current to hold it (0.29 A at 20 kN on the default rig).
     t = np.array([0.0, 2.0])
     out = simulate_lumped(LumpedRig(), t, np.zeros(2), t, np.full(2, load_N), 2.0)
     assert np.max(np.abs(out["motor_current_A"])) < 1e-3
     assert np.max(np.abs(out["trim_speed_mm_s"])) < 1e-3
+
+
+def test_the_lumped_screw_stays_held_after_a_stop_with_the_loop_still_pushing():
+    # a rise against 20 kN, then a stop: the speed loop's integrator keeps a current, the disks hold the rest
+    t = np.array([0.0, 0.2, 1.0, 1.2, 3.0])
+    out = simulate_lumped(LumpedRig(), t, np.array([0.0, 2.0, 2.0, 0.0, 0.0]), t, np.full(5, 20000.0), 3.0)
+    late = out["time_s"] > 2.0
+    assert np.max(np.abs(out["trim_speed_mm_s"][late])) < 1e-3
+    assert np.max(np.abs(out["motor_current_A"][late])) > 0.5
+
+
+@pytest.mark.parametrize("load_N, current_A, expected", [
+    (20000.0, -1.3, True),    # the motor holds back part of the load: neither way has the torque to move
+    (20000.0, 0.0, True),     # the lower disk alone holds the tension (90 N m against 38 N m)
+    (20000.0, -2.63, False),  # eta i k_t |I| = 43 N m > 38 N m + the unloaded upper disk: it rises
+    (-20000.0, 0.0, True),
+    (-20000.0, 1.3, True),
+])
+def test_the_lumped_stick_judges_each_direction_with_its_own_power_flow(load_N, current_A, expected):
+    # the screw's way of turning decided from the lossless torque (session 8's first stick band) released a
+    # screw held at -1.1 .. -1.5 A under 20 kN: the gear passes the motor's push with losses (eta i T_m) but
+    # resists a back-drive amplified (i T_m / eta), so within that band neither direction can start
+    rig = LumpedRig()
+    N_u, N_l = disk_forces(load_N, rig.F_p)
+    assert held(rig, -current_A * rig.k_t, load_N, N_u, N_l) is expected
 
 
 def test_the_lumped_screw_breaks_away_when_the_motor_torque_exceeds_the_disk_capacity():
@@ -100,21 +126,26 @@ LUMPED_RIVALS = {
 
 
 # Documented failures, kept visible (strict xfail: each must start passing to be removed).
-# Session 8: the motor viscous loss passes since the rig's no-back holds by stiction (the stick band of
-# rig.lumped): f_v 0.972e-3 [0.946e-3, 1.036e-3] for 0.957e-3, where it was named at 1.33e-3 (+39 %) with the
-# calibration pulled to its bounds by the holding current the rig needed at standstill (0.2-0.29 A at 20 kN).
-# The screw-nut friction (f_c 0.01746 hidden) still fails: accepted alone at step 1 (f_c 0.0076), dropped at
-# the final re-test (BIC gain -150, held-out gain -0.006), headline an unexplained 2.90 noise units at the
-# speed reversals (motor current). The cause, measured on this record (session 8): f_c is nearly collinear
+# Session 8: the motor viscous loss passes since the rig's no-back holds by stiction and its disk friction is zero
+# at rest (rig.lumped: the stick band, held(), T_nb): f_v 1.129e-3 [0.947e-3, 1.263e-3] for 0.957e-3 (+18 %),
+# headline "Cause: motor_viscous_friction; unexplained 2.79 noise units (low-speed windows); calibration at the
+# edge of its declared range: control.omega_c, sensor.current_drift". It was named at 1.33e-3 (+39 %) with
+# the calibration pulled to its bounds by the current the old rig needed at rest (0.29 A at 20 kN).
+# The screw-nut friction (f_c 0.01746 hidden) still fails: accepted alone at step 1 (f_c 0.0059), dropped at
+# the final re-test (BIC gain -371, held-out gain -0.03), headline an unexplained 2.89 noise units at the speed
+# reversals (motor current) with the efficiency, the crossover and the current gain at their bounds. The cause,
+# measured on this record with session 8's first stick band (before held() judged each direction and T_nb was
+# made zero at rest; the outcome did not change): f_c is nearly collinear
 # with the gear efficiency and the current gain here. Every phase of this record is at |F| ~ 21 kN and in
 # both the aiding and the opposing phase the motor drives, so f_c adds a fixed ~1.75 A to |I| while 1/eta
 # and the gain scale |I|; only the aiding/opposing ratio (1.36 without f_c, 1.21 with it) tells them apart.
-# With the calibration re-fitted at each point, f_c 0.0086 and 0.0172 give whitened SSR 58.5 k and 58.6 k
-# (eta 0.517 and 0.650): the profile is flat, and the rig's reversal transients tilt it (an ideal current
-# source on a rigid body: +-4 A misfits lasting ms; the 100 ms after each reversal, 5 % of the samples, hold
-# 80 % of the SSR). Down-weighting those transients alone moved f_c to 0.006-0.015 depending on the start.
+# The rig's reversal transients tilt that valley toward a small f_c (an ideal current source on a rigid body:
+# +-4 A misfits lasting ms; the 100 ms after each reversal, 5 % of the samples, hold 80 % of the SSR, and a
+# larger f_c means a larger current step there). Even without them the valley is flat: with those 100 ms left
+# out and the noise model fitted over steady segments only (a prototype, not kept), and the calibration
+# re-fitted at each point, f_c 0.0086 and 0.0172 give whitened SSR 58.5 k and 58.6 k (eta 0.517 and 0.650).
 LUMPED_KNOWN_OPEN = {
-    "screw_nut_friction": "accepted alone at step 1 (f_c 0.0076), dropped at the re-test; unexplained 2.90 noise units",
+    "screw_nut_friction": "accepted alone at step 1 (f_c 0.0059), dropped at the re-test; unexplained 2.89 noise units",
 }
 
 

@@ -43,7 +43,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from rig.drawn import HIDDEN_RANGES, draw_rig, record  # noqa: E402
+from rig.drawn import HIDDEN_RANGES, draw_rig, record, rig_config  # noqa: E402
 from rig.lumped import LUMPED_HIDDEN, draw_lumped  # noqa: E402
 from rig.lumped import record as lumped_record  # noqa: E402
 
@@ -58,28 +58,34 @@ TOL = 0.35
 TARGETS = {"hit": 0.90, "false": 1, "coverage": 0.85, "wall": 180.0}
 
 
-def calibration_truth(d) -> dict[str, float]:
-    """What the drawn rig set for each calibration entry the diagnosis fits (tests/rig/drawn.py), in the
-    calibration table's units: the model parameters it draws, its viscous loss, delays and sensor scaling.
-    (The rig's other drawn quantities, the contact regularisations, have no calibration entry.)"""
-    out = {k: float(v) for k, v in d.sets.items() if k in ("gearbox.eta", "control.omega_c", "control.pm_target",
-                                                          "load_path.d_ds")}
-    out["motor.f_v"] = float(d.notes["f_v"])
-    out.update({f"replay.{k}": float(v) for k, v in d.delays.items()})
-    for short, ch in (("current", "motor_current_A"), ("speed", "trim_speed_mm_s")):
+def calibration_truth(d) -> dict[str, tuple[float, str]]:
+    """What the drawn rig set for each calibration entry the diagnosis fits (tests/rig/drawn.py), with its unit:
+    the model parameters it draws (file units), its viscous loss (unless a hidden viscous loss replaced it),
+    delays (s) and sensor scaling; the offset with the record mean of the slow drift the rig adds, which a
+    record-long offset takes up (the calibration's drift terms have zero mean). The rig's other drawn
+    quantities, the contact regularisations, have no calibration entry."""
+    cfg = rig_config(d)
+    out = {k: (float(v), cfg.params[k].unit) for k, v in d.sets.items()
+           if k in ("gearbox.eta", "control.omega_c", "control.pm_target", "load_path.d_ds")}
+    if not (d.hidden and d.hidden[0] == "motor_viscous_friction"):
+        out["motor.f_v"] = (float(d.notes["f_v"]), cfg.params["motor.f_v"].unit)
+    out.update({f"replay.{k}": (float(v), "s") for k, v in d.delays.items()})
+    for short, ch, unit in (("current", "motor_current_A", "A"), ("speed", "trim_speed_mm_s", "mm/s")):
         g, o = d.sensor[ch]
-        out[f"sensor.{short}_gain"], out[f"sensor.{short}_offset"] = float(g), float(o)
+        out[f"sensor.{short}_gain"] = (float(g), "-")
+        out[f"sensor.{short}_offset"] = (float(o) + d.notes.get("drift_mean", {}).get(ch, 0.0), unit)
     return out
 
 
-def calibration_coverage(table: list[dict], truth: dict[str, float]) -> dict[str, bool]:
-    """{key: the 95 % interval contains the rig's value} for the rows with an interval and a known value."""
+def calibration_coverage(table: list[dict], truth: dict[str, tuple[float, str]]) -> dict[str, bool]:
+    """{key: the 95 % interval contains the rig's value} for the rows with an interval and a known value in the
+    row's unit (a unit that differs is not compared)."""
     out = {}
     for row in table:
         k = row["key"]
-        if k in truth and row.get("interval") is not None:
+        if k in truth and row.get("interval") is not None and truth[k][1] == row["unit"]:
             lo, hi = row["interval"]
-            out[k] = bool(lo <= truth[k] <= hi)
+            out[k] = bool(lo <= truth[k][0] <= hi)
     return out
 
 

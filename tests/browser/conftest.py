@@ -126,7 +126,11 @@ def _diagnosis_page(out: Path) -> Path:
               "headline": "Cause: noback_stribeck", "dropped": [],
               "unexplained": None,
               "calibration": [{"key": "gearbox.eta", "file_value": 0.625, "value": 0.7, "interval": [0.69, 0.71], "unit": "-",
-                               "bounds": [0.5, 0.85], "reason": "efficiency", "at_bound": False}],
+                               "bounds": [0.5, 0.85], "reason": "efficiency", "at_bound": False},
+                              {"key": "sensor.current_drift", "file_value": 0.0, "value": [-0.12, -0.3], "interval": None,
+                               "unit": "A", "bounds": [-0.3, 0.3], "reason": "drift", "at_bound": True}],
+              "calibration_at_bounds": [{"key": "sensor.current_drift", "value": [-0.12, -0.3], "bounds": [-0.3, 0.3],
+                                         "unit": "A"}],
               "candidates": [], "gain": {"baseline": entry, "calibrated": entry, "extended": {**entry, "heldout_reduction_pct": 50.0},
                                          "measured": {"indexes": {k: None for k in keys}}}}
     meta = {"data": "rig.csv", "base": "baseline", "duration_s": 2.0, "rate_hz": 1000.0, "seed": 0, "wall_s": 1.0,

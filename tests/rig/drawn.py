@@ -107,6 +107,7 @@ def record(case: dict, d: RigDraw, rng: np.random.Generator, path: Path, dt: flo
         period = T * rng.uniform(1.5, 3.0)
         drift = DRIFT[ch] * np.sin(2 * math.pi * t / period + rng.uniform(0, 2 * math.pi))
         out[ch] = g * res[ch] + o + rng.normal(0.0, WHITE[ch], t.size) + col + drift
+        d.notes.setdefault("drift_mean", {})[ch] = float(np.mean(drift))   # what a record-long offset takes up
     for ch in ("nut_position_mm", "motor_speed_rpm", "lvdt_secondary_mm", "ratchet_upper_blocked", "ratchet_lower_blocked"):
         out[ch] = res[ch]
     cols = list(out)

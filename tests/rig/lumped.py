@@ -17,7 +17,7 @@ modelling choices than the diagnosing kernel, as a real rig would differ from an
   stiction (section 3.3, Fig. 7 (a): "the load torque ... is balanced by the stiction friction torque
   produced by the upper friction disks"), a Karnopp stick band of the screw speed in which the screw
   is held while the torque on it stays within the disks' Coulomb capacity (the Stribeck rise of eq. 10
-  is one of the effects the rig can hide, so its static level is the Coulomb one);
+  is a candidate of the diagnosis that this rig does not have, so its static level is the Coulomb one);
 - the ball screw-nut's Coulomb friction (eqs. 5-6) as a torque on the screw: the ball contact force that
   carries the axial load F is F / (cos(alpha) sin(beta)), its friction f_c times that acts along the helix,
   so T_s gains f_c |F| R_e / sin(beta), against the screw's rotation (a tanh of the screw speed);
@@ -96,6 +96,20 @@ def disk_forces(F: float, F_p: float) -> tuple[float, float]:
     return (other, loaded) if F > 0 else (loaded, other)
 
 
+def held(rig: LumpedRig, T_m: float, F: float, N_u: float, N_l: float) -> bool:
+    """Karnopp stick (section 3.3, Fig. 7 (a)): a screw at rest stays held while neither way of turning it has
+    the torque to overcome what holds it that way: the disk of the ratchet that blocks that direction (normal
+    force N_u upward, N_l downward, with their pawls' engagement), the other ratchet's pawl (T_rw) and the ball
+    screw-nut. Each direction is judged with its own power flow: the motor's torque reaches the screw as
+    eta i T_m when it would drive the motion, as i T_m / eta when the motion would back-drive it."""
+    T_F = F * rig.l_s / TWO_PI                   # the load's torque on the screw (tension resists upward rotation)
+    T_gm = T_m * rig.i
+    extra = rig.T_rw + rig.f_c * abs(F) * rig.R_e / math.sin(math.radians(rig.beta_deg))
+    up = (rig.eta * T_gm if T_gm > 0 else T_gm / rig.eta) - T_F       # net torque if it turned upward
+    down = (rig.eta * T_gm if T_gm < 0 else T_gm / rig.eta) - T_F     # ... if it turned downward
+    return up <= rig.mu_c * N_u + extra and down >= -(rig.mu_c * N_l + extra)
+
+
 def simulate_lumped(rig: LumpedRig, t_cmd: np.ndarray, v_cmd: np.ndarray, t_load: np.ndarray, f_load: np.ndarray,
                     duration: float, dt_out: float = 1e-3) -> dict[str, np.ndarray]:
     """Trim speed (mm/s, up positive) and motor current (A, positive driving the trim down) at dt_out."""
@@ -141,8 +155,10 @@ def simulate_lumped(rig: LumpedRig, t_cmd: np.ndarray, v_cmd: np.ndarray, t_load
             dg_u = dg_l = 0.0
             blk_u = blk_l = 1.0
         up, down = 0.5 * (1 + s), 0.5 * (1 - s)
-        # the ratchet of the other direction turns with the screw, its pawl clicking over the teeth (T_rw)
-        T_nb = rig.mu_c * (F_u * blk_u * up - F_l * blk_l * down) + rig.T_rw * s
+        # the blocked ratchet's disk slips against the motion (its normal force blended by direction, the sign by
+        # s: no torque at rest, where the stick band holds); the ratchet of the other direction turns with the
+        # screw, its pawl clicking over the teeth (T_rw)
+        T_nb = s * rig.mu_c * (F_u * blk_u * up + F_l * blk_l * down) + rig.T_rw * s
         # the load's torque on the screw: tension pulls the trim down (resists upward rotation)
         T_F = F * r
         T_sn = rig.f_c * abs(F) * screw_friction_arm * s   # ball screw-nut friction, eqs. (5)-(6)
@@ -151,22 +167,9 @@ def simulate_lumped(rig: LumpedRig, t_cmd: np.ndarray, v_cmd: np.ndarray, t_load
         drive = 0.5 * (1 + math.tanh(T_s * w_s / 1e-3)) if w_s != 0 else (1.0 if T_s * T_m > 0 else 0.0)
         T_ref = T_s / rig.i * (drive / rig.eta + (1 - drive) * rig.eta)
         dw_m = (T_m - T_ref - rig.n_rotors * rig.f_v * w_m) / rig.J_eq
-        if abs(w_s) < rig.w_eps and held(T_m, F, F_u * blk_u, F_l * blk_l):
+        if abs(w_s) < rig.w_eps and held(rig, T_m, F, F_u * blk_u, F_l * blk_l):
             dw_m = -w_m / rig.tau_stick
         return [dw_m, d_integ, dv_ref, dg_u, dg_l]
-
-    def held(T_m, F, N_u, N_l):
-        """Karnopp stick (section 3.3, Fig. 7 (a)): the screw stays held while the torque the motor and the load
-        put on it is within what the friction holds: the disk of the ratchet that blocks the way it would turn
-        (normal forces N_u, N_l with their pawls' engagement), the other ratchet's pawl and the ball screw-nut."""
-        T_F = F * r
-        T_gm = T_m * rig.i
-        # no power flows at standstill; the gear passes the motor's torque with losses when the motor pushes the
-        # way the screw would turn (drives), amplified by 1/eta when it holds back a load that would turn it
-        T_g = T_gm * rig.eta if T_gm * (T_gm - T_F) >= 0 else T_gm / rig.eta
-        T_net = T_g - T_F
-        disk = rig.mu_c * (N_u if T_net > 0 else N_l)
-        return abs(T_net) <= disk + rig.T_rw + rig.f_c * abs(F) * screw_friction_arm
 
     t_out = np.arange(0.0, duration, dt_out)
     y0 = [0.0, 0.0, 0.0, c, c]

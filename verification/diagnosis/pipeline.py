@@ -926,6 +926,9 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
                      verdict, cal_table)
 
 
+UNCONSTRAINED = 0.5    # a calibration interval spanning this share of its declared range: not constrained by the record
+
+
 def strained(cal_table: list[dict]) -> list[dict]:
     """Calibration entries fitted at the edge of their declared range, other than a physical zero (no delay,
     no loss: a lower bound of 0 reached from above). A rig within the declared ranges (every drawn rig of
@@ -939,6 +942,9 @@ def strained(cal_table: list[dict]) -> list[dict]:
         if not r.get("at_bound") or r.get("value") is None:
             continue
         lo, hi = r["bounds"]
+        iv = r.get("interval")
+        if iv is not None and iv[1] - iv[0] >= UNCONSTRAINED * (hi - lo):
+            continue   # the record hardly constrains it (its interval spans most of the range): a bound means little
         vals = r["value"] if isinstance(r["value"], list) else [r["value"]]
         edge = [v for v in vals if min(abs(v - lo), abs(hi - v)) < D.BOUND_MARGIN * (hi - lo)]
         if edge and all(lo == 0.0 and abs(v - lo) < D.BOUND_MARGIN * (hi - lo) for v in edge):
@@ -956,6 +962,8 @@ def _verdict(gain, causes, held_base, held_ext, n, wins, measured, cal_table=())
         where = _where(held_ext["_r"], n, wins, measured)
         unexplained = {"noise_units": ext_err, "limit": NOISE_LEVEL_LIMIT, **where}
     physical = [c.candidate.id for c in causes]
+    # where the file's model is at the noise level the calibration was not needed: its bounds say nothing then
+    edge = [] if base_err <= NOISE_LEVEL_LIMIT and not physical and unexplained is None else strained(list(cal_table))
     if base_err <= NOISE_LEVEL_LIMIT and not physical and unexplained is None:
         head = f"No significant discrepancy: the file's model is at the noise level ({base_err:.2f} noise units held out)"
     else:
@@ -969,12 +977,11 @@ def _verdict(gain, causes, held_base, held_ext, n, wins, measured, cal_table=())
             where = ", ".join(unexplained["windows"]) or "the whole record"
             parts.append(f"Unexplained discrepancy: {ext_err:.2f} noise units, concentrated in {where} windows "
                          f"({unexplained['channel']}; peak {unexplained['peak_time_s'][0]:g}-{unexplained['peak_time_s'][1]:g} s)")
+        if edge:
+            parts.append("calibration at the edge of its declared range: " + ", ".join(e["key"] for e in edge)
+                         + (" (the rig differs from the model beyond it; the named values' intervals do not include that)"
+                            if physical else ""))
         head = "; ".join(parts)
-    edge = strained(list(cal_table))
-    if edge:
-        head += ("; calibration at the edge of its declared range: " + ", ".join(e["key"] for e in edge)
-                 + (" (the rig differs from the model beyond it; the named values' intervals do not include that)"
-                    if physical else ""))
     return {"headline": head, "unexplained": unexplained, "calibration_at_bounds": edge}
 
 
