@@ -931,9 +931,10 @@ UNCONSTRAINED = 0.5    # a calibration interval spanning this share of its decla
 
 def strained(cal_table: list[dict]) -> list[dict]:
     """Calibration entries fitted at the edge of their declared range, other than a physical zero (no delay,
-    no loss: a lower bound of 0 reached from above). A rig within the declared ranges (every drawn rig of
-    tests/rig/drawn.py) rarely puts one there; one that differs from the model beyond them does, and then
-    what the fit could not take up went elsewhere. On the lumped rig (tests/rig/lumped.py: an ideal current
+    no loss: a lower bound of 0 reached from above). A rig within the declared ranges puts one there only
+    when its own value is near the edge (the drawn rigs of tests/rig/drawn.py: the disk damping, drawn over
+    its whole range); one that differs from the model beyond them does, and then what the fit could not take
+    up went elsewhere. On the lumped rig (tests/rig/lumped.py: an ideal current
     source on a rigid body, whose current steps faster at a reversal than any speed-loop tuning of the model)
     the crossover sits at 170 rad/s, its upper bound, on every record; the efficiency and the current gain
     then trade with a level effect, and a hidden screw-nut friction f_c 0.0127 was named at 0.0047."""
@@ -979,8 +980,8 @@ def _verdict(gain, causes, held_base, held_ext, n, wins, measured, cal_table=())
                          f"({unexplained['channel']}; peak {unexplained['peak_time_s'][0]:g}-{unexplained['peak_time_s'][1]:g} s)")
         if edge:
             parts.append("calibration at the edge of its declared range: " + ", ".join(e["key"] for e in edge)
-                         + (" (the rig differs from the model beyond it; the named values' intervals do not include that)"
-                            if physical else ""))
+                         + (" (if the rig lies beyond it, the named values took up what the calibration could not, and "
+                            "their intervals do not include that)" if physical else ""))
         head = "; ".join(parts)
     return {"headline": head, "unexplained": unexplained, "calibration_at_bounds": edge}
 
