@@ -278,6 +278,7 @@ def test_diagnosis_report_is_self_contained_and_escapes_what_it_shows():
     assert "Unexplained discrepancy: 3 noise units" in html and "load_reversal" in html
     assert "verify run --config" in html and "verify diff" in html
     assert "0.625" in html and "[0.69, 0.71]" in html                # calibrated beside the file value
+    assert "local 95 % interval" in html and "not as where the rig's value lies" in html   # what those intervals are
     assert "taken over by a named effect" in html                     # a calibration entry a named effect fits
     assert "profile &lt;i&gt;widened&lt;/i&gt;" in html               # the interval method, escaped
     assert "profile [0.95, 1.05], model form +-0.05" in html          # and each interval's parts
