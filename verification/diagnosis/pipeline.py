@@ -937,7 +937,7 @@ def strained(cal_table: list[dict]) -> list[dict]:
     up went elsewhere. On the lumped rig (tests/rig/lumped.py: an ideal current
     source on a rigid body, whose current steps faster at a reversal than any speed-loop tuning of the model)
     the crossover sits at 170 rad/s, its upper bound, on every record; the efficiency and the current gain
-    then trade with a level effect, and a hidden screw-nut friction f_c 0.0127 was named at 0.0047."""
+    then trade with a level effect, and a hidden screw-nut friction f_c 0.0127 was named at 0.0046."""
     out = []
     for r in cal_table:
         if not r.get("at_bound") or r.get("value") is None:
@@ -964,7 +964,7 @@ def _verdict(gain, causes, held_base, held_ext, n, wins, measured, cal_table=())
         unexplained = {"noise_units": ext_err, "limit": NOISE_LEVEL_LIMIT, **where}
     physical = [c.candidate.id for c in causes]
     # where the file's model is at the noise level the calibration was not needed: its bounds say nothing then
-    edge = [] if base_err <= NOISE_LEVEL_LIMIT and not physical and unexplained is None else strained(list(cal_table))
+    edge = [] if base_err <= NOISE_LEVEL_LIMIT and not physical and unexplained is None else strained(cal_table)
     if base_err <= NOISE_LEVEL_LIMIT and not physical and unexplained is None:
         head = f"No significant discrepancy: the file's model is at the noise level ({base_err:.2f} noise units held out)"
     else:
