@@ -144,6 +144,16 @@ LUMPED_RIVALS = {
 # larger f_c means a larger current step there). Even without them the valley is flat: with those 100 ms left
 # out and the noise model fitted over steady segments only (a prototype, not kept), and the calibration
 # re-fitted at each point, f_c 0.0086 and 0.0172 give whitened SSR 58.5 k and 58.6 k (eta 0.517 and 0.650).
+# Session 9 found what flattens it (direct joint fits of the calibration and f_c on this record, white noise):
+# the current sensor's offset and drift terms. f_c adds to |I| in the aiding and the opposing phase alike, an
+# offset that follows the sign of the load (the sign of I follows the motion); this excitation's load reverses
+# once, so an offset with a linear and quadratic drift over the record takes that pattern up: f_c 0.0072 with
+# the drift terms at their bounds, 0.0139 with no drift terms. A load reversing three times gives 0.0140 with
+# the drift; leaving out the current while the trim is held at rest (where stiction makes it indeterminate:
+# the rig's stays where it stopped, the model's relaxes by 1.3 A, 0.34 A more or less at half or twice
+# screw.v_slide) gives 0.0166. In the whole diagnosis the two together still fail (f_c 0.0092 at step 1,
+# dropped at the re-test), and on the drawn-rig bench the three-reversal excitation lost coverage (23/28) and
+# two load-path backlash records: neither was kept (session 9's closing note has the figures).
 LUMPED_KNOWN_OPEN = {
     "screw_nut_friction": "accepted alone at step 1 (f_c 0.0059), dropped at the re-test; unexplained 2.89 noise units",
 }

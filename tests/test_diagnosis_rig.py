@@ -116,6 +116,12 @@ def test_null_rig_names_nothing_physical_and_calibrates_the_sensor(tmp_path, cap
     eta_true = d.sets["gearbox.eta"]
     assert cal["sensor.current_gain"]["value"] / cal["gearbox.eta"]["value"] == pytest.approx(g / eta_true, rel=0.06)
     assert result["gain"]["calibrated"]["heldout_error"] < 0.5 * result["gain"]["baseline"]["heldout_error"]
+    # the calibration's intervals, on a record without causes too, are the local ones widened by the model-form
+    # allowance (the rig's other contact regularisation and step): the fitted values move under those variants
+    with_iv = [r for r in result["calibration"] if r["interval"] is not None]
+    assert with_iv and all(r["allowance"] is not None and r["allowance"] >= 0.0 for r in with_iv)
+    assert any(r["allowance"] > 0.0 for r in with_iv if r["group"] == "parameters")
+    assert any(r["allowance"] > 0.0 for r in with_iv if r["group"] == "sensor")
 
 
 def test_standstill_record_is_a_clear_error_not_a_sensor_gain_of_zero(tmp_path, capsys):

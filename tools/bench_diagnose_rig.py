@@ -77,14 +77,16 @@ def calibration_truth(d) -> dict[str, tuple[float, str]]:
     return out
 
 
-def calibration_coverage(table: list[dict], truth: dict[str, tuple[float, str]]) -> dict[str, bool]:
+def calibration_coverage(table: list[dict], truth: dict[str, tuple[float, str]],
+                         which: str = "interval") -> dict[str, bool]:
     """{key: the 95 % interval contains the rig's value} for the rows with an interval and a known value in the
-    row's unit (a unit that differs is not compared)."""
+    row's unit (a unit that differs is not compared). ``which``: "interval" (the reported one, with the
+    model-form allowance) or "interval_local" (the block sandwich alone)."""
     out = {}
     for row in table:
         k = row["key"]
-        if k in truth and row.get("interval") is not None and truth[k][1] == row["unit"]:
-            lo, hi = row["interval"]
+        if k in truth and row.get(which) is not None and truth[k][1] == row["unit"]:
+            lo, hi = row[which]
             out[k] = bool(lo <= truth[k][0] <= hi)
     return out
 
@@ -126,6 +128,7 @@ def main(argv=None) -> int:
     hits = n_eff = false = n_null = covered = n_cov = rescues = null_rescues = 0
     walls, widths, held_null = [], [], []
     cal_cov: dict[str, list[bool]] = {}
+    cal_cov_local: dict[str, list[bool]] = {}
     at_edge: dict[str, int] = {}
     n_edge = 0
     print(f"{len(todo)} {args.rig} rig records of {args.duration:g} s at 1 kHz; {args.jobs} processes per diagnosis; "
@@ -155,6 +158,8 @@ def main(argv=None) -> int:
         if args.rig == "drawn":
             for k, ok in calibration_coverage(dg.cal_table, calibration_truth(d)).items():
                 cal_cov.setdefault(k, []).append(ok)
+            for k, ok in calibration_coverage(dg.cal_table, calibration_truth(d), "interval_local").items():
+                cal_cov_local.setdefault(k, []).append(ok)
         named = [v for v in dg.causes]
         rescued = dg.timing["near_misses_refined"]   # near misses refined and selected again (pipeline.near_misses)
         rescues += rescued
@@ -200,10 +205,13 @@ def main(argv=None) -> int:
     print(f"records with a calibration at the edge of its declared range: {n_edge}/{len(walls)}"
           + (" (" + ", ".join(f"{k} {v}" for k, v in sorted(at_edge.items())) + ")" if at_edge else ""))
     if cal_cov:
-        # not a target: the calibration's intervals (Jacobian sandwich, sensor terms by sensor_intervals) are
-        # reported next to the file's values; this says how often they hold the rig's own value
+        # not a target: the calibration's intervals (Jacobian sandwich, sensor terms by sensor_intervals, each
+        # widened by the model-form allowance) are reported next to the file's values; this says how often they
+        # hold the rig's own value, and how often the sandwich alone would
         print("calibration intervals holding the rig's value: " + ", ".join(
             f"{k} {sum(v)}/{len(v)}" for k, v in sorted(cal_cov.items())))
+        print("  the block sandwich alone (without the model-form allowance): " + ", ".join(
+            f"{k} {sum(v)}/{len(v)}" for k, v in sorted(cal_cov_local.items())))
     if held_null:
         print(f"null records' held-out error: max {max(held_null):.3f}, median {float(np.median(held_null)):.3f} noise "
               f"units (NOISE_LEVEL_LIMIT {NOISE_LEVEL_LIMIT:g})")

@@ -125,11 +125,13 @@ def summary(d: Diagnosis, data_path: str) -> str:
     L.append("discrepancy of the file's model:")
     for ch, e in g["baseline"]["channels"].items():
         L.append(f"  {ch:<22} {_fit_line(e)}")
-    L.append(f"calibration (declared in {d.calibration.source}; value [local 95 % interval, conditional on the "
-             f"model's form] vs the file's value):")
+    L.append(f"calibration (declared in {d.calibration.source}; value [95 % interval: the local block sandwich, each "
+             f"end moved out by the model-form allowance] vs the file's value):")
     for r in d.cal_table:
         flag = "  AT BOUND" if r.get("at_bound") else ""
         iv = f" [{_fmt(r['interval'][0])}, {_fmt(r['interval'][1])}]" if r.get("interval") else ""
+        if r.get("interval") and r.get("allowance"):
+            iv += f" (model form +-{_fmt(r['allowance'])})"
         L.append(f"  {r['key']:<24} {_fmt(r['value'])}{iv} {r['unit']}   file {_fmt(r['file_value'])}{flag}"
                  + (f"  ({r['note']})" if r.get("note") else ""))
     L.append("candidates, each fitted jointly with the calibration (step 1 alone, 2 paired with the best, "
@@ -201,7 +203,8 @@ def extended_config(d: Diagnosis, data_path: str) -> dict:
         group, sym = key.split(".", 1)
         row = next((r for r in d.cal_table if r["key"] == key), {})
         iv = row.get("interval")
-        ci = f"; local 95 % interval [{iv[0]:.4g}, {iv[1]:.4g}] (conditional on the model's form)" if iv else ""
+        ci = (f"; 95 % interval [{iv[0]:.4g}, {iv[1]:.4g}] (local block sandwich and model-form allowance)"
+              if iv else "")
         params.setdefault(group, {})[sym] = {
             "value": float(f"{value:.6g}"), "unit": d.base.params[key].unit,
             "source": f"calibrated: {{against: {Path(data_path).name}, method: verify diagnose bounded robust multi-start fit}}{ci}",

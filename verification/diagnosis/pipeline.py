@@ -23,7 +23,8 @@
    sandwich (what a block bootstrap converges to), widened by the model-form allowance (the
    estimates' shift under a finer replay step and under each declared regularisation constant at
    value / factor and value * factor, root sum of squares: a rig is not our numerics, and noise-sized
-   intervals would not cover the bias that difference gives); calibration intervals from that sandwich;
+   intervals would not cover the bias that difference gives); calibration intervals from that sandwich,
+   widened by the same allowance;
 6. gain and verdict: held-out error (noise units) of the file model, the calibrated model and the
    extended one; "unexplained discrepancy" when the extended model's held-out error stays above
    the null-calibrated noise level, "no significant discrepancy" only when the file model's does not.
@@ -620,17 +621,19 @@ def smoothed_load(measured: Measured) -> Measured:
 
 
 def _shifted(P, noise: NoiseModel, state: ModelState, dt: float, extra: dict,
-             inputs: Measured | None = None) -> np.ndarray | None:
+             inputs: Measured | None = None) -> tuple[np.ndarray, dict] | None:
     """How far the fitted parameters move when the replay model is changed (step ``dt``, constants
     ``extra`` {parameter: value}, the inputs replayed from ``inputs`` instead of the record): chord
     iterations (Gauss-Newton steps on the fit's own Jacobian, a simulation of the changed model at each),
-    relative to the step the unchanged model would still take. ``P``: the fitting.Problem."""
+    relative to the step the unchanged model would still take, and the sensor terms solved at the last of them.
+    ``P``: the fitting.Problem."""
     src = P.measured if inputs is None else inputs
     z = noise.stack(P.meas)
     lo = np.array([p.lo for p in state.specs])
     hi = np.array([p.hi for p in state.specs])
     th0 = np.array(state.theta, dtype=float)
     th = th0.copy()
+    bv: dict = {}
     for _ in range(CHORD_STEPS):
         a = assignment_from(state.specs, list(th))
         if extra:
@@ -640,9 +643,9 @@ def _shifted(P, noise: NoiseModel, state: ModelState, dt: float, extra: dict,
         except SimulationDiverged:  # a variant that diverges gives no figure; the others stand
             return None
         Yv = np.vstack([rep.outputs[ch] for ch in FIT_CHANNELS])
-        ev, _ = project(P, noise, Yv, z)
+        ev, bv = project(P, noise, Yv, z)
         th = np.clip(th + D.gn_step(state.J, ev), lo, hi)
-    return th - th0
+    return th - th0, bv
 
 
 def _shift_task(args):
@@ -651,12 +654,13 @@ def _shift_task(args):
     return _shifted(fitting._PROBLEM, *args)
 
 
-def model_form_shifts(eng: Engine, noise: NoiseModel, cal: Calibration, state: ModelState) -> dict[str, np.ndarray]:
+def model_form_shifts(eng: Engine, noise: NoiseModel, cal: Calibration, state: ModelState) -> tuple[dict, dict]:
     """The estimates' shift under each model-form change the data cannot decide: the replay step refined
     (FIT_DT -> FINE_DT), the recorded load replayed without its sample-to-sample noise (smoothed_load),
     and each declared regularisation constant (calibration.model_form) at value / factor and value * factor
     (the larger shift of the two, per parameter); each relative to the same chord iterations on the
-    unchanged replay model (what they move at a fit not fully converged). {source: |shift|}."""
+    unchanged replay model (what they move at a fit not fully converged). ({source: |shift| per parameter of
+    ``state``}, {source: {(channel, sensor term): |shift|}})."""
     dt = eng.problem.dt
     variants = [(None, (dt, {})),
                 (f"replay step {dt * 1e6:g} -> {FINE_DT * 1e6:g} us", (FINE_DT, {})),
@@ -666,12 +670,20 @@ def model_form_shifts(eng: Engine, noise: NoiseModel, cal: Calibration, state: M
     res = eng._map(_shift_task, [(noise, state) + args for _src, args in variants])
     ref = res[0]
     out: dict[str, np.ndarray] = {}
+    sens: dict[str, dict] = {}
     if ref is None:
-        return out
+        return out, sens
     for (src, _args), r in zip(variants[1:], res[1:]):
-        if r is not None:   # a variant that diverged gives no figure; the others stand
-            out[src] = np.maximum(out[src], np.abs(r - ref)) if src in out else np.abs(r - ref)
-    return out
+        if r is None:   # a variant that diverged gives no figure; the others stand
+            continue
+        d = np.abs(r[0] - ref[0])
+        out[src] = np.maximum(out[src], d) if src in out else d
+        for ch, b in r[1].items():
+            for kind, x in b.items():
+                k = (ch, kind)
+                v = abs(x - ref[1].get(ch, {}).get(kind, 0.0))
+                sens.setdefault(src, {})[k] = max(sens.get(src, {}).get(k, 0.0), v)
+    return out, sens
 
 
 INTERVAL_METHOD = ("95 % profile likelihood (other parameters re-fitted by chord iterations at each point, the estimate "
@@ -760,10 +772,15 @@ def calibration_row(entry) -> dict:
     and as it stays for an entry a named effect takes over (its value None, a note saying so)."""
     return {"key": entry.key, "group": entry.group, "unit": entry.unit, "file_value": entry.file_value,
             "bounds": [entry.lo, entry.hi], "reason": entry.reason, "value": None, "interval": None,
-            "at_bound": False, "note": None}
+            "at_bound": False, "note": None, "allowance": None, "interval_local": None}
 
 
-def _calibration_table(cal: Calibration, state: ModelState, eng: Engine, noise: NoiseModel) -> list[dict]:
+def _calibration_table(cal: Calibration, state: ModelState, eng: Engine, noise: NoiseModel,
+                       shifts: dict | None = None, sensor_shifts: dict | None = None) -> list[dict]:
+    """The calibration's values and 95 % intervals: the block sandwich (local, conditional on the model's
+    form) each end moved out by the model-form allowance, the root sum of squares of the value's shifts
+    under the model-form variants (model_form_shifts), as the named causes' intervals are."""
+    shifts, sensor_shifts = shifts or {}, sensor_shifts or {}
     P = eng.problem
     z = noise.stack(P.meas)
     e, beta = residual(P, noise, state.assign, None, z)
@@ -782,8 +799,10 @@ def _calibration_table(cal: Calibration, state: ModelState, eng: Engine, noise: 
             else:
                 v = state.theta[j]
                 sd = math.sqrt(max(sand[j, j], naive[j, j])) if sand is not None and np.isfinite(sand[j, j]) else math.inf
-                row.update(value=v, interval=[max(e_.lo, v - D.Z95 * sd), min(e_.hi, v + D.Z95 * sd)],
-                           at_bound=bool(min(v - e_.lo, e_.hi - v) < D.BOUND_MARGIN * (e_.hi - e_.lo)))
+                a = math.sqrt(sum(float(x[j]) ** 2 for x in shifts.values()))
+                row.update(value=v, interval=[max(e_.lo, v - D.Z95 * sd - a), min(e_.hi, v + D.Z95 * sd + a)],
+                           at_bound=bool(min(v - e_.lo, e_.hi - v) < D.BOUND_MARGIN * (e_.hi - e_.lo)), allowance=a,
+                           interval_local=[max(e_.lo, v - D.Z95 * sd), min(e_.hi, v + D.Z95 * sd)])
         else:
             short, _, term = e_.key.split(".", 1)[1].partition("_")
             ch = {"current": "motor_current_A", "speed": "trim_speed_mm_s"}[short]
@@ -798,11 +817,13 @@ def _calibration_table(cal: Calibration, state: ModelState, eng: Engine, noise: 
             at = (any(min(abs(x - lo_hi[0]), abs(lo_hi[1] - x)) < 1e-6 * (lo_hi[1] - lo_hi[0]) for x in v)
                   if isinstance(v, list) else min(abs(v - lo_hi[0]), abs(lo_hi[1] - v)) < 1e-6 * (lo_hi[1] - lo_hi[0]))
             sd = sd_sensor.get(ch, {}).get(term)   # gain and offset (sensor_intervals); the drift terms: none
-            iv = None
+            iv = a = local = None
             if sd is not None and not isinstance(v, list) and math.isfinite(sd):
                 # the gain's bounds are stated as a scale (1 + coefficient), as is its value
-                iv = [max(e_.lo, v - D.Z95 * sd), min(e_.hi, v + D.Z95 * sd)]
-            row.update(value=v, interval=iv, at_bound=bool(at))
+                a = math.sqrt(sum(x.get((ch, term), 0.0) ** 2 for x in sensor_shifts.values()))
+                iv = [max(e_.lo, v - D.Z95 * sd - a), min(e_.hi, v + D.Z95 * sd + a)]
+                local = [max(e_.lo, v - D.Z95 * sd), min(e_.hi, v + D.Z95 * sd)]
+            row.update(value=v, interval=iv, at_bound=bool(at), allowance=a, interval_local=local)
         rows.append(row)
     return rows
 
@@ -868,7 +889,7 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
                     if not outer:
                         break
             final, profiles = _profile_causes(eng, noise, final, own)
-        shifts = model_form_shifts(eng, noise, cal, final) if causes else {}
+        shifts, sensor_shifts = model_form_shifts(eng, noise, cal, final if causes else state0)
         for c in causes:
             if c.candidate.id in final.members:
                 idx = [j for j, p in enumerate(final.specs) if p.effect == c.candidate.id]
@@ -892,7 +913,7 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
         else:
             held_base, held_cal = _heldout_many(eng, noise, [None, state0])
             held_ext = held_cal
-        cal_table = _calibration_table(cal, final if causes else state0, eng, noise)
+        cal_table = _calibration_table(cal, final if causes else state0, eng, noise, shifts, sensor_shifts)
         n_sims = P.n_sims
     gain = {
         "baseline": _gain_entry(measured, base_pred, base_res, held_base, amp),
