@@ -246,7 +246,7 @@ def test_diagnosis_report_is_self_contained_and_escapes_what_it_shows():
               "headline": "Cause: <b>x</b>", "dropped": [{"effect": "gear_backlash", "step": 1, "why": "dropped at the final re-test"}],
               "unexplained": {"noise_units": 3.0, "limit": 1.5, "windows": ["load_reversal"], "channel": "motor_current_A",
                               "peak_time_s": [1.0, 1.1]},
-              "calibration": [{"key": "gearbox.eta", "file_value": 0.625, "value": 0.7, "interval": [0.69, 0.71], "unit": "-",
+              "calibration": [{"key": "gearbox.eta", "file_value": 0.625, "value": 0.7, "interval": [0.69, 0.71], "allowance": 0.004, "unit": "-",
                                "bounds": [0.5, 0.85], "reason": "efficiency", "at_bound": False},
                               # as the pipeline builds the row of an entry a named effect takes over
                               {**calibration_row(CalEntry("motor.f_v", "parameters", 0.0, 5e-4, "N*m*s/rad", "viscous",
@@ -278,7 +278,8 @@ def test_diagnosis_report_is_self_contained_and_escapes_what_it_shows():
     assert "Unexplained discrepancy: 3 noise units" in html and "load_reversal" in html
     assert "verify run --config" in html and "verify diff" in html
     assert "0.625" in html and "[0.69, 0.71]" in html                # calibrated beside the file value
-    assert "local 95 % interval" in html and "not as where the rig's value lies" in html   # what those intervals are
+    assert "model-form allowance" in html and "not as where the rig's value lies" in html   # what those intervals are
+    assert "[0.69, 0.71] <span class=\"muted\">(model form +-0.004)" in html    # and how much of it is allowance
     assert "taken over by a named effect" in html                     # a calibration entry a named effect fits
     assert "profile &lt;i&gt;widened&lt;/i&gt;" in html               # the interval method, escaped
     assert "profile [0.95, 1.05], model form +-0.05" in html          # and each interval's parts
