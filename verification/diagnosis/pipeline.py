@@ -678,11 +678,11 @@ def model_form_shifts(eng: Engine, noise: NoiseModel, cal: Calibration, state: M
             continue
         d = np.abs(r[0] - ref[0])
         out[src] = np.maximum(out[src], d) if src in out else d
+        mine = sens.setdefault(src, {})
         for ch, b in r[1].items():
             for kind, x in b.items():
-                k = (ch, kind)
                 v = abs(x - ref[1].get(ch, {}).get(kind, 0.0))
-                sens.setdefault(src, {})[k] = max(sens.get(src, {}).get(k, 0.0), v)
+                mine[(ch, kind)] = max(mine.get((ch, kind), 0.0), v)
     return out, sens
 
 
@@ -775,6 +775,11 @@ def calibration_row(entry) -> dict:
             "at_bound": False, "note": None, "allowance": None, "interval_local": None}
 
 
+def _intervals(v: float, sd: float, a: float, lo: float, hi: float) -> tuple[list[float], list[float]]:
+    """(the 95 % sandwich interval widened by the allowance ``a``, the sandwich interval alone), within bounds."""
+    return [max(lo, v - D.Z95 * sd - a), min(hi, v + D.Z95 * sd + a)], [max(lo, v - D.Z95 * sd), min(hi, v + D.Z95 * sd)]
+
+
 def _calibration_table(cal: Calibration, state: ModelState, eng: Engine, noise: NoiseModel,
                        shifts: dict | None = None, sensor_shifts: dict | None = None) -> list[dict]:
     """The calibration's values and 95 % intervals: the block sandwich (local, conditional on the model's
@@ -800,9 +805,9 @@ def _calibration_table(cal: Calibration, state: ModelState, eng: Engine, noise: 
                 v = state.theta[j]
                 sd = math.sqrt(max(sand[j, j], naive[j, j])) if sand is not None and np.isfinite(sand[j, j]) else math.inf
                 a = math.sqrt(sum(float(x[j]) ** 2 for x in shifts.values()))
-                row.update(value=v, interval=[max(e_.lo, v - D.Z95 * sd - a), min(e_.hi, v + D.Z95 * sd + a)],
-                           at_bound=bool(min(v - e_.lo, e_.hi - v) < D.BOUND_MARGIN * (e_.hi - e_.lo)), allowance=a,
-                           interval_local=[max(e_.lo, v - D.Z95 * sd), min(e_.hi, v + D.Z95 * sd)])
+                iv, local = _intervals(v, sd, a, e_.lo, e_.hi)
+                row.update(value=v, interval=iv, interval_local=local, allowance=a,
+                           at_bound=bool(min(v - e_.lo, e_.hi - v) < D.BOUND_MARGIN * (e_.hi - e_.lo)))
         else:
             short, _, term = e_.key.split(".", 1)[1].partition("_")
             ch = {"current": "motor_current_A", "speed": "trim_speed_mm_s"}[short]
@@ -821,8 +826,7 @@ def _calibration_table(cal: Calibration, state: ModelState, eng: Engine, noise: 
             if sd is not None and not isinstance(v, list) and math.isfinite(sd):
                 # the gain's bounds are stated as a scale (1 + coefficient), as is its value
                 a = math.sqrt(sum(x.get((ch, term), 0.0) ** 2 for x in sensor_shifts.values()))
-                iv = [max(e_.lo, v - D.Z95 * sd - a), min(e_.hi, v + D.Z95 * sd + a)]
-                local = [max(e_.lo, v - D.Z95 * sd), min(e_.hi, v + D.Z95 * sd)]
+                iv, local = _intervals(v, sd, a, e_.lo, e_.hi)
             row.update(value=v, interval=iv, at_bound=bool(at), allowance=a, interval_local=local)
         rows.append(row)
     return rows
