@@ -18,7 +18,8 @@ effect at a drawn value (or none). The diagnosis gets only the CSV, against `bas
   ((hi - lo) / 2 / |estimate|), so that coverage bought by widening shows;
 - wall time per record (the diagnosis only, not the rig simulation);
 - (not a target) how often each calibration interval holds the drawn rig's own value, and how many records
-  end with a calibration at the edge of its declared range (the headline's caveat).
+  end with a calibration at the edge of its declared range (the headline's caveat); --show-calibration
+  prints, per record, each entry's rig value, fitted value, interval, sandwich-only interval and allowance.
 With --rig lumped the records come from tests/rig/lumped.py instead: a rig written from the paper without
 the project's model (one rigid body, ideal current source, quasi-static load path, scipy's RK45), its
 efficiency, loop tuning, viscous loss, delays, sensors and noise drawn too (rig.lumped.draw_lumped); it can
@@ -118,6 +119,8 @@ def main(argv=None) -> int:
     ap.add_argument("--duration", type=float, default=25.0)
     ap.add_argument("--jobs", type=int, default=2, help="processes per diagnosis")
     ap.add_argument("--seed", type=int, default=100)
+    ap.add_argument("--show-calibration", action="store_true",
+                    help="print, per drawn record, each calibration entry: rig value, fitted value, interval, allowance")
     ap.add_argument("--rig", choices=("drawn", "lumped"), default="drawn",
                     help="drawn: our kernel with drawn calibration quantities (tests/rig/drawn.py); lumped: the "
                          "independently written rig (tests/rig/lumped.py)")
@@ -160,6 +163,14 @@ def main(argv=None) -> int:
                 cal_cov.setdefault(k, []).append(ok)
             for k, ok in calibration_coverage(dg.cal_table, calibration_truth(d), "interval_local").items():
                 cal_cov_local.setdefault(k, []).append(ok)
+            if args.show_calibration:
+                truth = calibration_truth(d)
+                for row in dg.cal_table:
+                    if row["key"] in truth and row.get("interval") is not None:
+                        print(f"      {row['key']:24s} rig {truth[row['key']][0]:.5g}  fitted {row['value']:.5g}  "
+                              f"interval [{row['interval'][0]:.5g}, {row['interval'][1]:.5g}]  "
+                              f"local [{row['interval_local'][0]:.5g}, {row['interval_local'][1]:.5g}]  "
+                              f"allowance {row.get('allowance', float('nan')):.3g} {row['unit']}", flush=True)
         named = [v for v in dg.causes]
         rescued = dg.timing["near_misses_refined"]   # near misses refined and selected again (pipeline.near_misses)
         rescues += rescued
