@@ -154,6 +154,24 @@ LUMPED_RIVALS = {
 # screw.v_slide) gives 0.0166. In the whole diagnosis the two together still fail (f_c 0.0092 at step 1,
 # dropped at the re-test), and on the drawn-rig bench the three-reversal excitation lost coverage (23/28) and
 # two load-path backlash records: neither was kept (session 9's closing note has the figures).
+# Session 10 located what the drift terms take up (direct white-noise fits of the calibration and f_c on this
+# record, scratch script): with the 20 ms before and 100 ms after each speed reversal left out, the declared
+# drift terms lower the SSR by 90 k (124 k against 214 k without them; eta 0.50 against 0.64), 71 k of it in the
+# first and the last 0.5 s, where the trim is held at rest under 21 kN and the current is what the loop's
+# integrator left. With that held current left out as well, f_c comes out at 0.0155 (-11 %, eta 0.62, drift
+# terms ~0.02 A); with the held current left out but the reversals kept, 0.0117 (-33 %, eta 0.56). So two things
+# bias it: the held current (statically indeterminate) and the reversal transients (the rig's current steps
+# cleanly, the model's has a shoulder and an overshoot: 1 A RMS over the 0.5 s around each reversal).
+# Not the cures: inflating the noise by the declared model-form spread (the RSS of the output shifts under
+# calibration.model_form exceeds the noise on 1.7 % of the current samples: the rig differs far beyond our
+# regularisation constants): f_c 0.0077, 0.0136 with the held current out; calibrating the current loop's
+# bandwidth (control.omega_i 1e3-3e4 rad/s goes to 2e4, the crossover stays at its bound): 0.0072; a crossover
+# range up to 400 rad/s (it goes to 381): 0.0055. In the whole diagnosis the held current left out alone
+# (residuals.held_at_rest, session 9's code) does not name f_c (BIC gain -201 at step 1, unexplained 3.00
+# noise units), and on the drawn-rig bench (seed 9100) it lost a load-path backlash record (12: 0.305 mm, named
+# nothing) and the coverage of records 2 and 4 within the first 12 (why is not measured; a guess: the load is
+# taken up at rest at the record's start, through the backlash). Not kept. What remains is a likelihood that lets the transient
+# windows carry their own dispersion, with the decision statistics (BIC, nulls, CV) on it.
 LUMPED_KNOWN_OPEN = {
     "screw_nut_friction": "accepted alone at step 1 (f_c 0.0059), dropped at the re-test; unexplained 2.89 noise units",
 }
