@@ -490,3 +490,16 @@ def test_the_ladder_skips_points_at_or_past_the_no_effect_value():
     assert not _past_neutral(mu_s, 9.0e-3, 18.0e-3)
     b = by_id["load_path_backlash"].params[0]            # no effect at 0: halving never reaches it
     assert b.neutral == 0.0 and not _past_neutral(b, 0.6, 0.3)
+
+
+def test_step_error_factor_turns_the_shift_between_two_steps_into_the_whole_step_error():
+    """Richardson: with an estimate c0 + c h^p, factor(h, h_fine) * (shift h -> h_fine) is the shift h -> 0."""
+    from thsa_verify.verification.diagnosis.pipeline import step_error_factor
+
+    for p in (1, 2):
+        c0, c = 0.25, 3.0e2
+        est = lambda h: c0 + c * h ** p     # noqa: E731
+        shift = est(5e-5) - est(2e-5)
+        assert step_error_factor(5e-5, 2e-5, p) * shift == pytest.approx(est(5e-5) - c0, rel=1e-12)
+    assert step_error_factor(5e-5, 2e-5) == pytest.approx(5.0 / 3.0)   # the kernel's first order: the cautious one
+    assert step_error_factor(5e-5, 2e-5, 2) < step_error_factor(5e-5, 2e-5, 1)

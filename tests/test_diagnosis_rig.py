@@ -11,6 +11,8 @@ record sweep with coverage, against all six, is ``tools/bench_diagnose_rig.py``.
 """
 from __future__ import annotations
 
+import math
+
 import sys
 import zlib
 from pathlib import Path
@@ -88,6 +90,13 @@ def test_hidden_effect_on_a_drawn_rig_is_named_first_and_recovered(tmp_path, cap
         assert top["parameters"][k] == pytest.approx(values[k], rel=tol), (k, top["parameters"][k], values[k])
     gain = result["gain"]
     assert gain["extended"]["heldout_error"] < gain["calibrated"]["heldout_error"]
+    # the interval's model-form allowance says what it is made of: the whole step error and the delays held a
+    # record sample off their values among them
+    for k in values:
+        parts = top["interval_parts"][k]
+        srcs = set(parts["model_form_shifts"])
+        assert any(s.startswith("replay step") for s in srcs) and any(s.startswith("replay.delay_load held") for s in srcs)
+        assert parts["allowance"] == pytest.approx(math.sqrt(sum(v * v for v in parts["model_form_shifts"].values())))
     # the calibration absorbed the rig's efficiency and current-sensor gain: on one load sign they trade off,
     # their ratio is what the record fixes, and it lies near the drawn rig's (not at the file's 1 / 0.625)
     cal = {r["key"]: r for r in result["calibration"]}
@@ -122,6 +131,10 @@ def test_null_rig_names_nothing_physical_and_calibrates_the_sensor(tmp_path, cap
     assert with_iv and all(r["allowance"] is not None and r["allowance"] >= 0.0 for r in with_iv)
     assert any(r["allowance"] > 0.0 for r in with_iv if r["group"] == "parameters")
     assert any(r["allowance"] > 0.0 for r in with_iv if r["group"] == "sensor")
+    # an input delay is known to no better than one sample of the record (1 ms at 1 kHz): its own interval is
+    # widened by at least that, whatever its narrow local one says
+    for key in ("replay.delay_command", "replay.delay_load"):
+        assert cal[key]["allowance"] >= 1e-3 * (1.0 - 1e-9), (key, cal[key]["allowance"])
 
 
 def test_standstill_record_is_a_clear_error_not_a_sensor_gain_of_zero(tmp_path, capsys):

@@ -120,7 +120,8 @@ def main(argv=None) -> int:
     ap.add_argument("--jobs", type=int, default=2, help="processes per diagnosis")
     ap.add_argument("--seed", type=int, default=100)
     ap.add_argument("--show-calibration", action="store_true",
-                    help="print, per drawn record, each calibration entry: rig value, fitted value, interval, allowance")
+                    help="print, per drawn record, each calibration entry: rig value, fitted value, interval, allowance; and the "
+                         "hidden effect's profile interval and the parts of its model-form allowance")
     ap.add_argument("--rig", choices=("drawn", "lumped"), default="drawn",
                     help="drawn: our kernel with drawn calibration quantities (tests/rig/drawn.py); lumped: the "
                          "independently written rig (tests/rig/lumped.py)")
@@ -204,6 +205,13 @@ def main(argv=None) -> int:
                     f"{[v.candidate.id for v in named] or 'nothing'}; fitted {got} {ivs}; covers {cov}")
         print(f"[{i + 1:2d}/{len(todo)}] {wall:6.1f} s  {line}{f'  ({rescued} near miss(es) refined)' if rescued else ''}"
               f"{f'  calibration at the edge: {edge}' if edge else ''}", flush=True)
+        if args.show_calibration and hidden is not None and mine is not None:
+            for k in scored:   # how the hidden effect's interval is made: the profile and the allowance's parts
+                parts = mine.interval_parts.get(k, {})
+                prof = parts.get("profile")
+                shifts = ", ".join(f"{src} {v:.3g}" for src, v in parts.get("model_form_shifts", {}).items())
+                print(f"      {k}: profile [{prof[0]:.6g}, {prof[1]:.6g}], allowance {parts.get('allowance', 0.0):.3g} "
+                      f"({shifts}); rig {values[k]:.6g}" if prof else f"      {k}: no profile", flush=True)
     hit_rate = hits / n_eff if n_eff else float("nan")
     coverage = covered / n_cov if n_cov else float("nan")
     worst = max(walls) if walls else 0.0

@@ -21,8 +21,9 @@
    (the other parameters re-fitted by chord iterations at each trial: the joint fits stop short in a
    contact's valley along the calibration); profile likelihood, the threshold scaled by the time-block
    sandwich (what a block bootstrap converges to), widened by the model-form allowance (the
-   estimates' shift under a finer replay step and under each declared regularisation constant at
-   value / factor and value * factor, root sum of squares: a rig is not our numerics, and noise-sized
+   estimates' shift under a finer replay step (scaled to the whole step error: Richardson, first order),
+   under each declared regularisation constant at value / factor and value * factor, and with each
+   input delay held one record sample off its value, root sum of squares: a rig is not our numerics, and noise-sized
    intervals would not cover the bias that difference gives); calibration intervals from that sandwich,
    widened by the same allowance;
 6. gain and verdict: held-out error (noise units) of the file model, the calibrated model and the
@@ -610,6 +611,25 @@ CHORD_STEPS = 2   # Gauss-Newton steps on the fit's Jacobian (one simulation eac
 # steady stretches; a 20 N white load-cell noise at 1 kHz falls to ~6 N).
 LOAD_SMOOTH_S = 0.01
 
+# The input delays are fitted from a record whose command and load are known at its samples only, linearly
+# interpolated between: a delay within one sample period is what the record resolves worst, and the fit's
+# finite-difference column for it is broken by the kinks the replay step puts into its residual (the estimates
+# end within 0.04 ms of their start: the drawn-rig bench, seed 9700, the load delay on 26 of 30 records). The
+# other estimates' shift with each delay held one record sample either side of its value (the rest re-fitted
+# by chord steps) joins the model-form allowance; the delay's own interval is widened by that sample.
+
+STEP_ORDER = 1   # the kernel's convergence order in its step (model/adaptive.py: E_vmax at dt/2 .. dt/32)
+
+
+def step_error_factor(h: float, h_fine: float, order: int = STEP_ORDER) -> float:
+    """What the estimate's shift from step ``h`` to ``h_fine`` is multiplied by to give its whole step error
+    at ``h`` (the shift to step 0): with the error c h^p, the shift is c (h^p - h_fine^p), so the factor is
+    h^p / (h^p - h_fine^p) (Richardson extrapolation; 5/3 for 50 -> 20 us at first order). The kernel resolves
+    contacts and stick/slip switches to its step, and its paper indexes converge at first order
+    (model/adaptive.py, the load-path failure's E_vmax at dt/2 .. dt/32): a higher order would give a smaller
+    factor, so first order is the cautious reading."""
+    return h ** order / (h ** order - h_fine ** order)
+
 
 def smoothed_load(measured: Measured) -> Measured:
     """``measured`` with its load channel smoothed over LOAD_SMOOTH_S (centred moving average, ends held)."""
@@ -621,7 +641,7 @@ def smoothed_load(measured: Measured) -> Measured:
 
 
 def _shifted(P, noise: NoiseModel, state: ModelState, dt: float, extra: dict,
-             inputs: Measured | None = None) -> tuple[np.ndarray, dict] | None:
+             inputs: Measured | None = None, hold: tuple[int, float] | None = None) -> tuple[np.ndarray, dict] | None:
     """How far the fitted parameters move when the replay model is changed (step ``dt``, constants
     ``extra`` {parameter: value}, the inputs replayed from ``inputs`` instead of the record): chord
     iterations (Gauss-Newton steps on the fit's own Jacobian, a simulation of the changed model at each),
@@ -633,6 +653,10 @@ def _shifted(P, noise: NoiseModel, state: ModelState, dt: float, extra: dict,
     hi = np.array([p.hi for p in state.specs])
     th0 = np.array(state.theta, dtype=float)
     th = th0.copy()
+    free = np.ones(th.size, dtype=bool)
+    if hold is not None:   # one parameter moved to a value and held there, the others re-fitted around it
+        free[hold[0]] = False
+        th[hold[0]] = hold[1]
     bv: dict = {}
     for _ in range(CHORD_STEPS):
         a = assignment_from(state.specs, list(th))
@@ -644,7 +668,7 @@ def _shifted(P, noise: NoiseModel, state: ModelState, dt: float, extra: dict,
             return None
         Yv = np.vstack([rep.outputs[ch] for ch in FIT_CHANNELS])
         ev, bv = project(P, noise, Yv, z)
-        th = np.clip(th + D.gn_step(state.J, ev), lo, hi)
+        th[free] = np.clip(th[free] + D.gn_step(state.J[:, free], ev), lo[free], hi[free])
     return th - th0, bv
 
 
@@ -656,32 +680,44 @@ def _shift_task(args):
 
 def model_form_shifts(eng: Engine, noise: NoiseModel, cal: Calibration, state: ModelState) -> tuple[dict, dict]:
     """The estimates' shift under each model-form change the data cannot decide: the replay step refined
-    (FIT_DT -> FINE_DT), the recorded load replayed without its sample-to-sample noise (smoothed_load),
-    and each declared regularisation constant (calibration.model_form) at value / factor and value * factor
-    (the larger shift of the two, per parameter); each relative to the same chord iterations on the
+    (FIT_DT -> FINE_DT, scaled to the whole step error by step_error_factor), the recorded load replayed
+    without its sample-to-sample noise (smoothed_load), each declared regularisation constant
+    (calibration.model_form) at value / factor and value * factor, and each input delay held one record
+    sample either side of its value (the larger shift of the two, per parameter); each relative to the same chord iterations on the
     unchanged replay model (what they move at a fit not fully converged). ({source: |shift| per parameter of
     ``state``}, {source: {(channel, sensor term): |shift|}})."""
     dt = eng.problem.dt
     variants = [(None, (dt, {})),
-                (f"replay step {dt * 1e6:g} -> {FINE_DT * 1e6:g} us", (FINE_DT, {})),
+                (f"replay step {dt * 1e6:g} us against step 0 (Richardson from {dt * 1e6:g} -> {FINE_DT * 1e6:g} us)",
+                 (FINE_DT, {})),
                 (f"recorded load smoothed over {LOAD_SMOOTH_S * 1e3:g} ms", (dt, {}, smoothed_load(eng.problem.measured)))]
     for f in cal.model_form:
         variants += [(f"{f.key} x1/{f.factor:g} .. x{f.factor:g}", (dt, {f.key: v})) for v in f.values()]
+    span = eng.problem.measured.dt   # one sample of the record (s): see the note above
+    for j, p in enumerate(state.specs):
+        if p.effect == CAL and p.name.startswith("replay.delay_"):
+            v = float(state.theta[j])
+            variants += [(f"{p.name} held at value -/+ {span * 1e3:g} ms", (dt, {}, None, (j, x)))
+                         for x in (max(p.lo, v - span), min(p.hi, v + span))]
     res = eng._map(_shift_task, [(noise, state) + args for _src, args in variants])
     ref = res[0]
     out: dict[str, np.ndarray] = {}
     sens: dict[str, dict] = {}
     if ref is None:
         return out, sens
-    for (src, _args), r in zip(variants[1:], res[1:]):
+    for (src, args), r in zip(variants[1:], res[1:]):
         if r is None:   # a variant that diverged gives no figure; the others stand
             continue
-        d = np.abs(r[0] - ref[0])
+        # the step variant's shift is the step error's difference between two steps; against a rig that
+        # runs in continuous time the error is the whole of it at the fit's step: Richardson at the
+        # kernel's first order (step_error_factor)
+        scale = step_error_factor(dt, args[0]) if args[0] != dt else 1.0
+        d = scale * np.abs(r[0] - ref[0])
         out[src] = np.maximum(out[src], d) if src in out else d
         mine = sens.setdefault(src, {})
         for ch, b in r[1].items():
             for kind, x in b.items():
-                v = abs(x - ref[1].get(ch, {}).get(kind, 0.0))
+                v = scale * abs(x - ref[1].get(ch, {}).get(kind, 0.0))
                 mine[(ch, kind)] = max(mine.get((ch, kind), 0.0), v)
     return out, sens
 
@@ -690,8 +726,10 @@ INTERVAL_METHOD = ("95 % profile likelihood (other parameters re-fitted by chord
                    "moved to the profile's lowest point), its threshold scaled by the time-block "
                    "sandwich's variance inflation (what a block bootstrap over time blocks converges to), each end "
                    "then moved out by the model-form allowance: the root sum of squares of the estimate's shifts "
-                   "when the replay step is refined, when the recorded load is replayed smoothed over 10 ms, and when each declared regularisation constant "
-                   "(calibration.model_form) is set to value / factor and value * factor")
+                   "when the replay step is refined (scaled to the whole step error by Richardson extrapolation at "
+                   "the kernel's first order), when the recorded load is replayed smoothed over 10 ms, when each "
+                   "declared regularisation constant (calibration.model_form) is set to value / factor and "
+                   "value * factor, and when each input delay is held one record sample either side of its value")
 
 
 def _heldout_many(eng: Engine, noise: NoiseModel, states: list) -> list[dict]:
