@@ -614,7 +614,7 @@ LOAD_SMOOTH_S = 0.01
 # The input delays are fitted from a record whose command and load are known at its samples only, linearly
 # interpolated between: a delay within one sample period is what the record resolves worst, and the fit's
 # finite-difference column for it is broken by the kinks the replay step puts into its residual (the estimates
-# end within 0.04 ms of their start: the drawn-rig bench, seed 9700, the load delay on 26 of 30 records). The
+# end within 0.04 ms of their start: the drawn-rig bench, seed 9700, the load delay on 26 records). The
 # other estimates' shift with each delay held one record sample either side of its value (the rest re-fitted
 # by chord steps) joins the model-form allowance; the delay's own interval is widened by that sample.
 
