@@ -331,6 +331,11 @@ def test_model_form_constants_are_declared_with_a_factor_and_a_bad_factor_names_
                    "    screw.v_slide: {factor: 2, unit: m/s, reason: x}\n")
     with pytest.raises(InputError, match=r"unit 'm/s' differs"):
         declared(load_config(bad))
+    # the replay reads the input delays in seconds: a delay stated in another unit is an error naming the field
+    bad.write_text("inherits: baseline\ncalibration:\n  replay:\n"
+                   "    delay_load: {lo: 0, hi: 8, unit: ms, reason: x}\n")
+    with pytest.raises(InputError, match=r"bad\.yaml.*calibration\.replay\.delay_load: unit 'ms': delays are stated in s"):
+        declared(load_config(bad))
 
 
 class _LinearProblem:

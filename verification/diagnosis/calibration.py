@@ -129,6 +129,8 @@ def _entry(group: str, name: str, spec, where: str, base: Config) -> CalEntry:
     if group == "replay":
         if name not in REPLAY_KEYS:
             raise InputError(f"{where}: calibration.replay.{name}: known delays are {', '.join(REPLAY_KEYS)}")
+        if unit != "s":   # the replay reads the delays in seconds (replay.delays_of)
+            raise InputError(f"{where}: calibration.replay.{name}: unit '{unit}': delays are stated in s")
         return CalEntry(f"replay.{name}", group, lo, hi, unit, str(spec["reason"]), 0.0)
     if group == "sensor":
         ch, _, term = name.partition("_")

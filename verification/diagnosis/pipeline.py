@@ -683,42 +683,47 @@ def model_form_shifts(eng: Engine, noise: NoiseModel, cal: Calibration, state: M
     (FIT_DT -> FINE_DT, scaled to the whole step error by step_error_factor), the recorded load replayed
     without its sample-to-sample noise (smoothed_load), each declared regularisation constant
     (calibration.model_form) at value / factor and value * factor, and each input delay held one record
-    sample either side of its value (the larger shift of the two, per parameter); each relative to the same chord iterations on the
-    unchanged replay model (what they move at a fit not fully converged). ({source: |shift| per parameter of
-    ``state``}, {source: {(channel, sensor term): |shift|}})."""
+    sample either side of its value, within its bounds (for these two, the larger shift of the two values,
+    per parameter). Each is relative to the same chord iterations on the unchanged replay model (what they
+    move at a fit not fully converged), a held delay's to those with the delay held at its value.
+    ({source: |shift| per parameter of ``state``}, {source: {(channel, sensor term): |shift|}})."""
     dt = eng.problem.dt
-    variants = [(None, (dt, {})),
-                (f"replay step {dt * 1e6:g} us against step 0 (Richardson from {dt * 1e6:g} -> {FINE_DT * 1e6:g} us)",
-                 (FINE_DT, {})),
-                (f"recorded load smoothed over {LOAD_SMOOTH_S * 1e3:g} ms", (dt, {}, smoothed_load(eng.problem.measured)))]
+    # (source, _shifted's arguments, index of the variant it is measured from, scale)
+    variants: list[tuple] = [(None, (dt, {}), 0, 1.0)]
+    if FINE_DT < dt:
+        # the shift between two steps is the step error's difference; against a rig that runs in continuous
+        # time the error is the whole of it at the fit's step: Richardson at the kernel's first order
+        variants.append((f"replay step {dt * 1e6:g} us against step 0 (Richardson from {dt * 1e6:g} -> "
+                         f"{FINE_DT * 1e6:g} us)", (FINE_DT, {}), 0, step_error_factor(dt, FINE_DT)))
+    variants.append((f"recorded load smoothed over {LOAD_SMOOTH_S * 1e3:g} ms",
+                     (dt, {}, smoothed_load(eng.problem.measured)), 0, 1.0))
     for f in cal.model_form:
-        variants += [(f"{f.key} x1/{f.factor:g} .. x{f.factor:g}", (dt, {f.key: v})) for v in f.values()]
-    span = eng.problem.measured.dt   # one sample of the record (s): see the note above
+        variants += [(f"{f.key} x1/{f.factor:g} .. x{f.factor:g}", (dt, {f.key: v}), 0, 1.0) for v in f.values()]
+    span = eng.problem.measured.dt   # one sample of the record (s; the delays are in s): see the note above
     for j, p in enumerate(state.specs):
         if p.effect == CAL and p.name.startswith("replay.delay_"):
             v = float(state.theta[j])
-            variants += [(f"{p.name} held at value -/+ {span * 1e3:g} ms", (dt, {}, None, (j, x)))
+            # measured from the same chord steps with the delay held at its value: what moving it does,
+            # not what freeing it would
+            at = len(variants)
+            variants.append((None, (dt, {}, None, (j, v)), at, 1.0))
+            variants += [(f"{p.name} held one record sample ({span * 1e3:g} ms) either side of its value",
+                          (dt, {}, None, (j, x)), at, 1.0)
                          for x in (max(p.lo, v - span), min(p.hi, v + span))]
-    res = eng._map(_shift_task, [(noise, state) + args for _src, args in variants])
-    ref = res[0]
+    res = eng._map(_shift_task, [(noise, state) + args for _src, args, _at, _s in variants])
     out: dict[str, np.ndarray] = {}
     sens: dict[str, dict] = {}
-    if ref is None:
-        return out, sens
-    for (src, args), r in zip(variants[1:], res[1:]):
-        if r is None:   # a variant that diverged gives no figure; the others stand
+    for (src, _args, at, scale), r in zip(variants, res):
+        ref = res[at]
+        if src is None or r is None or ref is None:   # a variant that diverged gives no figure; the others stand
             continue
-        # the step variant's shift is the step error's difference between two steps; against a rig that
-        # runs in continuous time the error is the whole of it at the fit's step: Richardson at the
-        # kernel's first order (step_error_factor)
-        scale = step_error_factor(dt, args[0]) if args[0] != dt else 1.0
         d = scale * np.abs(r[0] - ref[0])
         out[src] = np.maximum(out[src], d) if src in out else d
         mine = sens.setdefault(src, {})
         for ch, b in r[1].items():
             for kind, x in b.items():
-                v = scale * abs(x - ref[1].get(ch, {}).get(kind, 0.0))
-                mine[(ch, kind)] = max(mine.get((ch, kind), 0.0), v)
+                w = scale * abs(x - ref[1].get(ch, {}).get(kind, 0.0))
+                mine[(ch, kind)] = max(mine.get((ch, kind), 0.0), w)
     return out, sens
 
 
