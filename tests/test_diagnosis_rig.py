@@ -12,7 +12,6 @@ record sweep with coverage, against all six, is ``tools/bench_diagnose_rig.py``.
 from __future__ import annotations
 
 import math
-
 import sys
 import zlib
 from pathlib import Path

@@ -172,7 +172,3 @@ def declared(base: Config) -> Calibration:
     entries = tuple(_entry(g, n, s, str(path), base) for (g, n), s in merged.items() if g != "model_form")
     form = tuple(_form_entry(n, s, str(path), base) for (g, n), s in merged.items() if g == "model_form")
     return Calibration(entries, str(path), form)
-
-
-def to_si_delay(entry_value: float, unit: str) -> float:
-    return units.to_si(entry_value, unit)
