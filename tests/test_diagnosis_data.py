@@ -12,7 +12,8 @@ from thsa_verify.verification.diagnosis.candidates import candidates
 from thsa_verify.verification.diagnosis.data import read_measured
 from thsa_verify.verification.diagnosis.excitation import add_sensor_noise, excitation_case
 from thsa_verify.verification.diagnosis.noise import coloured_model
-from thsa_verify.verification.diagnosis.replay import breakpoints
+from thsa_verify.verification.diagnosis.data import Measured
+from thsa_verify.verification.diagnosis.replay import LOAD_BANDWIDTH_HZ, breakpoints, replayed_load, scenario_for
 from thsa_verify.verification.diagnosis.residuals import windows
 from thsa_verify.verification.errors import InputError
 from thsa_verify.model.params import resolve
@@ -87,6 +88,28 @@ def test_replayed_inputs_keep_only_the_breakpoints_of_piecewise_linear_signals()
     assert np.max(np.abs(np.interp(t, t[idx], noisy[idx]) - noisy)) <= 1e-4
 
 
+def test_the_replayed_load_is_the_record_without_the_load_cells_noise_and_without_a_delay():
+    # a load held, reversed on a 1.2 s ramp, held: what a load actuator applies, plus 20 N of cell noise
+    t = np.arange(0, 25.0, 0.001)
+    applied = np.interp(t, [0, 10.0, 11.2, 25.0], [20000.0, 20000.0, -20000.0, -20000.0])
+    rec = Measured("rig.csv", t, {"speed_cmd_mm_s": np.zeros_like(t),
+                                  "load_force_N": applied + np.random.default_rng(3).normal(0.0, 20.0, t.size)})
+    y = replayed_load(rec)
+    err = y - applied
+    corners = (np.abs(t - 10.0) < 0.15) | (np.abs(t - 11.2) < 0.15)
+    assert np.sqrt(np.mean(err[~corners] ** 2)) < 6.0          # the cell's 20 N: 4-5 N left within 10 Hz
+    assert np.max(np.abs(err[:200])) < 25.0 and np.max(np.abs(err[-200:])) < 25.0   # ends not pulled to a pad
+    # zero phase: the zero crossing (where a load-path backlash is crossed) stays where it was applied
+    z = t[np.flatnonzero(np.diff(np.sign(y)))]
+    assert z.size == 1 and abs(z[0] - 10.6) < 1e-3
+    # the scenario replays the filtered load; no bandwidth (or one at Nyquist) replays the record as it is
+    pts = np.array(scenario_for(rec).load["points"])
+    assert np.max(np.abs(np.interp(t, pts[:, 0], pts[:, 1]) - y)) < 1.0
+    assert np.array_equal(replayed_load(rec, None), rec["load_force_N"])
+    assert np.array_equal(replayed_load(rec, 500.0), rec["load_force_N"])
+    assert LOAD_BANDWIDTH_HZ == pytest.approx(10.0)
+
+
 @pytest.mark.parametrize("seed", [1, 2, 3, 4])
 def test_excitation_cases_reach_every_operating_phase(seed):
     raw = excitation_case(seed, 10.0)
@@ -94,7 +117,6 @@ def test_excitation_cases_reach_every_operating_phase(seed):
     v = sample(raw["command"], t)
     f = sample(raw["load"], t)
 
-    from thsa_verify.verification.diagnosis.data import Measured
     w = windows(Measured("x", t, {"speed_cmd_mm_s": v, "load_force_N": f}))
     for name in ("speed_reversal", "load_reversal", "aiding_high_load", "opposing_high_load", "low_speed", "steady"):
         assert w[name].any(), name

@@ -48,7 +48,8 @@ from thsa_verify.verification.diagnosis.data import Measured
 from thsa_verify.verification.diagnosis.fitting import Engine, Fit, apply_sensor, project, residual
 from thsa_verify.verification.diagnosis.noise import NoiseModel, coloured_model, white_model
 from thsa_verify.verification.diagnosis.sensor_intervals import sensor_sd
-from thsa_verify.verification.diagnosis.replay import FIT_CHANNELS, FIT_DT, REPORT_CHANNELS, configure, delays_of, replay, scenario_for
+from thsa_verify.verification.diagnosis.replay import (FIT_CHANNELS, FIT_DT, LOAD_BANDWIDTH_HZ, REPORT_CHANNELS, configure,
+                                                      delays_of, replay, scenario_for)
 from thsa_verify.verification.errors import InputError, SimulationDiverged
 
 PAIR_CANDIDATES = 2
@@ -161,10 +162,15 @@ def _joint_specs(state: ModelState, c: Candidate):
 
 
 def evaluate_step(eng: Engine, noise: NoiseModel, current: ModelState, cands: list[Candidate], step: int,
-                  seed: int, wins: dict, n_rep: int, nfev: int = JOINT_NFEV, starts: dict | None = None) -> list[D.Verdict]:
+                  seed: int, wins: dict, n_rep: int, nfev: int = JOINT_NFEV, starts: dict | None = None,
+                  joint_starts: dict | None = None) -> list[D.Verdict]:
     """Every candidate fitted jointly with ``current`` and tested. ``starts`` {candidate id: [{param: value}]}
     adds points to a candidate's grid (the final re-test starts a member from its own fitted value: under
-    the whole-residual noise model a contact valley can be narrower than the grid's spacing)."""
+    the whole-residual noise model a contact valley can be narrower than the grid's spacing);
+    ``joint_starts`` {candidate id: [assignment]} adds whole assignments (the candidate and every parameter
+    of ``current``) as points, a candidate whose best point is one of them fitted from there, its other
+    parameters too (the final re-test starts a member from the joint fit it comes from: on the calibration
+    without it, which takes up part of it again, its own value alone can lie outside its valley)."""
     P = eng.problem
     n = P.n
     N = n * len(FIT_CHANNELS)
@@ -178,22 +184,33 @@ def evaluate_step(eng: Engine, noise: NoiseModel, current: ModelState, cands: li
     J0 = current.J
     e0, _b0 = residual(P, noise, current.assign, None, z)
     ssr0 = float(e0 @ e0)
+    whole = joint_starts or {}
     points = {c.id: [merge(current.assign, g) for g in c.grid_points()]
-              + [merge(current.assign, {c.id: dict(x)}) for x in (starts or {}).get(c.id, [])] for c in cands}
+              + [merge(current.assign, {c.id: dict(x)}) for x in (starts or {}).get(c.id, [])]
+              + list(whole.get(c.id, [])) for c in cands}
     eng.predict_many([a for c in cands for a in points[c.id]])
     grids, tasks = [], []
     for c in cands:
         specs, theta0, Jc = _joint_specs(current, c)
+        first_whole = len(points[c.id]) - len(whole.get(c.id, []))
         ssr, d = [], []
-        for a in points[c.id]:
+        for i, a in enumerate(points[c.id]):
             e, _ = residual(P, noise, a, None, z)
-            r = e + Jc @ D.gn_step(Jc, e) if Jc.shape[1] else e   # the current parameters re-fitted (linear)
+            if i < first_whole and Jc.shape[1]:
+                r = e + Jc @ D.gn_step(Jc, e)   # the current parameters re-fitted (linear)
+            else:
+                r = e                          # (a whole assignment is a joint fit already)
             ssr.append(float(r @ r))
             d.append(e0 - e)          # change of the model's (sensor-corrected) whitened prediction
         ssr = np.array(ssr) if ssr else np.array([ssr0])
         grids.append(D.GridStats(np.array(d) if d else np.zeros((1, N)), None, None, ssr, ssr0))
         k = int(np.argmin(ssr))
         own = [points[c.id][k][c.id][p.name] for p in c.params] if points[c.id] else [0.5 * (p.lo + p.hi) for p in c.params]
+        if points[c.id] and k >= first_whole:
+            # started in full from the joint fit: its other parameters are its own, not re-fitted on the
+            # Jacobian of ``current`` (taken elsewhere); the candidate's fit ends in its joint step
+            theta0 = [points[c.id][k][p.effect][p.name] for p in specs]
+            Jc = np.zeros_like(Jc)
         gate = ssr0 - 2.0 * c.n_params * math.log(N)   # not even a BIC gain: no Jacobian, no joint step
         tasks.append((noise, specs, theta0, Jc, list(c.params), own, gate))
     # the reference gets the same final joint step as every candidate (none of its own parameters)
@@ -417,7 +434,7 @@ def confirm(eng, cands, causes, state, seed, wins, n_rep):
     for member in list(state.members):
         rest = polish(eng, noise, _without(state, member), CONFIRM_NFEV)
         v = evaluate_step(eng, noise, rest, [by_id[member]], 3, seed, wins, n_rep, CONFIRM_NFEV,
-                          starts={member: [state.values(member)]})[0]
+                          starts={member: [state.values(member)]}, joint_starts={member: [state.assign]})[0]
         checks.append(v)
         for c in causes:
             if c.candidate.id == member:
@@ -604,19 +621,14 @@ def _profile_causes(eng: Engine, noise: NoiseModel, state: ModelState, idx: list
 CHORD_STEPS = 2   # Gauss-Newton steps on the fit's Jacobian (one simulation each) per model-form variant
 
 
-# The replay is driven by the recorded load, load-cell noise included; the rig was driven by the load
-# itself. Which part of the record's sample-to-sample wiggle was applied the data cannot say, and at a
-# load reversal it decides how often the replayed load path crosses its backlash band. The variant
-# replays the recorded load smoothed by a centred moving average over LOAD_SMOOTH_S (exact on ramps and
-# steady stretches; a 20 N white load-cell noise at 1 kHz falls to ~6 N).
-LOAD_SMOOTH_S = 0.01
-
 # The input delays are fitted from a record whose command and load are known at its samples only, linearly
 # interpolated between: a delay within one sample period is what the record resolves worst, and the fit's
 # finite-difference column for it is broken by the kinks the replay step puts into its residual (the estimates
 # end within 0.04 ms of their start: the drawn-rig bench, seed 9700, the load delay on 26 records). The
 # other estimates' shift with each delay held one record sample either side of its value (the rest re-fitted
 # by chord steps) joins the model-form allowance; the delay's own interval is widened by that sample.
+
+LOAD_BANDWIDTH_FACTOR = 2.0   # the applied load's bandwidth (replay.LOAD_BANDWIDTH_HZ) is assumed, uncertain by 2 either way
 
 STEP_ORDER = 1   # the kernel's convergence order in its step (model/adaptive.py: E_vmax at dt/2 .. dt/32)
 
@@ -631,23 +643,13 @@ def step_error_factor(h: float, h_fine: float, order: int = STEP_ORDER) -> float
     return h ** order / (h ** order - h_fine ** order)
 
 
-def smoothed_load(measured: Measured) -> Measured:
-    """``measured`` with its load channel smoothed over LOAD_SMOOTH_S (centred moving average, ends held)."""
-    w = max(1, int(round(LOAD_SMOOTH_S / measured.dt)))
-    y = np.asarray(measured["load_force_N"], dtype=float)
-    ys = np.convolve(np.pad(y, (w // 2, w - 1 - w // 2), mode="edge"), np.ones(w) / w, mode="valid")
-    return Measured(measured.path, measured.t, {**measured.channels, "load_force_N": ys}, dict(measured.metadata),
-                    measured.t_offset_s)
-
-
 def _shifted(P, noise: NoiseModel, state: ModelState, dt: float, extra: dict,
-             inputs: Measured | None = None, hold: tuple[int, float] | None = None) -> tuple[np.ndarray, dict] | None:
+             load_bw: float | None = LOAD_BANDWIDTH_HZ, hold: tuple[int, float] | None = None) -> tuple[np.ndarray, dict] | None:
     """How far the fitted parameters move when the replay model is changed (step ``dt``, constants
-    ``extra`` {parameter: value}, the inputs replayed from ``inputs`` instead of the record): chord
+    ``extra`` {parameter: value}, the recorded load low-passed at ``load_bw`` Hz: replay.replayed_load): chord
     iterations (Gauss-Newton steps on the fit's own Jacobian, a simulation of the changed model at each),
     relative to the step the unchanged model would still take, and the sensor terms solved at the last of them.
     ``P``: the fitting.Problem."""
-    src = P.measured if inputs is None else inputs
     z = noise.stack(P.meas)
     lo = np.array([p.lo for p in state.specs])
     hi = np.array([p.hi for p in state.specs])
@@ -663,7 +665,7 @@ def _shifted(P, noise: NoiseModel, state: ModelState, dt: float, extra: dict,
         if extra:
             a = merge(a, {CAL: {**a.get(CAL, {}), **extra}})
         try:
-            rep = replay(configure(P.base, a), P.measured, scenario_for(src, delays_of(a)), dt)
+            rep = replay(configure(P.base, a), P.measured, scenario_for(P.measured, delays_of(a), load_bw), dt)
         except SimulationDiverged:  # a variant that diverges gives no figure; the others stand
             return None
         Yv = np.vstack([rep.outputs[ch] for ch in FIT_CHANNELS])
@@ -680,11 +682,11 @@ def _shift_task(args):
 
 def model_form_shifts(eng: Engine, noise: NoiseModel, cal: Calibration, state: ModelState) -> tuple[dict, dict]:
     """The estimates' shift under each model-form change the data cannot decide: the replay step refined
-    (FIT_DT -> FINE_DT, scaled to the whole step error by step_error_factor), the recorded load replayed
-    without its sample-to-sample noise (smoothed_load), each declared regularisation constant
-    (calibration.model_form) at value / factor and value * factor, and each input delay held one record
-    sample either side of its value, within its bounds (for these two, the larger shift of the two values,
-    per parameter). Each is relative to the same chord iterations on the unchanged replay model (what they
+    (FIT_DT -> FINE_DT, scaled to the whole step error by step_error_factor), the recorded load low-passed
+    at half and twice LOAD_BANDWIDTH_HZ (replay.replayed_load: the applied load's bandwidth is assumed),
+    each declared regularisation constant (calibration.model_form) at value / factor and value * factor,
+    and each input delay held one record sample either side of its value, within its bounds (for these
+    three, the larger shift of the two values, per parameter). Each is relative to the same chord iterations on the unchanged replay model (what they
     move at a fit not fully converged), a held delay's to those with the delay held at its value.
     ({source: |shift| per parameter of ``state``}, {source: {(channel, sensor term): |shift|}})."""
     dt = eng.problem.dt
@@ -695,8 +697,9 @@ def model_form_shifts(eng: Engine, noise: NoiseModel, cal: Calibration, state: M
         # time the error is the whole of it at the fit's step: Richardson at the kernel's first order
         variants.append((f"replay step {dt * 1e6:g} us against step 0 (Richardson from {dt * 1e6:g} -> "
                          f"{FINE_DT * 1e6:g} us)", (FINE_DT, {}), 0, step_error_factor(dt, FINE_DT)))
-    variants.append((f"recorded load smoothed over {LOAD_SMOOTH_S * 1e3:g} ms",
-                     (dt, {}, smoothed_load(eng.problem.measured)), 0, 1.0))
+    variants += [(f"recorded load low-passed at {LOAD_BANDWIDTH_HZ / LOAD_BANDWIDTH_FACTOR:g} .. "
+                  f"{LOAD_BANDWIDTH_HZ * LOAD_BANDWIDTH_FACTOR:g} Hz (replayed at {LOAD_BANDWIDTH_HZ:g})", (dt, {}, bw), 0, 1.0)
+                 for bw in (LOAD_BANDWIDTH_HZ / LOAD_BANDWIDTH_FACTOR, LOAD_BANDWIDTH_HZ * LOAD_BANDWIDTH_FACTOR)]
     for f in cal.model_form:
         variants += [(f"{f.key} x1/{f.factor:g} .. x{f.factor:g}", (dt, {f.key: v}), 0, 1.0) for v in f.values()]
     span = eng.problem.measured.dt   # one sample of the record (s; the delays are in s): see the note above
@@ -706,9 +709,9 @@ def model_form_shifts(eng: Engine, noise: NoiseModel, cal: Calibration, state: M
             # measured from the same chord steps with the delay held at its value: what moving it does,
             # not what freeing it would
             at = len(variants)
-            variants.append((None, (dt, {}, None, (j, v)), at, 1.0))
+            variants.append((None, (dt, {}, LOAD_BANDWIDTH_HZ, (j, v)), at, 1.0))
             variants += [(f"{p.name} held one record sample ({span * 1e3:g} ms) either side of its value",
-                          (dt, {}, None, (j, x)), at, 1.0)
+                          (dt, {}, LOAD_BANDWIDTH_HZ, (j, x)), at, 1.0)
                          for x in (max(p.lo, v - span), min(p.hi, v + span))]
     res = eng._map(_shift_task, [(noise, state) + args for _src, args, _at, _s in variants])
     out: dict[str, np.ndarray] = {}
@@ -732,7 +735,8 @@ INTERVAL_METHOD = ("95 % profile likelihood (other parameters re-fitted by chord
                    "sandwich's variance inflation (what a block bootstrap over time blocks converges to), each end "
                    "then moved out by the model-form allowance: the root sum of squares of the estimate's shifts "
                    "when the replay step is refined (scaled to the whole step error by Richardson extrapolation at "
-                   "the kernel's first order), when the recorded load is replayed smoothed over 10 ms, when each "
+                   "the kernel's first order), when the recorded load is low-passed at half and twice its assumed "
+                   "bandwidth (10 Hz), when each "
                    "declared regularisation constant (calibration.model_form) is set to value / factor and "
                    "value * factor, and when each input delay is held one record sample either side of its value")
 

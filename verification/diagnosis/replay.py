@@ -4,6 +4,10 @@ The measured speed command and load force become ``points`` profiles (piecewise 
 the samples), the run lasts as long as the record, and the simulated outputs are read back on the
 measured time base. The EMCU monitors are off during a replay: diagnosis compares tracking
 behaviour, and a monitor tripping on a model mismatch would freeze the replay and hide it.
+
+The recorded load is replayed through a zero-phase low-pass (``replayed_load``): the load cell's noise
+is in the record, not in the force the rig's actuator felt, and replayed raw it drives the model with a
+force the rig never applied (an errors-in-variables bias, measured in ``replayed_load``'s note).
 """
 from __future__ import annotations
 
@@ -12,6 +16,7 @@ from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.signal import butter, filtfilt
 
 from thsa_verify.model import units
 from thsa_verify.model.params import EFFECTS, Config
@@ -71,12 +76,55 @@ def _points(t: np.ndarray, y: np.ndarray) -> list[list[float]]:
     return pts
 
 
-def scenario_for(measured: Measured, delays: dict[str, float] | None = None) -> Scenario:
+# The force the rig applied, as the model is to feel it. A load cell's record is the applied force plus the
+# cell's noise (20 N white at 1 kHz on the drawn rig, tests/rig/drawn.py); replayed raw, that noise is a force
+# of +-20 kN/s in slope at every sample which the rig never felt, and the fit takes up the model's response
+# to it: the disk-spring damping goes up to damp it and the load delay's residual turns rough at every
+# replay step (the fit leaves the delay at its start). Measured on seed 9900's null records 8 and 9 of
+# tools/bench_diagnose_rig.py, the calibration alone (rig values d_ds 141.9 k / 15.1 k N s/m, load delay
+# 4.16 / 4.76 ms): raw 197.8 k / 135.3 k and 2.03 / 0.02 ms; the noise-free applied load 145.6 k / 30.1 k and
+# 3.87 / 3.91 ms; filtered at 10 Hz 148.5 k / 37.8 k and 3.74 / 3.50 ms (with padding instead of Gustafsson's
+# start: at 5 Hz 149.4 k / 9.1 k, 3.74 / 4.77 ms, but 424 N off the applied load at the ramps' corners; at
+# 20 Hz 154.6 k / 40.5 k, 3.51 / 3.50 ms). A 10 ms moving average (4 N of noise left, through a sinc's side
+# lobes) gave 164.7 k / 112.7 k.
+LOAD_BANDWIDTH_HZ = 10.0   # assumed: a THSA rig's load actuator follows its demand within a few Hz, the excitation's
+#                            load holds and 0.8-2 s ramps lie well below it; uncertain by 2 either way
+#                            (pipeline.model_form_shifts replays 5 and 20 Hz)
+LOAD_FILTER_ORDER = 4      # Butterworth, run forward and back (zero phase, no delay: the delay is fitted apart)
+
+
+_FILTERED: OrderedDict = OrderedDict()   # (digest of the load, dt, bandwidth) -> the filtered load (read only)
+
+
+def replayed_load(measured: Measured, bandwidth_hz: float | None = LOAD_BANDWIDTH_HZ) -> np.ndarray:
+    """The recorded load low-passed at ``bandwidth_hz`` (zero phase, Gustafsson's initial conditions so the
+    record's ends are not pulled to a padded value); the raw record for ``None`` or a bandwidth at or above
+    the record's Nyquist frequency."""
+    y = np.asarray(measured["load_force_N"], dtype=float)
+    nyq = 0.5 / measured.dt
+    if bandwidth_hz is None or bandwidth_hz >= nyq or y.size <= 3 * (LOAD_FILTER_ORDER + 1):
+        return y
+    k = hashlib.blake2b(y.tobytes() + np.float64([measured.dt, bandwidth_hz]).tobytes(), digest_size=16).digest()
+    if k in _FILTERED:   # every replay with a load delay re-builds the scenario: filter once per record
+        _FILTERED.move_to_end(k)
+        return _FILTERED[k]
+    b, a = butter(LOAD_FILTER_ORDER, bandwidth_hz / nyq)
+    out = filtfilt(b, a, y, method="gust")
+    out.setflags(write=False)
+    _FILTERED[k] = out
+    while len(_FILTERED) > _POINTS_KEPT:
+        _FILTERED.popitem(last=False)
+    return out
+
+
+def scenario_for(measured: Measured, delays: dict[str, float] | None = None,
+                 load_bandwidth_hz: float | None = LOAD_BANDWIDTH_HZ) -> Scenario:
     """The record's inputs as a replay scenario; ``delays`` (s): the rig's realised command and load lag
-    the recorded ones by ``delay_command`` and ``delay_load`` (calibration, see calibration.py)."""
+    the recorded ones by ``delay_command`` and ``delay_load`` (calibration, see calibration.py); the load
+    low-passed at ``load_bandwidth_hz`` (replayed_load)."""
     t = measured.t
     cmd = {"shape": "points", "points": _points(t, measured["speed_cmd_mm_s"])}
-    load = {"shape": "points", "points": _points(t, measured["load_force_N"])}
+    load = {"shape": "points", "points": _points(t, replayed_load(measured, load_bandwidth_hz))}
     for prof, name in ((cmd, "delay_command"), (load, "delay_load")):
         d = float((delays or {}).get(name, 0.0))
         if d > 0.0:
