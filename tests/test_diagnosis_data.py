@@ -13,7 +13,7 @@ from thsa_verify.verification.diagnosis.data import read_measured
 from thsa_verify.verification.diagnosis.excitation import add_sensor_noise, excitation_case
 from thsa_verify.verification.diagnosis.noise import coloured_model
 from thsa_verify.verification.diagnosis.data import Measured
-from thsa_verify.verification.diagnosis.replay import LOAD_BANDWIDTH_HZ, breakpoints, replayed_load, scenario_for
+from thsa_verify.verification.diagnosis.replay import breakpoints, replayed_load, scenario_for
 from thsa_verify.verification.diagnosis.residuals import windows
 from thsa_verify.verification.errors import InputError
 from thsa_verify.model.params import resolve
@@ -75,6 +75,10 @@ def test_cli_rejects_unknown_candidate_and_unknown_baseline(tmp_path, capsys):
     assert "did you mean 'noback_rotary_backlash'" in capsys.readouterr().err
     assert main(["diagnose", str(p), "--baseline", "fullest"]) == 2
     assert "--baseline" in capsys.readouterr().err
+    for bad in ("-5", "nan", "inf"):
+        assert main(["diagnose", str(p), "--load-bandwidth", bad]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and "--load-bandwidth" in err[0], err
 
 
 def test_replayed_inputs_keep_only_the_breakpoints_of_piecewise_linear_signals():
@@ -107,7 +111,6 @@ def test_the_replayed_load_is_the_record_without_the_load_cells_noise_and_withou
     assert np.max(np.abs(np.interp(t, pts[:, 0], pts[:, 1]) - y)) < 1.0
     assert np.array_equal(replayed_load(rec, None), rec["load_force_N"])
     assert np.array_equal(replayed_load(rec, 500.0), rec["load_force_N"])
-    assert LOAD_BANDWIDTH_HZ == pytest.approx(10.0)
 
 
 @pytest.mark.parametrize("seed", [1, 2, 3, 4])
@@ -286,6 +289,7 @@ def test_diagnosis_report_is_self_contained_and_escapes_what_it_shows():
               "gain": {"baseline": entry, "calibrated": entry, "extended": {**entry, "heldout_reduction_pct": 50.0},
                        "measured": {"indexes": {}}}}
     result["calibration_at_bounds"] = strained(result["calibration"])
+    result["replay"] = {"load_bandwidth_hz": 10.0, "load_filter": "Butterworth order 4, zero phase"}
     keys = ("I_mo_A", "I_ma_A", "E_vmax_pct", "E_vmean_pct", "t_bf_l_s", "t_bf_u_s", "t_fb_l_s", "t_fb_u_s")
     for e in (entry, result["gain"]["extended"], result["gain"]["measured"]):
         e["indexes"] = {k: None for k in keys}
@@ -308,6 +312,13 @@ def test_diagnosis_report_is_self_contained_and_escapes_what_it_shows():
     assert "suspect" in html and "<b>speed_reversal 1</b>" in html   # gain per window, own windows marked
     edge = html.split("Calibration at the edge of its declared range:")[1].split("</p>")[0]
     assert "control.omega_c</span> 170 rad/s (range 70 to 170)" in edge and "delay_load" not in edge
+    # how the load was replayed: low-passed (the default) or, with --load-bandwidth 0, as recorded
+    assert "load is replayed low-passed at 10 Hz\n(Butterworth order 4, zero phase)" in html
+    raw = render_diagnosis({**result, "replay": {"load_bandwidth_hz": None, "load_filter": "none"}},
+                           {"t": t, "measured": ch, "baseline": ch, "extended": ch}, disc,
+                           {"data": "rig.csv", "base": "baseline", "duration_s": 2.0, "rate_hz": 1000.0, "seed": 0,
+                            "wall_s": 1.0, "jobs": 1, "when": "today"})
+    assert "replayed as it is" in raw and "low-passed at" not in raw.split("<h2>Calibration</h2>")[1].split("<table>")[0]
 
 
 def test_a_calibration_at_the_edge_of_its_range_is_said_in_the_headline_a_physical_zero_is_not():

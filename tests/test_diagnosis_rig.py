@@ -198,3 +198,23 @@ def test_a_near_miss_stuck_in_a_local_minimum_is_refined_and_named():
     dg = run_diagnosis(m, resolve("baseline"), seed=21, jobs=2)
     assert [v.candidate.id for v in dg.causes][:1] == ["load_path_backlash"]
     assert abs(dg.causes[0].parameters["b_pb_mm"] - true) <= 0.1 * true
+
+
+@pytest.mark.slow
+def test_a_load_path_backlash_the_calibration_takes_up_again_survives_the_final_re_test(tmp_path, capsys):
+    """tools/bench_diagnose_rig.py --seed 9800, record 42 (a 25 s record, drawn as the bench draws it): a
+    1.029 mm load-path backlash, selected at 0.20 mm, refined to 0.82 mm with the calibration re-fitted; the
+    calibration re-polished without it takes part of it up again (the disk damping to 1.8e5 N s/m against
+    the rig's 2.8e4), and the re-test fitted from there and the member's value alone dropped it (BIC gain
+    -11 k), naming nothing. Started from the joint fit as a whole it is named and recovered."""
+    rng = np.random.default_rng(9800 + 41)
+    case = excitation_case(int(rng.integers(1_000_000)), 25.0)
+    d = draw_rig(rng, "load_path_backlash")
+    path = record(case, d, rng, tmp_path / "bench-9800-42.csv")
+    result = diagnose(capsys, path)   # against all six, as the bench
+    causes = physical(result)
+    assert causes and causes[0]["effect"] == "load_path_backlash", result["headline"]
+    true = d.hidden[1]["b_pb_mm"]
+    assert causes[0]["parameters"]["b_pb_mm"] == pytest.approx(true, rel=TOL)
+    lo, hi = causes[0]["intervals"]["b_pb_mm"]
+    assert lo <= true <= hi, (lo, hi, true)

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 from datetime import datetime, timezone
 from pathlib import Path
 
@@ -44,6 +45,10 @@ def register(sub) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--seed", type=int, default=0, help="seed of the null-distribution replicates")
     p.add_argument("--jobs", type=int, default=None, help="worker processes (default: up to 2)")
+    p.add_argument("--load-bandwidth", type=float, default=None, metavar="HZ",
+                   help="replay the recorded load low-passed at HZ, zero phase (the load cell's noise is not a force the "
+                        "rig applied; default: an assumed load-actuator bandwidth, stated in the summary and the JSON's "
+                        "`replay`); raise it for a load with faster content; 0 replays the record as it is")
     p.set_defaults(func=run)
 
 
@@ -71,6 +76,10 @@ def run(args) -> int:
     effects = _effects(args.effects)
     if args.jobs is not None and args.jobs < 1:
         raise InputError("--jobs: at least 1")
+    from thsa_verify.verification.diagnosis.replay import LOAD_BANDWIDTH_HZ
+    bw = LOAD_BANDWIDTH_HZ if args.load_bandwidth is None else args.load_bandwidth
+    if not (bw >= 0.0 and math.isfinite(bw)):
+        raise InputError(f"--load-bandwidth: {bw:g} Hz: a bandwidth >= 0 (0: the record as it is)")
     out_dir = Path(args.out) if args.out else None
     if out_dir is not None:
         if out_dir.exists() and not out_dir.is_dir():
@@ -82,7 +91,8 @@ def run(args) -> int:
     except ConfigError as exc:
         raise InputError(f"--baseline: {exc}") from None
     measured = read_measured(args.data)
-    d = diagnose(measured, base, effects=effects, seed=args.seed, jobs=args.jobs)
+    d = diagnose(measured, base, effects=effects, seed=args.seed, jobs=args.jobs,
+                 load_bw=bw if bw > 0.0 else None)
     result = as_json(d)
     if out_dir is not None:
         from thsa_verify.reports.diagnosis_report import write_diagnosis

@@ -25,7 +25,8 @@ from thsa_verify.verification.diagnosis.candidates import ParamSpec, assignment_
 from thsa_verify.verification.diagnosis.data import Measured
 from thsa_verify.verification.diagnosis.noise import NoiseModel
 from thsa_verify.verification.errors import SimulationDiverged as VerifyDiverged
-from thsa_verify.verification.diagnosis.replay import FIT_CHANNELS, FIT_DT, configure, delays_of, replay, scenario_for
+from thsa_verify.verification.diagnosis.replay import (FIT_CHANNELS, FIT_DT, LOAD_BANDWIDTH_HZ, configure, delays_of, replay,
+                                                      scenario_for)
 
 ROBUST_LOSS = "soft_l1"
 F_SCALE = 3.0          # whitened units: residual samples beyond ~3 sigma count less (robust loss)
@@ -39,12 +40,14 @@ DIVERGED_OFFSET = 1e3  # mm/s and A added to the outputs of a diverging candidat
 class Problem:
     """The measured record, its replay scenario and the base configuration; predicts outputs."""
 
-    def __init__(self, measured: Measured, base: Config, cal: Calibration, dt: float = FIT_DT):
+    def __init__(self, measured: Measured, base: Config, cal: Calibration, dt: float = FIT_DT,
+                 load_bw: float | None = LOAD_BANDWIDTH_HZ):
         self.measured = measured
         self.base = base
         self.cal = cal
         self.dt = dt
-        self.scenario: Scenario = scenario_for(measured)
+        self.load_bw = load_bw   # Hz: the recorded load is replayed low-passed there (replay.replayed_load); None: raw
+        self.scenario: Scenario = scenario_for(measured, None, load_bw)
         self.meas = np.vstack([measured[ch] for ch in FIT_CHANNELS])
         self._cache: OrderedDict = OrderedDict()
         self.n_sims = 0
@@ -74,7 +77,8 @@ class Problem:
             return self._cache[k]
         try:
             delays = delays_of(assignment)
-            scen = scenario_for(self.measured, delays) if any(v > 0 for v in delays.values()) else self.scenario
+            scen = (scenario_for(self.measured, delays, self.load_bw) if any(v > 0 for v in delays.values())
+                    else self.scenario)
             rep = replay(configure(self.base, assignment), self.measured, scen, self.dt)
             Y = np.vstack([rep.outputs[ch] for ch in FIT_CHANNELS])
         except VerifyDiverged:
@@ -456,9 +460,9 @@ def simulated_cv(problem: Problem, noise: NoiseModel, specs: list[ParamSpec], th
 _PROBLEM: Problem | None = None
 
 
-def _init_worker(measured: Measured, base: Config, cal: Calibration, dt: float) -> None:
+def _init_worker(measured: Measured, base: Config, cal: Calibration, dt: float, load_bw: float | None) -> None:
     global _PROBLEM
-    _PROBLEM = Problem(measured, base, cal, dt)
+    _PROBLEM = Problem(measured, base, cal, dt, load_bw)
     _PROBLEM.predict({})  # compile / load the kernel and cache the base replay
 
 
@@ -534,15 +538,16 @@ def _profile_task(args):
 class Engine:
     """The problem in this process plus a pool of worker processes that each hold a copy."""
 
-    def __init__(self, measured: Measured, base: Config, cal: Calibration, dt: float = FIT_DT, jobs: int | None = None):
-        self.problem = Problem(measured, base, cal, dt)
+    def __init__(self, measured: Measured, base: Config, cal: Calibration, dt: float = FIT_DT, jobs: int | None = None,
+                 load_bw: float | None = LOAD_BANDWIDTH_HZ):
+        self.problem = Problem(measured, base, cal, dt, load_bw)
         self.problem.predict({})
         self.jobs = max(1, min(jobs or os.cpu_count() or 1, 2 if jobs is None else jobs))
         self._pool = None
         if self.jobs > 1:
             ctx = multiprocessing.get_context("fork")
             self._pool = ProcessPoolExecutor(self.jobs, mp_context=ctx, initializer=_init_worker,
-                                             initargs=(measured, base, cal, dt))
+                                             initargs=(measured, base, cal, dt, load_bw))
 
     def _map(self, fn, items, chunksize=1):
         if self._pool is None:

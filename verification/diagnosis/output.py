@@ -13,7 +13,7 @@ from thsa_verify.model.params import EFFECTS, PARAM_DIR
 
 from thsa_verify.verification.diagnosis.calibration import CAL
 from thsa_verify.verification.diagnosis.pipeline import Diagnosis
-from thsa_verify.verification.diagnosis.replay import LOAD_BANDWIDTH_HZ, LOAD_FILTER_ORDER
+from thsa_verify.verification.diagnosis.replay import LOAD_FILTER_ORDER
 
 
 def _clean(x):
@@ -83,7 +83,8 @@ def as_json(d: Diagnosis) -> dict:
         "causes": [cause_record(v) for v in d.causes],
         "dropped": dropped,
         "calibration": d.cal_table,
-        "replay": {"load_bandwidth_hz": LOAD_BANDWIDTH_HZ, "load_filter": f"Butterworth order {LOAD_FILTER_ORDER}, zero phase"},
+        "replay": {"load_bandwidth_hz": d.load_bw,
+                   "load_filter": f"Butterworth order {LOAD_FILTER_ORDER}, zero phase" if d.load_bw is not None else "none"},
         "candidates": [{"effect": v.candidate.id, "delta_bic": v.delta_bic, "null_threshold": v.null_threshold,
                         "cv_gain": v.cv_gain, "cv_method": v.cv_method, "accepted": v.accepted, "suspect": v.suspect, "step": v.step,
                         "rescue": v.rescue,
@@ -124,8 +125,9 @@ def summary(d: Diagnosis, data_path: str) -> str:
     nz = d.discrepancy["noise"]
     L.append("  noise: " + ", ".join(f"{ch} {v['marginal_sigma']:.3g}" + (f" (AR({len(v['ar'])}))" if v["ar"] else " (white)")
                                      for ch, v in nz.items()))
-    L.append(f"  replay: the recorded load low-passed at {LOAD_BANDWIDTH_HZ:g} Hz (order {LOAD_FILTER_ORDER} Butterworth, zero "
-             f"phase: the load cell's noise is not a force the rig applied)")
+    L.append(f"  replay: the recorded load low-passed at {d.load_bw:g} Hz (order {LOAD_FILTER_ORDER} Butterworth, zero "
+             f"phase: the load cell's noise is not a force the rig applied)" if d.load_bw is not None
+             else "  replay: the recorded load as it is (--load-bandwidth 0)")
     L.append("discrepancy of the file's model:")
     for ch, e in g["baseline"]["channels"].items():
         L.append(f"  {ch:<22} {_fit_line(e)}")

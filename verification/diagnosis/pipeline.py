@@ -106,6 +106,7 @@ class Diagnosis:
     timing: dict
     verdict: dict                 # headline, unexplained
     cal_table: list
+    load_bw: float | None = LOAD_BANDWIDTH_HZ   # Hz: the recorded load replayed low-passed there; None: raw
 
 
 def _rng(seed: int, step: int) -> np.random.Generator:
@@ -623,10 +624,11 @@ CHORD_STEPS = 2   # Gauss-Newton steps on the fit's Jacobian (one simulation eac
 
 # The input delays are fitted from a record whose command and load are known at its samples only, linearly
 # interpolated between: a delay within one sample period is what the record resolves worst, and the fit's
-# finite-difference column for it is broken by the kinks the replay step puts into its residual (the estimates
-# end within 0.04 ms of their start: the drawn-rig bench, seed 9700, the load delay on 26 records). The
-# other estimates' shift with each delay held one record sample either side of its value (the rest re-fitted
-# by chord steps) joins the model-form allowance; the delay's own interval is widened by that sample.
+# finite-difference column for it has kinks at the replay step. (With the recorded load replayed raw, its
+# cell noise made those kinks steep and the load delay ended within 0.04 ms of its start on 26 records of
+# the drawn-rig bench, seed 9700: replay.replayed_load's note.) The other estimates' shift with each delay
+# held one record sample either side of its value (the rest re-fitted by chord steps) joins the model-form
+# allowance; the delay's own interval is widened by that sample.
 
 LOAD_BANDWIDTH_FACTOR = 2.0   # the applied load's bandwidth (replay.LOAD_BANDWIDTH_HZ) is assumed, uncertain by 2 either way
 
@@ -644,12 +646,14 @@ def step_error_factor(h: float, h_fine: float, order: int = STEP_ORDER) -> float
 
 
 def _shifted(P, noise: NoiseModel, state: ModelState, dt: float, extra: dict,
-             load_bw: float | None = LOAD_BANDWIDTH_HZ, hold: tuple[int, float] | None = None) -> tuple[np.ndarray, dict] | None:
+             load_bw: float | None | str = "fit", hold: tuple[int, float] | None = None) -> tuple[np.ndarray, dict] | None:
     """How far the fitted parameters move when the replay model is changed (step ``dt``, constants
-    ``extra`` {parameter: value}, the recorded load low-passed at ``load_bw`` Hz: replay.replayed_load): chord
+    ``extra`` {parameter: value}, the recorded load low-passed at ``load_bw`` Hz, replay.replayed_load;
+    "fit": at the fit's own, ``P.load_bw``): chord
     iterations (Gauss-Newton steps on the fit's own Jacobian, a simulation of the changed model at each),
     relative to the step the unchanged model would still take, and the sensor terms solved at the last of them.
     ``P``: the fitting.Problem."""
+    load_bw = P.load_bw if load_bw == "fit" else load_bw
     z = noise.stack(P.meas)
     lo = np.array([p.lo for p in state.specs])
     hi = np.array([p.hi for p in state.specs])
@@ -697,9 +701,11 @@ def model_form_shifts(eng: Engine, noise: NoiseModel, cal: Calibration, state: M
         # time the error is the whole of it at the fit's step: Richardson at the kernel's first order
         variants.append((f"replay step {dt * 1e6:g} us against step 0 (Richardson from {dt * 1e6:g} -> "
                          f"{FINE_DT * 1e6:g} us)", (FINE_DT, {}), 0, step_error_factor(dt, FINE_DT)))
-    variants += [(f"recorded load low-passed at {LOAD_BANDWIDTH_HZ / LOAD_BANDWIDTH_FACTOR:g} .. "
-                  f"{LOAD_BANDWIDTH_HZ * LOAD_BANDWIDTH_FACTOR:g} Hz (replayed at {LOAD_BANDWIDTH_HZ:g})", (dt, {}, bw), 0, 1.0)
-                 for bw in (LOAD_BANDWIDTH_HZ / LOAD_BANDWIDTH_FACTOR, LOAD_BANDWIDTH_HZ * LOAD_BANDWIDTH_FACTOR)]
+    bw0 = eng.problem.load_bw
+    if bw0 is not None:   # (a load replayed raw has no bandwidth to be uncertain about)
+        variants += [(f"recorded load low-passed at {bw0 / LOAD_BANDWIDTH_FACTOR:g} .. {bw0 * LOAD_BANDWIDTH_FACTOR:g} Hz "
+                      f"(replayed at {bw0:g})", (dt, {}, bw), 0, 1.0)
+                     for bw in (bw0 / LOAD_BANDWIDTH_FACTOR, bw0 * LOAD_BANDWIDTH_FACTOR)]
     for f in cal.model_form:
         variants += [(f"{f.key} x1/{f.factor:g} .. x{f.factor:g}", (dt, {f.key: v}), 0, 1.0) for v in f.values()]
     span = eng.problem.measured.dt   # one sample of the record (s; the delays are in s): see the note above
@@ -709,9 +715,9 @@ def model_form_shifts(eng: Engine, noise: NoiseModel, cal: Calibration, state: M
             # measured from the same chord steps with the delay held at its value: what moving it does,
             # not what freeing it would
             at = len(variants)
-            variants.append((None, (dt, {}, LOAD_BANDWIDTH_HZ, (j, v)), at, 1.0))
+            variants.append((None, (dt, {}, "fit", (j, v)), at, 1.0))
             variants += [(f"{p.name} held one record sample ({span * 1e3:g} ms) either side of its value",
-                          (dt, {}, LOAD_BANDWIDTH_HZ, (j, x)), at, 1.0)
+                          (dt, {}, "fit", (j, x)), at, 1.0)
                          for x in (max(p.lo, v - span), min(p.hi, v + span))]
     res = eng._map(_shift_task, [(noise, state) + args for _src, args, _at, _s in variants])
     out: dict[str, np.ndarray] = {}
@@ -778,7 +784,7 @@ def _prediction(eng: Engine, state: ModelState | None, channels) -> tuple[dict, 
     P = eng.problem
     assign = state.assign if state is not None else {}
     delays = delays_of(assign)
-    rep = replay(configure(P.base, assign), P.measured, scenario_for(P.measured, delays), P.dt, channels=channels)
+    rep = replay(configure(P.base, assign), P.measured, scenario_for(P.measured, delays, P.load_bw), P.dt, channels=channels)
     out = dict(rep.outputs)
     if state is not None:
         Y = np.vstack([out[ch] for ch in FIT_CHANNELS])
@@ -880,14 +886,17 @@ def _calibration_table(cal: Calibration, state: ModelState, eng: Engine, noise: 
 
 
 def diagnose(measured: Measured, base: Config, effects: list[str] | None = None, seed: int = 0,
-             jobs: int | None = None, dt: float = FIT_DT, n_rep: int = D.N_REPLICATES) -> Diagnosis:
+             jobs: int | None = None, dt: float = FIT_DT, n_rep: int = D.N_REPLICATES,
+             load_bw: float | None = LOAD_BANDWIDTH_HZ) -> Diagnosis:
+    """``load_bw``: the recorded load is replayed low-passed at this bandwidth (Hz; replay.replayed_load), the
+    raw record for None."""
     t_start = time.perf_counter()
     check_excitation(measured)
     cal = declared(base)
     cands = candidates(base, effects, cal)
     wins = R.windows(measured)
     amp = max(float(np.max(np.abs(measured["speed_cmd_mm_s"]))), 1e-9)
-    with Engine(measured, base, cal, dt, jobs) as eng:
+    with Engine(measured, base, cal, dt, jobs, load_bw) as eng:
         P = eng.problem
         n = P.n
         white = white_model(P.meas - P.predict({}), P.meas)
@@ -995,7 +1004,7 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
               "selection_s": round(t_sel - t_cal, 3), "simulations": n_sims, "jobs": eng.jobs,
               "near_misses_refined": rescues_tried}
     return Diagnosis(measured, base, cal, noise, verdicts, causes, final, state0, gain, discrepancy, series, timing,
-                     verdict, cal_table)
+                     verdict, cal_table, load_bw)
 
 
 UNCONSTRAINED = 0.5    # a calibration interval spanning this share of its declared range: not constrained by the record
