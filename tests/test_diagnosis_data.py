@@ -9,11 +9,10 @@ import pytest
 from thsa_verify.verification.cli.app import main
 from thsa_verify.verification.diagnosis import decision as D
 from thsa_verify.verification.diagnosis.candidates import candidates
-from thsa_verify.verification.diagnosis.data import read_measured
+from thsa_verify.verification.diagnosis.data import Measured, read_measured
 from thsa_verify.verification.diagnosis.excitation import add_sensor_noise, excitation_case
 from thsa_verify.verification.diagnosis.noise import coloured_model
-from thsa_verify.verification.diagnosis.data import Measured
-from thsa_verify.verification.diagnosis.replay import breakpoints, replayed_load, scenario_for
+from thsa_verify.verification.diagnosis.replay import LOAD_BANDWIDTH_HZ, breakpoints, replayed_load, scenario_for
 from thsa_verify.verification.diagnosis.residuals import windows
 from thsa_verify.verification.errors import InputError
 from thsa_verify.model.params import resolve
@@ -75,7 +74,7 @@ def test_cli_rejects_unknown_candidate_and_unknown_baseline(tmp_path, capsys):
     assert "did you mean 'noback_rotary_backlash'" in capsys.readouterr().err
     assert main(["diagnose", str(p), "--baseline", "fullest"]) == 2
     assert "--baseline" in capsys.readouterr().err
-    for bad in ("-5", "nan", "inf"):
+    for bad in ("-5", "nan", "inf", "0.2", "500"):   # (500 Hz: the record's Nyquist frequency at 1 kHz)
         assert main(["diagnose", str(p), "--load-bandwidth", bad]) == 2
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and "--load-bandwidth" in err[0], err
@@ -98,7 +97,7 @@ def test_the_replayed_load_is_the_record_without_the_load_cells_noise_and_withou
     applied = np.interp(t, [0, 10.0, 11.2, 25.0], [20000.0, 20000.0, -20000.0, -20000.0])
     rec = Measured("rig.csv", t, {"speed_cmd_mm_s": np.zeros_like(t),
                                   "load_force_N": applied + np.random.default_rng(3).normal(0.0, 20.0, t.size)})
-    y = replayed_load(rec)
+    y = replayed_load(rec, LOAD_BANDWIDTH_HZ)
     err = y - applied
     corners = (np.abs(t - 10.0) < 0.15) | (np.abs(t - 11.2) < 0.15)
     assert np.sqrt(np.mean(err[~corners] ** 2)) < 6.0          # the cell's 20 N: 4-5 N left within 10 Hz
@@ -107,10 +106,13 @@ def test_the_replayed_load_is_the_record_without_the_load_cells_noise_and_withou
     z = t[np.flatnonzero(np.diff(np.sign(y)))]
     assert z.size == 1 and abs(z[0] - 10.6) < 1e-3
     # the scenario replays the filtered load; no bandwidth (or one at Nyquist) replays the record as it is
-    pts = np.array(scenario_for(rec).load["points"])
+    pts = np.array(scenario_for(rec, None, LOAD_BANDWIDTH_HZ).load["points"])
     assert np.max(np.abs(np.interp(t, pts[:, 0], pts[:, 1]) - y)) < 1.0
+    raw = np.array(scenario_for(rec).load["points"])     # the default (for now): the record as it is
+    assert np.max(np.abs(np.interp(t, raw[:, 0], raw[:, 1]) - rec["load_force_N"])) < 1.0
     assert np.array_equal(replayed_load(rec, None), rec["load_force_N"])
     assert np.array_equal(replayed_load(rec, 500.0), rec["load_force_N"])
+    assert not np.allclose(replayed_load(rec, 5.0), replayed_load(rec, 20.0))   # one filtered load per bandwidth
 
 
 @pytest.mark.parametrize("seed", [1, 2, 3, 4])

@@ -206,12 +206,13 @@ def test_a_load_path_backlash_the_calibration_takes_up_again_survives_the_final_
     1.029 mm load-path backlash, selected at 0.20 mm, refined to 0.82 mm with the calibration re-fitted; the
     calibration re-polished without it takes part of it up again (the disk damping to 1.8e5 N s/m against
     the rig's 2.8e4), and the re-test fitted from there and the member's value alone dropped it (BIC gain
-    -11 k), naming nothing. Started from the joint fit as a whole it is named and recovered."""
+    -11 k), naming nothing (the load replayed low-passed at 10 Hz). Started from the joint fit as a whole it is
+    named and recovered."""
     rng = np.random.default_rng(9800 + 41)
     case = excitation_case(int(rng.integers(1_000_000)), 25.0)
     d = draw_rig(rng, "load_path_backlash")
     path = record(case, d, rng, tmp_path / "bench-9800-42.csv")
-    result = diagnose(capsys, path)   # against all six, as the bench
+    result = diagnose(capsys, path, "--load-bandwidth", "10")   # against all six, the load low-passed, as measured
     causes = physical(result)
     assert causes and causes[0]["effect"] == "load_path_backlash", result["headline"]
     true = d.hidden[1]["b_pb_mm"]

@@ -27,8 +27,10 @@ hide the pawl clearance, the screw-nut friction and the motor viscous loss.
 Targets: hit >= 90 %, <= 1 false discovery in 20 nulls, coverage >= 85 %, <= 180 s per 25 s record (the
 exit status is 0 only when all four hold).
 Development seeds: the diagnosis' rules were changed after records of seeds 100, 300 and 1000 (the near-miss
-refinement after seed 1000's record 22, the screw-nut friction's slow-motion window after its record 24);
-quote the figures of a seed that was not among them.
+refinement after seed 1000's record 22, the screw-nut friction's slow-motion window after its record 24), 9700
+(the model-form allowance's step and delay variants), 9800 and 9900 (the load replayed low-passed, after 9900's
+null records 8 and 9; the final re-test's joint start, after 9800's records 12, 22, 32 and 42); quote the
+figures of a seed that was not among them (the last full run: seed 10000).
 Records are diagnosed one after another, each with --jobs processes. The machine is shared: wall
 times measured while others work are pessimistic; the load average is printed.
 """
@@ -118,6 +120,8 @@ def main(argv=None) -> int:
     ap.add_argument("--nulls", type=int, default=20)
     ap.add_argument("--duration", type=float, default=25.0)
     ap.add_argument("--jobs", type=int, default=2, help="processes per diagnosis")
+    ap.add_argument("--load-bandwidth", type=float, default=0.0, metavar="HZ",
+                    help="replay the recorded load low-passed at HZ (verify diagnose --load-bandwidth); 0: as recorded")
     ap.add_argument("--seed", type=int, default=100)
     ap.add_argument("--show-calibration", action="store_true",
                     help="print, per drawn record, each calibration entry: rig value, fitted value, interval, allowance; and the "
@@ -152,7 +156,7 @@ def main(argv=None) -> int:
                 drawn_hidden = d.hidden
                 m = read_measured(record(case, d, rng, Path(tmp) / "rig.csv"))
         t0 = time.perf_counter()
-        dg = diagnose(m, resolve("baseline"), seed=i, jobs=args.jobs)
+        dg = diagnose(m, resolve("baseline"), seed=i, jobs=args.jobs, load_bw=args.load_bandwidth or None)
         wall = time.perf_counter() - t0
         walls.append(wall)
         edge = [e["key"] for e in dg.verdict.get("calibration_at_bounds", [])]

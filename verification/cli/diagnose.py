@@ -47,8 +47,9 @@ def register(sub) -> None:
     p.add_argument("--jobs", type=int, default=None, help="worker processes (default: up to 2)")
     p.add_argument("--load-bandwidth", type=float, default=None, metavar="HZ",
                    help="replay the recorded load low-passed at HZ, zero phase (the load cell's noise is not a force the "
-                        "rig applied; default: an assumed load-actuator bandwidth, stated in the summary and the JSON's "
-                        "`replay`); raise it for a load with faster content; 0 replays the record as it is")
+                        "rig applied; 10 for a load actuator of a few Hz: the calibration's disk damping and load delay "
+                        "then hold the rig's value far more often); default and 0: the record as it is; stated in the "
+                        "summary and the JSON's `replay`")
     p.set_defaults(func=run)
 
 
@@ -76,8 +77,8 @@ def run(args) -> int:
     effects = _effects(args.effects)
     if args.jobs is not None and args.jobs < 1:
         raise InputError("--jobs: at least 1")
-    from thsa_verify.verification.diagnosis.replay import LOAD_BANDWIDTH_HZ
-    bw = LOAD_BANDWIDTH_HZ if args.load_bandwidth is None else args.load_bandwidth
+    from thsa_verify.verification.diagnosis.replay import DEFAULT_LOAD_BANDWIDTH_HZ, LOAD_BANDWIDTH_MIN_HZ
+    bw = (DEFAULT_LOAD_BANDWIDTH_HZ or 0.0) if args.load_bandwidth is None else args.load_bandwidth
     if not (bw >= 0.0 and math.isfinite(bw)):
         raise InputError(f"--load-bandwidth: {bw:g} Hz: a bandwidth >= 0 (0: the record as it is)")
     out_dir = Path(args.out) if args.out else None
@@ -91,6 +92,9 @@ def run(args) -> int:
     except ConfigError as exc:
         raise InputError(f"--baseline: {exc}") from None
     measured = read_measured(args.data)
+    if bw > 0.0 and not LOAD_BANDWIDTH_MIN_HZ <= bw < 0.5 / measured.dt:
+        raise InputError(f"--load-bandwidth: {bw:g} Hz: between {LOAD_BANDWIDTH_MIN_HZ:g} Hz and the record's Nyquist "
+                         f"frequency {0.5 / measured.dt:g} Hz (0: the record as it is)", path=str(args.data))
     d = diagnose(measured, base, effects=effects, seed=args.seed, jobs=args.jobs,
                  load_bw=bw if bw > 0.0 else None)
     result = as_json(d)

@@ -25,7 +25,7 @@ from thsa_verify.verification.diagnosis.candidates import ParamSpec, assignment_
 from thsa_verify.verification.diagnosis.data import Measured
 from thsa_verify.verification.diagnosis.noise import NoiseModel
 from thsa_verify.verification.errors import SimulationDiverged as VerifyDiverged
-from thsa_verify.verification.diagnosis.replay import (FIT_CHANNELS, FIT_DT, LOAD_BANDWIDTH_HZ, configure, delays_of, replay,
+from thsa_verify.verification.diagnosis.replay import (FIT_CHANNELS, FIT_DT, DEFAULT_LOAD_BANDWIDTH_HZ, configure, delays_of, replay,
                                                       scenario_for)
 
 ROBUST_LOSS = "soft_l1"
@@ -41,7 +41,7 @@ class Problem:
     """The measured record, its replay scenario and the base configuration; predicts outputs."""
 
     def __init__(self, measured: Measured, base: Config, cal: Calibration, dt: float = FIT_DT,
-                 load_bw: float | None = LOAD_BANDWIDTH_HZ):
+                 load_bw: float | None = DEFAULT_LOAD_BANDWIDTH_HZ):
         self.measured = measured
         self.base = base
         self.cal = cal
@@ -539,7 +539,7 @@ class Engine:
     """The problem in this process plus a pool of worker processes that each hold a copy."""
 
     def __init__(self, measured: Measured, base: Config, cal: Calibration, dt: float = FIT_DT, jobs: int | None = None,
-                 load_bw: float | None = LOAD_BANDWIDTH_HZ):
+                 load_bw: float | None = DEFAULT_LOAD_BANDWIDTH_HZ):
         self.problem = Problem(measured, base, cal, dt, load_bw)
         self.problem.predict({})
         self.jobs = max(1, min(jobs or os.cpu_count() or 1, 2 if jobs is None else jobs))

@@ -48,7 +48,7 @@ from thsa_verify.verification.diagnosis.data import Measured
 from thsa_verify.verification.diagnosis.fitting import Engine, Fit, apply_sensor, project, residual
 from thsa_verify.verification.diagnosis.noise import NoiseModel, coloured_model, white_model
 from thsa_verify.verification.diagnosis.sensor_intervals import sensor_sd
-from thsa_verify.verification.diagnosis.replay import (FIT_CHANNELS, FIT_DT, LOAD_BANDWIDTH_HZ, REPORT_CHANNELS, configure,
+from thsa_verify.verification.diagnosis.replay import (FIT_CHANNELS, FIT_DT, DEFAULT_LOAD_BANDWIDTH_HZ, REPORT_CHANNELS, configure,
                                                       delays_of, replay, scenario_for)
 from thsa_verify.verification.errors import InputError, SimulationDiverged
 
@@ -106,7 +106,7 @@ class Diagnosis:
     timing: dict
     verdict: dict                 # headline, unexplained
     cal_table: list
-    load_bw: float | None = LOAD_BANDWIDTH_HZ   # Hz: the recorded load replayed low-passed there; None: raw
+    load_bw: float | None = DEFAULT_LOAD_BANDWIDTH_HZ   # Hz: the recorded load replayed low-passed there; None: raw
 
 
 def _rng(seed: int, step: int) -> np.random.Generator:
@@ -425,15 +425,27 @@ def _without(state: ModelState, effect: str) -> ModelState:
                       [m for m in state.members if m != effect], math.inf, None)
 
 
-def confirm(eng, cands, causes, state, seed, wins, n_rep):
-    """Re-test each member against the others with the noise model of the final residual taken whole."""
+def confirm(eng, cands, causes, state, seed, wins, n_rep, state0: ModelState | None = None):
+    """Re-test each member against the others with the noise model of the final residual taken whole.
+
+    The member is fitted from the model without it and also started from the joint fit it comes from
+    (evaluate_step's ``joint_starts``), which had the refinement's starts and ladder; the model without it
+    is then given the calibration fitted without any effect (``state0``, from its own starts) where that
+    is the better under this noise model (a lone member), so that a better calibration the refinement
+    found is not credited to the member."""
     P = eng.problem
     Y = apply_sensor(P, P.predict(state.assign), state.beta)
     noise = coloured_model(P.meas - Y, P.meas, P.measured.dt, high_pass_first=False)
+    z = noise.stack(P.meas)
     by_id = {c.id: c for c in cands}
     checks = []
     for member in list(state.members):
         rest = polish(eng, noise, _without(state, member), CONFIRM_NFEV)
+        if state0 is not None and state.members == [member]:
+            e0, _b = residual(P, noise, state0.assign, None, z)
+            if float(e0 @ e0) < rest.ssr:
+                alt = polish(eng, noise, state0, CONFIRM_NFEV)
+                rest = alt if alt.ssr < rest.ssr else rest
         v = evaluate_step(eng, noise, rest, [by_id[member]], 3, seed, wins, n_rep, CONFIRM_NFEV,
                           starts={member: [state.values(member)]}, joint_starts={member: [state.assign]})[0]
         checks.append(v)
@@ -687,7 +699,8 @@ def _shift_task(args):
 def model_form_shifts(eng: Engine, noise: NoiseModel, cal: Calibration, state: ModelState) -> tuple[dict, dict]:
     """The estimates' shift under each model-form change the data cannot decide: the replay step refined
     (FIT_DT -> FINE_DT, scaled to the whole step error by step_error_factor), the recorded load low-passed
-    at half and twice LOAD_BANDWIDTH_HZ (replay.replayed_load: the applied load's bandwidth is assumed),
+    at half and twice the replay's bandwidth (replay.replayed_load: the applied load's bandwidth is assumed;
+    none for a load replayed raw, and none above the record's Nyquist frequency),
     each declared regularisation constant (calibration.model_form) at value / factor and value * factor,
     and each input delay held one record sample either side of its value, within its bounds (for these
     three, the larger shift of the two values, per parameter). Each is relative to the same chord iterations on the unchanged replay model (what they
@@ -702,10 +715,11 @@ def model_form_shifts(eng: Engine, noise: NoiseModel, cal: Calibration, state: M
         variants.append((f"replay step {dt * 1e6:g} us against step 0 (Richardson from {dt * 1e6:g} -> "
                          f"{FINE_DT * 1e6:g} us)", (FINE_DT, {}), 0, step_error_factor(dt, FINE_DT)))
     bw0 = eng.problem.load_bw
+    nyq = 0.5 / eng.problem.measured.dt
     if bw0 is not None:   # (a load replayed raw has no bandwidth to be uncertain about)
-        variants += [(f"recorded load low-passed at {bw0 / LOAD_BANDWIDTH_FACTOR:g} .. {bw0 * LOAD_BANDWIDTH_FACTOR:g} Hz "
-                      f"(replayed at {bw0:g})", (dt, {}, bw), 0, 1.0)
-                     for bw in (bw0 / LOAD_BANDWIDTH_FACTOR, bw0 * LOAD_BANDWIDTH_FACTOR)]
+        bws = [bw for bw in (bw0 / LOAD_BANDWIDTH_FACTOR, bw0 * LOAD_BANDWIDTH_FACTOR) if bw < nyq]
+        variants += [(f"recorded load low-passed at {' .. '.join(f'{bw:g}' for bw in bws)} Hz (replayed at {bw0:g})",
+                      (dt, {}, bw), 0, 1.0) for bw in bws]
     for f in cal.model_form:
         variants += [(f"{f.key} x1/{f.factor:g} .. x{f.factor:g}", (dt, {f.key: v}), 0, 1.0) for v in f.values()]
     span = eng.problem.measured.dt   # one sample of the record (s; the delays are in s): see the note above
@@ -736,13 +750,19 @@ def model_form_shifts(eng: Engine, noise: NoiseModel, cal: Calibration, state: M
     return out, sens
 
 
+def interval_method(load_bw: float | None) -> str:
+    """The named causes' interval method as the report states it, for the load replayed at ``load_bw``."""
+    load = ("when the recorded load is low-passed at half and twice the bandwidth it is replayed at "
+            f"({load_bw:g} Hz), " if load_bw is not None else "")
+    return INTERVAL_METHOD.format(load=load)
+
+
 INTERVAL_METHOD = ("95 % profile likelihood (other parameters re-fitted by chord iterations at each point, the estimate "
                    "moved to the profile's lowest point), its threshold scaled by the time-block "
                    "sandwich's variance inflation (what a block bootstrap over time blocks converges to), each end "
                    "then moved out by the model-form allowance: the root sum of squares of the estimate's shifts "
                    "when the replay step is refined (scaled to the whole step error by Richardson extrapolation at "
-                   "the kernel's first order), when the recorded load is low-passed at half and twice its assumed "
-                   "bandwidth (10 Hz), when each "
+                   "the kernel's first order), {load}when each "
                    "declared regularisation constant (calibration.model_form) is set to value / factor and "
                    "value * factor, and when each input delay is held one record sample either side of its value")
 
@@ -887,7 +907,7 @@ def _calibration_table(cal: Calibration, state: ModelState, eng: Engine, noise: 
 
 def diagnose(measured: Measured, base: Config, effects: list[str] | None = None, seed: int = 0,
              jobs: int | None = None, dt: float = FIT_DT, n_rep: int = D.N_REPLICATES,
-             load_bw: float | None = LOAD_BANDWIDTH_HZ) -> Diagnosis:
+             load_bw: float | None = DEFAULT_LOAD_BANDWIDTH_HZ) -> Diagnosis:
     """``load_bw``: the recorded load is replayed low-passed at this bandwidth (Hz; replay.replayed_load), the
     raw record for None."""
     t_start = time.perf_counter()
@@ -932,7 +952,7 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
         final_noise = noise
         if causes:
             final = refine_selected(eng, noise, cal, state, final)
-            checks, causes, final, final_noise = confirm(eng, cands, causes, final, seed, wins, n_rep)
+            checks, causes, final, final_noise = confirm(eng, cands, causes, final, seed, wins, n_rep, state0)
             verdicts.extend(checks)
         # final values and profile intervals of the named causes, widened by the model-form allowance: the
         # final model's Jacobian under the noise model of the intervals, each own parameter moved to the
@@ -955,7 +975,7 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
                 idx = [j for j, p in enumerate(final.specs) if p.effect == c.candidate.id]
                 c.parameters = {final.specs[j].name: float(final.theta[j]) for j in idx}
                 c.intervals = {}
-                c.interval_parts = {"method": INTERVAL_METHOD}
+                c.interval_parts = {"method": interval_method(load_bw)}
                 for j in idx:
                     lo, hi = profiles[j]
                     parts = {src: float(v[j]) for src, v in shifts.items()}

@@ -89,17 +89,28 @@ def _points(t: np.ndarray, y: np.ndarray) -> list[list[float]]:
 # lobes) gave 164.7 k / 112.7 k.
 LOAD_BANDWIDTH_HZ = 10.0   # assumed: a THSA rig's load actuator follows its demand within a few Hz, the excitation's
 #                            load holds and 0.8-2 s ramps lie well below it; uncertain by 2 either way
-#                            (pipeline.model_form_shifts replays 5 and 20 Hz)
-LOAD_FILTER_ORDER = 4      # Butterworth, run forward and back (zero phase, no delay: the delay is fitted apart)
+#                            (pipeline.model_form_shifts replays half and twice the bandwidth used)
+# Not yet the default: on the independently written lumped rig (tests/test_diagnosis_lumped.py) the pawl clearance
+# of 5 deg, named at 4.87 deg with the load replayed raw, is dropped at the final re-test with it low-passed at
+# 10 Hz (BIC gain 189, cross-validation gain -0.002 against the 0.005 needed). Why is not measured. Until it is,
+# the record is replayed as it is unless asked (verify diagnose --load-bandwidth 10; tools/bench_diagnose_rig.py
+# --load-bandwidth 10 measured it on seed 10000's 50 records).
+DEFAULT_LOAD_BANDWIDTH_HZ: float | None = None
+LOAD_FILTER_ORDER = 4      # Butterworth, run forward and back (zero phase, no delay: the delay is fitted apart);
+#                            4: the noise above the bandwidth falls by 80 dB a decade each way, and forward
+#                            and back the ramps' corners ring by under 1 % of the step in slope
+LOAD_BANDWIDTH_MIN_HZ = 1.0   # below it the filter would round off the load's own ramps (0.8-2 s here), and its
+#                               transfer-function coefficients lose precision (Wn < 2e-3 at 1 kHz)
 
 
 _FILTERED: OrderedDict = OrderedDict()   # (digest of the load, dt, bandwidth) -> the filtered load (read only)
 
 
-def replayed_load(measured: Measured, bandwidth_hz: float | None = LOAD_BANDWIDTH_HZ) -> np.ndarray:
+def replayed_load(measured: Measured, bandwidth_hz: float | None = DEFAULT_LOAD_BANDWIDTH_HZ) -> np.ndarray:
     """The recorded load low-passed at ``bandwidth_hz`` (zero phase, Gustafsson's initial conditions so the
     record's ends are not pulled to a padded value); the raw record for ``None`` or a bandwidth at or above
-    the record's Nyquist frequency."""
+    the record's Nyquist frequency (the CLI refuses those: ``verify diagnose --load-bandwidth``). The
+    record's rate is its median sample interval (read_measured accepts a few per cent of jitter)."""
     y = np.asarray(measured["load_force_N"], dtype=float)
     nyq = 0.5 / measured.dt
     if bandwidth_hz is None or bandwidth_hz >= nyq or y.size <= 3 * (LOAD_FILTER_ORDER + 1):
@@ -118,7 +129,7 @@ def replayed_load(measured: Measured, bandwidth_hz: float | None = LOAD_BANDWIDT
 
 
 def scenario_for(measured: Measured, delays: dict[str, float] | None = None,
-                 load_bandwidth_hz: float | None = LOAD_BANDWIDTH_HZ) -> Scenario:
+                 load_bandwidth_hz: float | None = DEFAULT_LOAD_BANDWIDTH_HZ) -> Scenario:
     """The record's inputs as a replay scenario; ``delays`` (s): the rig's realised command and load lag
     the recorded ones by ``delay_command`` and ``delay_load`` (calibration, see calibration.py); the load
     low-passed at ``load_bandwidth_hz`` (replayed_load)."""
