@@ -95,6 +95,8 @@ def test_hidden_effect_on_a_drawn_rig_is_named_first_and_recovered(tmp_path, cap
         parts = top["interval_parts"][k]
         srcs = set(parts["model_form_shifts"])
         assert any(s.startswith("replay step") for s in srcs) and any(s.startswith("replay.delay_load held") for s in srcs)
+        # replayed as recorded (the default), the load the rig applied may be the record without the cell's noise
+        assert any(s.startswith("recorded load low-passed") and "replayed as recorded" in s for s in srcs), srcs
         assert parts["allowance"] == pytest.approx(math.sqrt(sum(v * v for v in parts["model_form_shifts"].values())))
     # the calibration absorbed the rig's efficiency and current-sensor gain: on one load sign they trade off,
     # their ratio is what the record fixes, and it lies near the drawn rig's (not at the file's 1 / 0.625)

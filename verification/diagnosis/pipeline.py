@@ -48,7 +48,8 @@ from thsa_verify.verification.diagnosis.data import Measured
 from thsa_verify.verification.diagnosis.fitting import Engine, Fit, apply_sensor, project, residual
 from thsa_verify.verification.diagnosis.noise import NoiseModel, coloured_model, white_model
 from thsa_verify.verification.diagnosis.sensor_intervals import sensor_sd
-from thsa_verify.verification.diagnosis.replay import (FIT_CHANNELS, FIT_DT, DEFAULT_LOAD_BANDWIDTH_HZ, REPORT_CHANNELS, configure,
+from thsa_verify.verification.diagnosis.replay import (FIT_CHANNELS, FIT_DT, DEFAULT_LOAD_BANDWIDTH_HZ, LOAD_BANDWIDTH_HZ,
+                                                      REPORT_CHANNELS, configure,
                                                       delays_of, replay, scenario_for)
 from thsa_verify.verification.errors import InputError, SimulationDiverged
 
@@ -700,7 +701,7 @@ def model_form_shifts(eng: Engine, noise: NoiseModel, cal: Calibration, state: M
     """The estimates' shift under each model-form change the data cannot decide: the replay step refined
     (FIT_DT -> FINE_DT, scaled to the whole step error by step_error_factor), the recorded load low-passed
     at half and twice the replay's bandwidth (replay.replayed_load: the applied load's bandwidth is assumed;
-    none for a load replayed raw, and none above the record's Nyquist frequency),
+    a load replayed raw against it low-passed at LOAD_BANDWIDTH_HZ; none above the record's Nyquist frequency),
     each declared regularisation constant (calibration.model_form) at value / factor and value * factor,
     and each input delay held one record sample either side of its value, within its bounds (for these
     three, the larger shift of the two values, per parameter). Each is relative to the same chord iterations on the unchanged replay model (what they
@@ -716,10 +717,14 @@ def model_form_shifts(eng: Engine, noise: NoiseModel, cal: Calibration, state: M
                          f"{FINE_DT * 1e6:g} us)", (FINE_DT, {}), 0, step_error_factor(dt, FINE_DT)))
     bw0 = eng.problem.load_bw
     nyq = 0.5 / eng.problem.measured.dt
-    if bw0 is not None:   # (a load replayed raw has no bandwidth to be uncertain about)
+    if bw0 is not None:
         bws = [bw for bw in (bw0 / LOAD_BANDWIDTH_FACTOR, bw0 * LOAD_BANDWIDTH_FACTOR) if bw < nyq]
         variants += [(f"recorded load low-passed at {' .. '.join(f'{bw:g}' for bw in bws)} Hz (replayed at {bw0:g})",
                       (dt, {}, bw), 0, 1.0) for bw in bws]
+    elif LOAD_BANDWIDTH_HZ < nyq:
+        # replayed as recorded, the cell's noise included: the other reading is the applied load without it
+        variants.append((f"recorded load low-passed at {LOAD_BANDWIDTH_HZ:g} Hz (replayed as recorded)",
+                         (dt, {}, LOAD_BANDWIDTH_HZ), 0, 1.0))
     for f in cal.model_form:
         variants += [(f"{f.key} x1/{f.factor:g} .. x{f.factor:g}", (dt, {f.key: v}), 0, 1.0) for v in f.values()]
     span = eng.problem.measured.dt   # one sample of the record (s; the delays are in s): see the note above
@@ -753,7 +758,8 @@ def model_form_shifts(eng: Engine, noise: NoiseModel, cal: Calibration, state: M
 def interval_method(load_bw: float | None) -> str:
     """The named causes' interval method as the report states it, for the load replayed at ``load_bw``."""
     load = ("when the recorded load is low-passed at half and twice the bandwidth it is replayed at "
-            f"({load_bw:g} Hz), " if load_bw is not None else "")
+            f"({load_bw:g} Hz), " if load_bw is not None else
+            f"when the recorded load, replayed as recorded, is low-passed at {LOAD_BANDWIDTH_HZ:g} Hz, ")
     return INTERVAL_METHOD.format(load=load)
 
 
