@@ -108,7 +108,9 @@ def test_the_replayed_load_is_the_record_without_the_load_cells_noise_and_withou
     # the scenario replays the filtered load; no bandwidth (or one at Nyquist) replays the record as it is
     pts = np.array(scenario_for(rec, None, LOAD_BANDWIDTH_HZ).load["points"])
     assert np.max(np.abs(np.interp(t, pts[:, 0], pts[:, 1]) - y)) < 1.0
-    raw = np.array(scenario_for(rec).load["points"])     # the default (for now): the record as it is
+    default = np.array(scenario_for(rec).load["points"])     # the default: filtered
+    assert np.max(np.abs(np.interp(t, default[:, 0], default[:, 1]) - y)) < 1.0
+    raw = np.array(scenario_for(rec, None, None).load["points"])     # --load-bandwidth 0: the record as it is
     assert np.max(np.abs(np.interp(t, raw[:, 0], raw[:, 1]) - rec["load_force_N"])) < 1.0
     assert np.array_equal(replayed_load(rec, None), rec["load_force_N"])
     assert np.array_equal(replayed_load(rec, 500.0), rec["load_force_N"])

@@ -95,8 +95,8 @@ def test_hidden_effect_on_a_drawn_rig_is_named_first_and_recovered(tmp_path, cap
         parts = top["interval_parts"][k]
         srcs = set(parts["model_form_shifts"])
         assert any(s.startswith("replay step") for s in srcs) and any(s.startswith("replay.delay_load held") for s in srcs)
-        # replayed as recorded (the default), the load the rig applied may be the record without the cell's noise
-        assert any(s.startswith("recorded load low-passed") and "replayed as recorded" in s for s in srcs), srcs
+        # replayed low-passed (the default), the applied load's bandwidth is uncertain: half and twice it
+        assert any(s.startswith("recorded load low-passed at 5 .. 20 Hz") for s in srcs), srcs
         assert parts["allowance"] == pytest.approx(math.sqrt(sum(v * v for v in parts["model_form_shifts"].values())))
     # the calibration absorbed the rig's efficiency and current-sensor gain: on one load sign they trade off,
     # their ratio is what the record fixes, and it lies near the drawn rig's (not at the file's 1 / 0.625)
@@ -209,12 +209,13 @@ def test_a_load_path_backlash_the_calibration_takes_up_again_survives_the_final_
     calibration re-polished without it takes part of it up again (the disk damping to 1.8e5 N s/m against
     the rig's 2.8e4), and the re-test fitted from there and the member's value alone dropped it (BIC gain
     -11 k), naming nothing (the load replayed low-passed at 10 Hz). Started from the joint fit as a whole it is
-    named and recovered."""
+    named and recovered. (The rig now also draws its mesh damping, after the other quantities: the record is the
+    bench's with that one more difference.)"""
     rng = np.random.default_rng(9800 + 41)
     case = excitation_case(int(rng.integers(1_000_000)), 25.0)
     d = draw_rig(rng, "load_path_backlash")
     path = record(case, d, rng, tmp_path / "bench-9800-42.csv")
-    result = diagnose(capsys, path, "--load-bandwidth", "10")   # against all six, the load low-passed, as measured
+    result = diagnose(capsys, path)   # against all six, the load low-passed (the default), as measured
     causes = physical(result)
     assert causes and causes[0]["effect"] == "load_path_backlash", result["headline"]
     true = d.hidden[1]["b_pb_mm"]

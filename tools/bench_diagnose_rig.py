@@ -29,8 +29,9 @@ exit status is 0 only when all four hold).
 Development seeds: the diagnosis' rules were changed after records of seeds 100, 300 and 1000 (the near-miss
 refinement after seed 1000's record 22, the screw-nut friction's slow-motion window after its record 24), 9700
 (the model-form allowance's step and delay variants), 9800 and 9900 (the load replayed low-passed, after 9900's
-null records 8 and 9; the final re-test's joint start, after 9800's records 12, 22, 32 and 42); quote the
-figures of a seed that was not among them (the last full run: seed 10000).
+null records 8 and 9; the final re-test's joint start, after 9800's records 12, 22, 32 and 42), 10000 (measured
+with the load low-passed before the mesh damping was calibrated, after the lumped rig's clearance record, not a
+drawn one); quote the figures of a seed that was not among them.
 Records are diagnosed one after another, each with --jobs processes. The machine is shared: wall
 times measured while others work are pessimistic; the load average is printed.
 """
@@ -54,6 +55,7 @@ from thsa_verify.model.params import resolve  # noqa: E402
 from thsa_verify.verification.diagnosis.data import read_measured  # noqa: E402
 from thsa_verify.verification.diagnosis.excitation import excitation_case  # noqa: E402
 from thsa_verify.verification.diagnosis.pipeline import NOISE_LEVEL_LIMIT, diagnose  # noqa: E402
+from thsa_verify.verification.diagnosis.replay import DEFAULT_LOAD_BANDWIDTH_HZ  # noqa: E402
 
 EFFECTS = list(HIDDEN_RANGES)
 SCORED = {"noback_stribeck": ("mu_s_m",)}
@@ -69,7 +71,7 @@ def calibration_truth(d) -> dict[str, tuple[float, str]]:
     quantities, the contact regularisations, have no calibration entry."""
     cfg = rig_config(d)
     out = {k: (float(v), cfg.params[k].unit) for k, v in d.sets.items()
-           if k in ("gearbox.eta", "control.omega_c", "control.pm_target", "load_path.d_ds")}
+           if k in ("gearbox.eta", "control.omega_c", "control.pm_target", "load_path.d_ds", "gearbox.d_g")}
     if not (d.hidden and d.hidden[0] == "motor_viscous_friction"):
         out["motor.f_v"] = (float(d.notes["f_v"]), cfg.params["motor.f_v"].unit)
     out.update({f"replay.{k}": (float(v), "s") for k, v in d.delays.items()})
@@ -120,8 +122,9 @@ def main(argv=None) -> int:
     ap.add_argument("--nulls", type=int, default=20)
     ap.add_argument("--duration", type=float, default=25.0)
     ap.add_argument("--jobs", type=int, default=2, help="processes per diagnosis")
-    ap.add_argument("--load-bandwidth", type=float, default=0.0, metavar="HZ",
-                    help="replay the recorded load low-passed at HZ (verify diagnose --load-bandwidth); 0: as recorded")
+    ap.add_argument("--load-bandwidth", type=float, default=None, metavar="HZ",
+                    help="replay the recorded load low-passed at HZ (verify diagnose --load-bandwidth; default the "
+                         "diagnosis' own, 10 Hz); 0: as recorded")
     ap.add_argument("--seed", type=int, default=100)
     ap.add_argument("--show-calibration", action="store_true",
                     help="print, per drawn record, each calibration entry: rig value, fitted value, interval, allowance; and the "
@@ -156,7 +159,8 @@ def main(argv=None) -> int:
                 drawn_hidden = d.hidden
                 m = read_measured(record(case, d, rng, Path(tmp) / "rig.csv"))
         t0 = time.perf_counter()
-        dg = diagnose(m, resolve("baseline"), seed=i, jobs=args.jobs, load_bw=args.load_bandwidth or None)
+        bw = DEFAULT_LOAD_BANDWIDTH_HZ if args.load_bandwidth is None else (args.load_bandwidth or None)
+        dg = diagnose(m, resolve("baseline"), seed=i, jobs=args.jobs, load_bw=bw)
         wall = time.perf_counter() - t0
         walls.append(wall)
         edge = [e["key"] for e in dg.verdict.get("calibration_at_bounds", [])]

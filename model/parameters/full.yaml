@@ -111,6 +111,7 @@ calibration:
     control.omega_c:  {lo: 70.0, hi: 170.0, unit: rad/s, reason: "speed-loop crossover (the PI gain): assumed 115 rad/s, a real MCE's tuning within -40/+50 %"}
     control.pm_target: {lo: 40.0, hi: 80.0, unit: deg, reason: "speed-loop design phase margin, which sets the PI's integral time at a given crossover"}
     load_path.d_ds:   {lo: 8.0e3, hi: 2.0e5, unit: N*s/m, reason: "disk-spring stack damping (interleaf friction): assumed 4e4, known to a factor 5 either way"}
+    gearbox.d_g:      {lo: 10.0, hi: 250.0, unit: N*m*s/rad, reason: "gear-mesh damping (lubricant film, bearing losses): Table 2's 50, a damping known to a factor 5 either way. It sets how the screw rings on the mesh stiffness when a pawl catches after its clearance or a load reverses: a rig whose train is better damped or stiffer (the lumped rig of tests/rig/lumped.py is rigid) shows no such ring, and a model that keeps it charges the clearance with the ring's misfit"}
   replay:
     delay_command:    {lo: 0.0, hi: 0.008, unit: s, reason: "time by which the rig's realised speed command lags the recorded one (acquisition and EMCU latency, up to 8 ms)"}
     delay_load:       {lo: 0.0, hi: 0.008, unit: s, reason: "time by which the applied load lags the recorded load-cell signal (load-cell filter, up to 8 ms)"}

@@ -47,9 +47,9 @@ def register(sub) -> None:
     p.add_argument("--jobs", type=int, default=None, help="worker processes (default: up to 2)")
     p.add_argument("--load-bandwidth", type=float, default=None, metavar="HZ",
                    help="replay the recorded load low-passed at HZ, zero phase (the load cell's noise is not a force the "
-                        "rig applied; 10 for a load actuator of a few Hz: the calibration's disk damping and load delay "
-                        "then hold the rig's value far more often); default and 0: the record as it is; stated in the "
-                        "summary and the JSON's `replay`")
+                        "rig applied; default 10, for a load actuator of a few Hz: the calibration's disk damping and load "
+                        "delay then hold the rig's value far more often than replayed raw); 0: the record as it is; stated "
+                        "in the summary and the JSON's `replay`")
     p.set_defaults(func=run)
 
 

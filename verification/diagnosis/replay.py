@@ -90,12 +90,15 @@ def _points(t: np.ndarray, y: np.ndarray) -> list[list[float]]:
 LOAD_BANDWIDTH_HZ = 10.0   # assumed: a THSA rig's load actuator follows its demand within a few Hz, the excitation's
 #                            load holds and 0.8-2 s ramps lie well below it; uncertain by 2 either way
 #                            (pipeline.model_form_shifts replays half and twice the bandwidth used)
-# Not yet the default: on the independently written lumped rig (tests/test_diagnosis_lumped.py) the pawl clearance
-# of 5 deg, named at 4.87 deg with the load replayed raw, is dropped at the final re-test with it low-passed at
-# 10 Hz (BIC gain 189, cross-validation gain -0.002 against the 0.005 needed). Why is not measured. Until it is,
-# the record is replayed as it is unless asked (verify diagnose --load-bandwidth 10; tools/bench_diagnose_rig.py
-# --load-bandwidth 10 measured it on seed 10000's 50 records).
-DEFAULT_LOAD_BANDWIDTH_HZ: float | None = None
+# The default since the mesh damping is calibrated (calibration.parameters gearbox.d_g in the parameter file). With
+# the load replayed raw, its noise went into the trim speed's residual and from there into the re-test's noise
+# model (AR(1) 0.55 instead of 0.28, innovation 0.070 instead of 0.056 mm/s on the lumped rig's clearance record),
+# which hid a misfit the filtered replay exposes: when a pawl catches after its clearance, the model's screw rings
+# on the gear mesh (k_g, d_g of Table 2: a +1.8 mm/s spike of 8 ms in the trim speed) and the lumped rig, whose
+# train is rigid, does not. That misfit cost the clearance its re-test (BIC gain 189, CV gain -0.002; the trim
+# channel alone 3.2 k worse with the clearance). With d_g calibrated the clearance is named (4.90 deg for 5, BIC
+# gain 2438 at the re-test) in both replays; `verify diagnose --load-bandwidth 0` replays the record as it is.
+DEFAULT_LOAD_BANDWIDTH_HZ: float | None = LOAD_BANDWIDTH_HZ
 LOAD_FILTER_ORDER = 4      # Butterworth, run forward and back (zero phase, no delay: the delay is fitted apart);
 #                            4: the noise above the bandwidth falls by 80 dB a decade each way, and forward
 #                            and back the ramps' corners ring by under 1 % of the step in slope
