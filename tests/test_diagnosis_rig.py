@@ -222,3 +222,25 @@ def test_a_load_path_backlash_the_calibration_takes_up_again_survives_the_final_
     assert causes[0]["parameters"]["b_pb_mm"] == pytest.approx(true, rel=TOL)
     lo, hi = causes[0]["intervals"]["b_pb_mm"]
     assert lo <= true <= hi, (lo, hi, true)
+
+
+@pytest.mark.slow
+def test_a_load_path_backlash_whose_fit_collapsed_into_the_calibration_is_restarted_in_its_own_range(tmp_path, capsys):
+    """tools/bench_diagnose_rig.py --seed 10100, record 2 (drawn as the bench draws it) with the rig's mesh damping
+    set to 100 N m s/rad (the top of its range): a 0.372 mm load-path backlash that the calibration fitted without
+    it takes up (disk damping 2.1e4 N s/m for the rig's 1.3e5); fitted from there its value collapsed to 0.0085 mm
+    (at its bound, BIC gain 479 but a held-out loss), so no test passed and it was no near miss. Restarted in its
+    own range with the calibration fitted afresh (pipeline.grid_profile: SSR 52 k against 358 k) and selected again
+    from that joint fit, it is named and recovered."""
+    rng = np.random.default_rng(10100 + 1)
+    case = excitation_case(int(rng.integers(1_000_000)), 25.0)
+    d = draw_rig(rng, "load_path_backlash")
+    d.sets["gearbox.d_g"] = 100.0
+    path = record(case, d, rng, tmp_path / "bench-10100-2.csv")
+    result = diagnose(capsys, path)
+    causes = physical(result)
+    assert causes and causes[0]["effect"] == "load_path_backlash", result["headline"]
+    true = d.hidden[1]["b_pb_mm"]
+    assert causes[0]["parameters"]["b_pb_mm"] == pytest.approx(true, rel=TOL)
+    lo, hi = causes[0]["intervals"]["b_pb_mm"]
+    assert lo <= true <= hi, (lo, hi, true)

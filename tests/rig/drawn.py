@@ -2,7 +2,7 @@
 here and never told to the diagnosis.
 
 - calibration quantities drawn from their ranges (issue 10): gear efficiency +-15 %, speed-loop gain
-  (crossover) +-30 % and integral time (design phase margin), disk-spring and gear-mesh damping x0.2-5, viscous
+  (crossover) +-30 % and integral time (design phase margin), disk-spring damping x0.2-5, gear-mesh damping x0.5-2, viscous
   losses, delays of the recorded command and load 0-5 ms, current and speed sensor gain +-10 % and
   offsets;
 - other numerics: the solver's own step (12.5 us; the diagnosis replays at 50 us and takes 20 us as its
@@ -70,7 +70,8 @@ def draw_rig(rng: np.random.Generator, hidden: str | None = None) -> RigDraw:
     if hidden is not None:
         h = (hidden, {k: float(f"{rng.uniform(lo, hi):.4g}") for k, (lo, hi) in HIDDEN_RANGES[hidden].items()})
     # drawn last, so that a seed's other quantities are what they were before the mesh damping was calibrated
-    sets["gearbox.d_g"] = 50.0 * math.exp(rng.uniform(math.log(0.2), math.log(5.0)))   # Table 2's 50, x0.2-5
+    # Table 2's 50 x0.5-2: the calibration's declared range (model/parameters/full.yaml says why not x0.2-5)
+    sets["gearbox.d_g"] = 50.0 * math.exp(rng.uniform(math.log(0.5), math.log(2.0)))
     return RigDraw(sets, delays, sensor, h, {"f_v": fv})
 
 

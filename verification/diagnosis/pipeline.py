@@ -279,8 +279,8 @@ def _state_from(v: D.Verdict, members: list[str]) -> ModelState:
     return ModelState(list(v.specs), list(fit.theta), fit.beta, members, fit.ssr, J)
 
 
-def select(eng, noise, cands, state0, seed, wins, n_rep, starts=None):
-    v1 = evaluate_step(eng, noise, state0, cands, 1, seed, wins, n_rep, starts=starts)
+def select(eng, noise, cands, state0, seed, wins, n_rep, starts=None, joint_starts=None):
+    v1 = evaluate_step(eng, noise, state0, cands, 1, seed, wins, n_rep, starts=starts, joint_starts=joint_starts)
     verdicts = list(v1)
     acc = sorted([v for v in v1 if v.accepted], key=lambda v: -v.delta_bic)
     if not acc:
@@ -333,6 +333,41 @@ def near_misses(verdicts: list) -> list:
     out = [v for v in verdicts if v.step == 1 and not v.accepted and v.significant and v.away_from_bounds
            and v.excludes_no_effect and v.signature.get("matches", False) and v.fit[1] is not None]
     return sorted(out, key=lambda v: -v.delta_bic)[:RESCUE_CANDIDATES]
+
+
+def collapsed(verdicts: list) -> list:
+    """Step-1 candidates significant and in their own signature windows whose own parameter ended at the edge of
+    its range, at or next to the no-effect value: the calibration fitted without them took up part of their
+    effect (a drawn rig's 0.372 mm load-path backlash, its disk damping fitted at 2.1e4 N s/m for the rig's 1.3e5,
+    the backlash then fitted at 0.0085 mm with a BIC gain of 479 but a held-out loss), and the linearised joint
+    steps from there do not leave that basin. refine_selected's ladder spans x0.5-2 of the collapsed value: it
+    needs a start in the effect's own range (grid_profile). The best RESCUE_CANDIDATES by BIC gain."""
+    out = [v for v in verdicts if v.step == 1 and not v.accepted and v.significant and not v.away_from_bounds
+           and v.signature.get("matches", False) and v.fit[1] is not None]
+    return sorted(out, key=lambda v: -v.delta_bic)[:RESCUE_CANDIDATES]
+
+
+def grid_profile(eng: Engine, noise: NoiseModel, cal: Calibration, sel: ModelState) -> ModelState:
+    """A collapsed candidate (``sel``: its step-1 joint fit) restarted in its own range: its first parameter set to
+    each point of its diagnosis grid (candidates.Candidate.grid_points' values) away from its bounds and from the
+    no-effect value, the calibration fitted afresh at each (robust, from its own starts), the best LADDER_REFITS
+    refitted jointly; the lowest SSR of those and ``sel``."""
+    cal_specs = [p for p in sel.specs if p.effect == CAL]
+    own = [(p, v) for p, v in zip(sel.specs, sel.theta) if p.effect != CAL]
+    if not own or not cal_specs:
+        return sel
+    p0 = own[0][0]
+    lo, hi = p0.lo + D.BOUND_MARGIN * p0.span, p0.hi - D.BOUND_MARGIN * p0.span
+    values = sorted({float(x) for x in (p0.grid[::2] if len(p0.grid) > 8 else p0.grid)
+                     if lo <= x <= hi and not _past_neutral(p0, 0.5 * (lo + hi), x)})
+    points = [[x] + [w for _q, w in own[1:]] for x in values]
+    runs = _profile_runs(eng, noise, cal, cal_specs, own, points)
+    if not runs:
+        return sel
+    specs, (fit, J) = min(runs, key=lambda r: r[1][0].ssr)
+    if fit.ssr >= sel.ssr:
+        return sel
+    return ModelState(list(specs), list(fit.theta), fit.beta, list(sel.members), fit.ssr, J)
 
 
 def refine_selected(eng: Engine, noise: NoiseModel, cal: Calibration, robust: ModelState, sel: ModelState) -> ModelState:
@@ -411,6 +446,15 @@ def _ladder_runs(eng: Engine, noise: NoiseModel, cal: Calibration, cal_specs: li
                 continue
             vals = [x if i == k else w for i, (_q, w) in enumerate(own)]
             points.append(vals)
+    return _profile_runs(eng, noise, cal, cal_specs, own, points)
+
+
+def _profile_runs(eng: Engine, noise: NoiseModel, cal: Calibration, cal_specs: list, own: list, points: list) -> list:
+    """The own parameters held at each of ``points`` (lists in ``own``'s order), the calibration fitted afresh
+    there from its own starts, the best LADDER_REFITS points refitted jointly. [(specs, (fit, J))]."""
+    own_specs = [p for p, _ in own]
+    keys = [e.key for e in cal.fitted]
+    starts = [[s[keys.index(p.name)] for p in cal_specs] for s in _spread_starts(cal, CAL_STARTS)]
     if not points:
         return []
     tasks = [(noise, cal_specs, assignment_from(own_specs, vals), starts, None, CAL_NFEV, False) for vals in points]
@@ -936,18 +980,26 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
         if not causes:
             # near misses: refined as a selected cause would be (calibration re-fitted with the effect in), then
             # the selection run again from that calibration, the candidate also started from its refined value
+            # and from the refined joint fit as a whole (evaluate_step's joint_starts: linearised from the
+            # calibration without it, a collapsed candidate collapses again); a collapsed candidate (collapsed())
+            # first restarted in its own range (grid_profile)
             # The model without the effect that the rescue compares with is the better (lower SSR) of the first
             # calibration and the refined one less the effect, re-polished as the first was: the refined
             # calibration was fitted with the effect in, and less it, a few iterations from there could leave
             # it worse than the no-effect hypothesis can be, which would inflate the candidate's BIC and CV gains.
-            for v in near_misses(verdicts):
+            misses = near_misses(verdicts)
+            for v in misses + [w for w in collapsed(verdicts) if w not in misses]:
                 rescues_tried += 1
                 cid = v.candidate.id
-                refined = refine_selected(eng, noise, cal, state, _state_from(v, [cid]))
+                sel = _state_from(v, [cid])
+                if not v.away_from_bounds:
+                    sel = grid_profile(eng, noise, cal, sel)
+                refined = refine_selected(eng, noise, cal, state, sel)
                 ref = polish(eng, noise, _without(refined, cid), POLISH_NFEV)
                 ref = ref if ref.ssr < state0.ssr else state0
                 again, causes, final = select(eng, noise, cands, ref, seed, wins, n_rep,
-                                              starts={cid: [dict(refined.assign[cid])]})
+                                              starts={cid: [dict(refined.assign[cid])]},
+                                              joint_starts={cid: [refined.assign]})
                 for w in again:
                     w.rescue = True
                 if causes:
