@@ -184,7 +184,8 @@ def test_a_near_miss_stuck_in_a_local_minimum_is_refined_and_named():
 
     rng = np.random.default_rng(1000 + 21)
     case = excitation_case(int(rng.integers(1_000_000)), 25.0)
-    draw_rig(rng, "load_path_backlash")   # advances the generator as the bench did; the rig is pinned below
+    draw_rig(rng, "load_path_backlash")   # advances the generator as the bench does (one draw more than then: the
+    #                                       mesh damping, so the noise is not that record's); the rig is pinned below
     # the rig as drawn then (before 6e21b1c widened the damping and speed-gain ranges and changed the rig's step)
     d = RigDraw(sets={"gearbox.eta": 0.5464096398854391, "control.omega_c": 148.96005850933997,
                       "control.pm_target": 52.257941333437955, "load_path.d_ds": 16229.395497396952,
@@ -209,8 +210,8 @@ def test_a_load_path_backlash_the_calibration_takes_up_again_survives_the_final_
     calibration re-polished without it takes part of it up again (the disk damping to 1.8e5 N s/m against
     the rig's 2.8e4), and the re-test fitted from there and the member's value alone dropped it (BIC gain
     -11 k), naming nothing (the load replayed low-passed at 10 Hz). Started from the joint fit as a whole it is
-    named and recovered. (The rig now also draws its mesh damping, after the other quantities: the record is the
-    bench's with that one more difference.)"""
+    named and recovered. (The rig now also draws its mesh damping, after its other quantities: the rig is the
+    bench's with that one more difference, the noise another draw.)"""
     rng = np.random.default_rng(9800 + 41)
     case = excitation_case(int(rng.integers(1_000_000)), 25.0)
     d = draw_rig(rng, "load_path_backlash")

@@ -31,7 +31,8 @@ refinement after seed 1000's record 22, the screw-nut friction's slow-motion win
 (the model-form allowance's step and delay variants), 9800 and 9900 (the load replayed low-passed, after 9900's
 null records 8 and 9; the final re-test's joint start, after 9800's records 12, 22, 32 and 42), 10000 (measured
 with the load low-passed before the mesh damping was calibrated, after the lumped rig's clearance record, not a
-drawn one); quote the figures of a seed that was not among them.
+drawn one), 10100 (the mesh damping's range and the collapsed candidates' rescue, after its records 2 and 3);
+quote the figures of a seed that was not among them.
 Records are diagnosed one after another, each with --jobs processes. The machine is shared: wall
 times measured while others work are pessimistic; the load average is printed.
 """
@@ -181,7 +182,7 @@ def main(argv=None) -> int:
                               f"local [{row['interval_local'][0]:.5g}, {row['interval_local'][1]:.5g}]  "
                               f"allowance {row.get('allowance', float('nan')):.3g} {row['unit']}", flush=True)
         named = [v for v in dg.causes]
-        rescued = dg.timing["near_misses_refined"]   # near misses refined and selected again (pipeline.near_misses)
+        rescued = dg.timing["near_misses_refined"]   # rescues refined and selected again (pipeline.rescues: near misses, collapsed)
         rescues += rescued
         null_rescues += rescued if hidden is None else 0
         if hidden is None:

@@ -69,7 +69,8 @@ def draw_rig(rng: np.random.Generator, hidden: str | None = None) -> RigDraw:
     h = None
     if hidden is not None:
         h = (hidden, {k: float(f"{rng.uniform(lo, hi):.4g}") for k, (lo, hi) in HIDDEN_RANGES[hidden].items()})
-    # drawn last, so that a seed's other quantities are what they were before the mesh damping was calibrated
+    # drawn last, so that a seed's other rig quantities are what they were before the mesh damping was calibrated
+    # (its noise is not: record() draws it from the same generator, after this)
     # Table 2's 50 x0.5-2: the calibration's declared range (model/parameters/full.yaml says why not x0.2-5)
     sets["gearbox.d_g"] = 50.0 * math.exp(rng.uniform(math.log(0.5), math.log(2.0)))
     return RigDraw(sets, delays, sensor, h, {"f_v": fv})

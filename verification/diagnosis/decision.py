@@ -230,7 +230,7 @@ class Verdict:
     interval_parts: dict = field(default_factory=dict)  # final causes: how the intervals were built (method, parts)
     cv_method: str = "linearised"           # or "simulated": folds re-fitted by simulation (fitting.simulated_cv)
     cv_linear: float | None = None          # the linearised cv gain, when the simulated one replaced it
-    rescue: bool = False                    # from the near misses' second selection (pipeline.near_misses)
+    rescue: bool = False                    # from a rescue's second selection (pipeline.rescues: near misses, collapsed)
 
     @property
     def significant(self) -> bool:

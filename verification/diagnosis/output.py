@@ -141,8 +141,8 @@ def summary(d: Diagnosis, data_path: str) -> str:
         L.append(f"  {r['key']:<24} {_fmt(r['value'])}{iv} {r['unit']}   file {_fmt(r['file_value'])}{flag}"
                  + (f"  ({r['note']})" if r.get("note") else ""))
     L.append("candidates, each fitted jointly with the calibration (step 1 alone, 2 paired with the best, "
-             "3 final re-test; r: the near misses' second selection); misfit-scaled BIC gain vs null threshold, cv "
-             "gain, gain share in its own windows:")
+             "3 final re-test; r: a rescue's second selection (near misses, collapsed candidates)); misfit-scaled "
+             "BIC gain vs null threshold, cv gain, gain share in its own windows:")
     for v in d.verdicts:
         verdict = "ACCEPTED" if v.accepted else ("SUSPECT: " if v.suspect else "rejected: ") + "; ".join(v.failed_tests()[:2])
         own = v.signature.get("share_in_expected", 0.0)

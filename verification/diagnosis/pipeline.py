@@ -4,7 +4,7 @@
 
 0. replay the record's inputs through ``base`` (the file's model, as it is);
 1. calibrate: the declared calibration parameters (calibration.py: efficiency, viscous losses,
-   speed-loop tuning, disk-spring damping, input delays; sensor gain, offset and drift solved in
+   speed-loop tuning, disk-spring and gear-mesh damping, input delays; sensor gain, offset and drift solved in
    closed form within bounds) are fitted first, bounded, robust (soft-L1), from several starts; the
    noise model (AR, above a high-pass) comes from the calibrated residual;
 2. explain, step 1: every structural candidate alone, fitted jointly with all the calibration
@@ -67,7 +67,8 @@ FINE_DT = 2e-5          # s: the solver's own step (model/parameters/full.yaml s
 # correlated noise, nothing hidden; 2026-12-15, 7e0ce61): 0/10 named, held-out error 1.044-1.137, mean 1.091;
 # drawn-rig nulls (tools/bench_diagnose_rig.py prints each null's figure; 12 s records, session 4) 1.0-1.25.
 # 1.5 stays: 0.36 above the largest null, while a rig whose form differs (tests/rig/lumped.py, nothing
-# hidden) sits at 4.3.
+# hidden) sits at 4.3. (Those nulls replayed the load raw, before the mesh damping was calibrated; with the load
+# low-passed, seed 10000's 20 drawn nulls gave 1.0-1.18: not re-derived, the limit only got further from them.)
 NOISE_LEVEL_LIMIT = 1.5
 PROFILE_STEPS = 12
 
@@ -321,7 +322,7 @@ def select(eng, noise, cands, state0, seed, wins, n_rep, starts=None, joint_star
     return verdicts, causes, state
 
 
-RESCUE_CANDIDATES = 2   # near misses refined and started again when the selection names nothing
+RESCUE_CANDIDATES = 2   # near misses and collapsed candidates refined and started again when the selection names nothing
 
 
 def near_misses(verdicts: list) -> list:
@@ -343,8 +344,48 @@ def collapsed(verdicts: list) -> list:
     steps from there do not leave that basin. refine_selected's ladder spans x0.5-2 of the collapsed value: it
     needs a start in the effect's own range (grid_profile). The best RESCUE_CANDIDATES by BIC gain."""
     out = [v for v in verdicts if v.step == 1 and not v.accepted and v.significant and not v.away_from_bounds
-           and v.signature.get("matches", False) and v.fit[1] is not None]
+           and v.signature.get("matches", False) and v.fit[1] is not None and _at_neutral(v)
+           and v.delta_bic > COLLAPSE_MIN_BIC]
     return sorted(out, key=lambda v: -v.delta_bic)[:RESCUE_CANDIDATES]
+
+
+COLLAPSE_SHARE = 0.05   # of its range: an effect's size fitted this close to its no-effect value has collapsed
+# A collapsed candidate's gain comes mostly from its joint calibration step, so a small one is what every record
+# shows (seed 10000's null record 9: gear backlash 6.4 at 0.0036 deg, in its own windows), and the restart costs
+# a null record 50-60 s (two processes); the collapsed load-path backlash above gained 479. 100: ten times the
+# "very strong" evidence of a BIC difference of 10 (Kass and Raftery 1995).
+COLLAPSE_MIN_BIC = 100.0
+
+
+def _at_neutral(v: D.Verdict) -> bool:
+    """The verdict's first own parameter (its size) fitted within COLLAPSE_SHARE of its range of the no-effect value."""
+    p0 = next((p for p in v.specs if p.effect == v.candidate.id), None)
+    if p0 is None or p0.neutral is None or p0.name not in v.parameters:
+        return False
+    return abs(v.parameters[p0.name] - p0.neutral) <= COLLAPSE_SHARE * p0.span
+
+
+def rescues(verdicts: list) -> list:
+    """The near misses and the collapsed candidates, the best RESCUE_CANDIDATES of them by BIC gain."""
+    return sorted(near_misses(verdicts) + collapsed(verdicts), key=lambda v: -v.delta_bic)[:RESCUE_CANDIDATES]
+
+
+def without_refitted(eng: Engine, noise: NoiseModel, refined: ModelState, effect: str) -> ModelState:
+    """The model without ``effect``, its calibration fitted afresh (robust, CAL_NFEV iterations, as the first
+    calibration) from the refined joint fit's, then polished: the no-effect hypothesis given the calibration
+    basin the refinement found, so that a rescue is not credited with a calibration the model without it
+    reaches too (a few LM steps from the refined calibration less the effect may not)."""
+    rest = _without(refined, effect)
+    fixed = {e: dict(v) for e, v in rest.assign.items() if e != CAL}
+    free = [p for p in rest.specs if p.effect == CAL]
+    if not free:
+        return polish(eng, noise, rest, POLISH_NFEV)
+    fit, _J = eng.refine_many([(noise, free, fixed, [[t for p, t in zip(rest.specs, rest.theta) if p.effect == CAL]],
+                                None, CAL_NFEV, False)])[0]
+    others = [(p, t) for p, t in zip(rest.specs, rest.theta) if p.effect != CAL]
+    st = ModelState(free + [p for p, _ in others], list(fit.theta) + [t for _, t in others], fit.beta,
+                    list(rest.members), fit.ssr)
+    return polish(eng, noise, st, POLISH_NFEV)
 
 
 def grid_profile(eng: Engine, noise: NoiseModel, cal: Calibration, sel: ModelState) -> ModelState:
@@ -358,7 +399,7 @@ def grid_profile(eng: Engine, noise: NoiseModel, cal: Calibration, sel: ModelSta
         return sel
     p0 = own[0][0]
     lo, hi = p0.lo + D.BOUND_MARGIN * p0.span, p0.hi - D.BOUND_MARGIN * p0.span
-    values = sorted({float(x) for x in (p0.grid[::2] if len(p0.grid) > 8 else p0.grid)
+    values = sorted({float(x) for x in (p0.grid[::2] if len(own) == 1 and len(p0.grid) > 8 else p0.grid)
                      if lo <= x <= hi and not _past_neutral(p0, 0.5 * (lo + hi), x)})
     points = [[x] + [w for _q, w in own[1:]] for x in values]
     runs = _profile_runs(eng, noise, cal, cal_specs, own, points)
@@ -429,9 +470,6 @@ def _ladder_runs(eng: Engine, noise: NoiseModel, cal: Calibration, cal_specs: li
     Levenberg-Marquardt on everything). [(specs, (fit, J))]."""
     if not own or not cal_specs:
         return []
-    own_specs = [p for p, _ in own]
-    keys = [e.key for e in cal.fitted]
-    starts = [[s[keys.index(p.name)] for p in cal_specs] for s in _spread_starts(cal, CAL_STARTS)]
     points = []
     firsts = {}
     for k, (p, _v) in enumerate(own):
@@ -977,6 +1015,7 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
         t_cal = time.perf_counter()
         verdicts, causes, final = select(eng, noise, cands, state0, seed, wins, n_rep)
         rescues_tried = 0
+        reference = state0   # the model without any effect a rescued cause is re-tested against (confirm)
         if not causes:
             # near misses: refined as a selected cause would be (calibration re-fitted with the effect in), then
             # the selection run again from that calibration, the candidate also started from its refined value
@@ -987,16 +1026,16 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
             # calibration and the refined one less the effect, re-polished as the first was: the refined
             # calibration was fitted with the effect in, and less it, a few iterations from there could leave
             # it worse than the no-effect hypothesis can be, which would inflate the candidate's BIC and CV gains.
-            misses = near_misses(verdicts)
-            for v in misses + [w for w in collapsed(verdicts) if w not in misses]:
+            # The no-effect side also gets the calibration fitted afresh from the refined one (without_refitted).
+            for v in rescues(verdicts):
                 rescues_tried += 1
                 cid = v.candidate.id
                 sel = _state_from(v, [cid])
-                if not v.away_from_bounds:
+                if any(v is w for w in collapsed(verdicts)):
                     sel = grid_profile(eng, noise, cal, sel)
                 refined = refine_selected(eng, noise, cal, state, sel)
-                ref = polish(eng, noise, _without(refined, cid), POLISH_NFEV)
-                ref = ref if ref.ssr < state0.ssr else state0
+                ref = min([state0, polish(eng, noise, _without(refined, cid), POLISH_NFEV),
+                           without_refitted(eng, noise, refined, cid)], key=lambda st: st.ssr)
                 again, causes, final = select(eng, noise, cands, ref, seed, wins, n_rep,
                                               starts={cid: [dict(refined.assign[cid])]},
                                               joint_starts={cid: [refined.assign]})
@@ -1004,13 +1043,14 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
                     w.rescue = True
                 if causes:
                     verdicts = verdicts + again
+                    reference = ref
                     break
             else:
                 final = state0
         final_noise = noise
         if causes:
             final = refine_selected(eng, noise, cal, state, final)
-            checks, causes, final, final_noise = confirm(eng, cands, causes, final, seed, wins, n_rep, state0)
+            checks, causes, final, final_noise = confirm(eng, cands, causes, final, seed, wins, n_rep, reference)
             verdicts.extend(checks)
         # final values and profile intervals of the named causes, widened by the model-form allowance: the
         # final model's Jacobian under the noise model of the intervals, each own parameter moved to the

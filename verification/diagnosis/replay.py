@@ -96,8 +96,9 @@ LOAD_BANDWIDTH_HZ = 10.0   # assumed: a THSA rig's load actuator follows its dem
 # which hid a misfit the filtered replay exposes: when a pawl catches after its clearance, the model's screw rings
 # on the gear mesh (k_g, d_g of Table 2: a +1.8 mm/s spike of 8 ms in the trim speed) and the lumped rig, whose
 # train is rigid, does not. That misfit cost the clearance its re-test (BIC gain 189, CV gain -0.002; the trim
-# channel alone 3.2 k worse with the clearance). With d_g calibrated the clearance is named (4.90 deg for 5, BIC
-# gain 2438 at the re-test) in both replays; `verify diagnose --load-bandwidth 0` replays the record as it is.
+# channel alone 3.2 k worse with the clearance). With d_g calibrated the clearance is named in both replays (within
+# 10-250 N m s/rad: 4.90 deg for 5, re-test BIC gain 2438; within the declared 25-100: 4.85 deg, 1965);
+# `verify diagnose --load-bandwidth 0` replays the record as it is.
 DEFAULT_LOAD_BANDWIDTH_HZ: float | None = LOAD_BANDWIDTH_HZ
 LOAD_FILTER_ORDER = 4      # Butterworth, run forward and back (zero phase, no delay: the delay is fitted apart);
 #                            4: the noise above the bandwidth falls by 80 dB a decade each way, and forward
