@@ -203,6 +203,17 @@ def test_a_near_miss_stuck_in_a_local_minimum_is_refined_and_named():
     assert abs(dg.causes[0].parameters["b_pb_mm"] - true) <= 0.1 * true
 
 
+def _named_and_covered(result: dict, d) -> dict:
+    """The hidden load-path backlash is the first physical cause, within TOL, its interval holding it; that cause."""
+    causes = physical(result)
+    assert causes and causes[0]["effect"] == "load_path_backlash", result["headline"]
+    true = d.hidden[1]["b_pb_mm"]
+    assert causes[0]["parameters"]["b_pb_mm"] == pytest.approx(true, rel=TOL)
+    lo, hi = causes[0]["intervals"]["b_pb_mm"]
+    assert lo <= true <= hi, (lo, hi, true)
+    return causes[0]
+
+
 @pytest.mark.slow
 def test_a_load_path_backlash_the_calibration_takes_up_again_survives_the_final_re_test(tmp_path, capsys):
     """tools/bench_diagnose_rig.py --seed 9800, record 42 (a 25 s record, drawn as the bench draws it): a
@@ -217,12 +228,7 @@ def test_a_load_path_backlash_the_calibration_takes_up_again_survives_the_final_
     d = draw_rig(rng, "load_path_backlash")
     path = record(case, d, rng, tmp_path / "bench-9800-42.csv")
     result = diagnose(capsys, path)   # against all six, the load low-passed (the default), as measured
-    causes = physical(result)
-    assert causes and causes[0]["effect"] == "load_path_backlash", result["headline"]
-    true = d.hidden[1]["b_pb_mm"]
-    assert causes[0]["parameters"]["b_pb_mm"] == pytest.approx(true, rel=TOL)
-    lo, hi = causes[0]["intervals"]["b_pb_mm"]
-    assert lo <= true <= hi, (lo, hi, true)
+    _named_and_covered(result, d)
 
 
 @pytest.mark.slow
@@ -239,9 +245,5 @@ def test_a_load_path_backlash_whose_fit_collapsed_into_the_calibration_is_restar
     d.sets["gearbox.d_g"] = 100.0
     path = record(case, d, rng, tmp_path / "bench-10100-2.csv")
     result = diagnose(capsys, path)
-    causes = physical(result)
-    assert causes and causes[0]["effect"] == "load_path_backlash", result["headline"]
-    true = d.hidden[1]["b_pb_mm"]
-    assert causes[0]["parameters"]["b_pb_mm"] == pytest.approx(true, rel=TOL)
-    lo, hi = causes[0]["intervals"]["b_pb_mm"]
-    assert lo <= true <= hi, (lo, hi, true)
+    top = _named_and_covered(result, d)
+    assert top["evidence"]["rescue"], "named without the rescue: the record no longer exercises it"

@@ -1027,11 +1027,12 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
             # calibration was fitted with the effect in, and less it, a few iterations from there could leave
             # it worse than the no-effect hypothesis can be, which would inflate the candidate's BIC and CV gains.
             # The no-effect side also gets the calibration fitted afresh from the refined one (without_refitted).
+            collapsed_ids = {id(w) for w in collapsed(verdicts)}
             for v in rescues(verdicts):
                 rescues_tried += 1
                 cid = v.candidate.id
                 sel = _state_from(v, [cid])
-                if any(v is w for w in collapsed(verdicts)):
+                if id(v) in collapsed_ids:
                     sel = grid_profile(eng, noise, cal, sel)
                 refined = refine_selected(eng, noise, cal, state, sel)
                 ref = min([state0, polish(eng, noise, _without(refined, cid), POLISH_NFEV),

@@ -92,7 +92,8 @@ LOAD_BANDWIDTH_HZ = 10.0   # assumed: a THSA rig's load actuator follows its dem
 #                            (pipeline.model_form_shifts replays half and twice the bandwidth used)
 # The default since the mesh damping is calibrated (calibration.parameters gearbox.d_g in the parameter file). With
 # the load replayed raw, its noise went into the trim speed's residual and from there into the re-test's noise
-# model (AR(1) 0.55 instead of 0.28, innovation 0.070 instead of 0.056 mm/s on the lumped rig's clearance record),
+# model (first AR coefficient 0.55 instead of 0.28, innovation 0.070 instead of 0.056 mm/s on the lumped rig's
+# clearance record),
 # which hid a misfit the filtered replay exposes: when a pawl catches after its clearance, the model's screw rings
 # on the gear mesh (k_g, d_g of Table 2: a +1.8 mm/s spike of 8 ms in the trim speed) and the lumped rig, whose
 # train is rigid, does not. That misfit cost the clearance its re-test (BIC gain 189, CV gain -0.002; the trim
