@@ -247,3 +247,25 @@ def test_a_load_path_backlash_whose_fit_collapsed_into_the_calibration_is_restar
     result = diagnose(capsys, path)
     top = _named_and_covered(result, d)
     assert top["evidence"]["rescue"], "named without the rescue: the record no longer exercises it"
+
+
+def test_a_collapsed_candidates_restart_that_ends_at_its_no_effect_value_ends_its_rescue():
+    """pipeline.still_collapsed: the restart's result judged on the effect's size, within 5 % of its range of the
+    no-effect value (gear backlash 0 deg over 0-5 deg; the Stribeck rise's mu_s at the kinetic mu_c), not on its
+    second parameter (omega_st has no no-effect value)."""
+    from thsa_verify.model.params import resolve
+    from thsa_verify.verification.diagnosis import pipeline
+    from thsa_verify.verification.diagnosis.candidates import candidates
+
+    by_id = {c.id: c for c in candidates(resolve("baseline"))}
+
+    def state(effect, *values):
+        specs = list(by_id[effect].params)
+        return pipeline.ModelState(specs, list(values), {}, [effect], 1.0)
+
+    mu_c = by_id["noback_stribeck"].params[0].neutral
+    assert pipeline.still_collapsed(state("gear_backlash", 0.013), "gear_backlash")
+    assert not pipeline.still_collapsed(state("gear_backlash", 1.0), "gear_backlash")
+    assert pipeline.still_collapsed(state("noback_stribeck", mu_c + 4e-6, 200.0), "noback_stribeck")
+    assert not pipeline.still_collapsed(state("noback_stribeck", 2.0 * mu_c, 200.0), "noback_stribeck")
+    assert not pipeline.still_collapsed(state("gear_backlash", 0.013), "load_path_backlash")

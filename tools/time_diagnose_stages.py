@@ -27,7 +27,8 @@ from thsa_verify.model.params import resolve  # noqa: E402
 from thsa_verify.verification.diagnosis import fitting, pipeline  # noqa: E402
 from thsa_verify.verification.diagnosis.data import read_measured  # noqa: E402
 
-STAGES = ("calibrate", "polish", "select", "evaluate_step", "refine_selected", "confirm", "centre_on_profile",
+STAGES = ("calibrate", "polish", "select", "evaluate_step", "refine_selected", "without_refitted", "grid_profile",
+          "confirm", "centre_on_profile",
           "profile_interval", "model_form_shifts", "_heldout_many", "_calibration_table")
 MAPS = ("gn_many", "refit_many", "refine_many", "profile_many", "candidates_many", "simulated_cv_many",
         "simulated_folds_many", "jacobian_many", "predict_many")
@@ -39,8 +40,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--record", type=int, required=True, help="the record's number in the bench's output (1-based)")
     ap.add_argument("--duration", type=float, default=25.0)
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--per-effect", type=int, default=5, help="the bench's --per-effect (its plan numbers the records)")
+    ap.add_argument("--nulls", type=int, default=20, help="the bench's --nulls")
     args = ap.parse_args(argv)
-    todo = bench.plan(5, 20)
+    todo = bench.plan(args.per_effect, args.nulls)
     if not 1 <= args.record <= len(todo):
         ap.error(f"--record: 1..{len(todo)}")
     i = args.record - 1

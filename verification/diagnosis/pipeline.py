@@ -357,12 +357,27 @@ COLLAPSE_SHARE = 0.05   # of its range: an effect's size fitted this close to it
 COLLAPSE_MIN_BIC = 100.0
 
 
+def _size_at_neutral(specs, values: dict, effect: str) -> bool:
+    """``effect``'s first parameter (its size) in ``values`` within COLLAPSE_SHARE of its range of the no-effect value."""
+    p0 = next((p for p in specs if p.effect == effect), None)
+    if p0 is None or p0.neutral is None or p0.name not in values:
+        return False
+    return abs(values[p0.name] - p0.neutral) <= COLLAPSE_SHARE * p0.span
+
+
 def _at_neutral(v: D.Verdict) -> bool:
     """The verdict's first own parameter (its size) fitted within COLLAPSE_SHARE of its range of the no-effect value."""
-    p0 = next((p for p in v.specs if p.effect == v.candidate.id), None)
-    if p0 is None or p0.neutral is None or p0.name not in v.parameters:
-        return False
-    return abs(v.parameters[p0.name] - p0.neutral) <= COLLAPSE_SHARE * p0.span
+    return _size_at_neutral(v.specs, v.parameters, v.candidate.id)
+
+
+def still_collapsed(state: ModelState, effect: str) -> bool:
+    """A collapsed candidate's restart in its own range (grid_profile) that ended at its no-effect value again:
+    started at every grid point of its range with the calibration fitted afresh, its best fit is the effect
+    vanishing, so the record holds it at no size in its range and the rescue stops there (seed 10300's null
+    record 8: a Stribeck rise and a gear backlash collapsed at BIC gains > 100, both back at mu_s = mu_c and
+    0.013 deg after the restart; refining and selecting them again cost 100 of the record's 234 s)."""
+    values = {p.name: float(t) for p, t in zip(state.specs, state.theta) if p.effect == effect}
+    return _size_at_neutral(state.specs, values, effect)
 
 
 def rescues(verdicts: list) -> list:
@@ -388,11 +403,20 @@ def without_refitted(eng: Engine, noise: NoiseModel, refined: ModelState, effect
     return polish(eng, noise, st, POLISH_NFEV)
 
 
+GRID_PROFILE_STARTS = 1
+# The calibration at each grid point of a collapsed candidate is fitted from the file's values only, not also
+# from the spread point of the box as the ladder's is: the grid already spreads the starts over the effect's
+# range, and each start is one robust calibration per point (seed 10300's null record 8: two collapsed
+# candidates' restarts 111 s with two starts, 59 s with one; seed 10100 record 2's load-path backlash, the
+# collapsed cause the restart exists for, is named from one start: the slow regression test).
+
+
 def grid_profile(eng: Engine, noise: NoiseModel, cal: Calibration, sel: ModelState) -> ModelState:
     """A collapsed candidate (``sel``: its step-1 joint fit) restarted in its own range: its first parameter set to
     each point of its diagnosis grid (candidates.Candidate.grid_points' values) away from its bounds and from the
-    no-effect value, the calibration fitted afresh at each (robust, from its own starts), the best LADDER_REFITS
-    refitted jointly; the lowest SSR of those and ``sel``."""
+    no-effect value, the calibration fitted afresh at each (robust, from the file's values: GRID_PROFILE_STARTS),
+    the best LADDER_REFITS refitted jointly; the lowest SSR of those and ``sel``. A result still at the no-effect
+    value (still_collapsed) ends the candidate's rescue."""
     cal_specs = [p for p in sel.specs if p.effect == CAL]
     own = [(p, v) for p, v in zip(sel.specs, sel.theta) if p.effect != CAL]
     if not own or not cal_specs:
@@ -402,7 +426,7 @@ def grid_profile(eng: Engine, noise: NoiseModel, cal: Calibration, sel: ModelSta
     values = sorted({float(x) for x in (p0.grid[::2] if len(own) == 1 and len(p0.grid) > 8 else p0.grid)
                      if lo <= x <= hi and not _past_neutral(p0, 0.5 * (lo + hi), x)})
     points = [[x] + [w for _q, w in own[1:]] for x in values]
-    runs = _profile_runs(eng, noise, cal, cal_specs, own, points)
+    runs = _profile_runs(eng, noise, cal, cal_specs, own, points, GRID_PROFILE_STARTS)
     if not runs:
         return sel
     specs, (fit, J) = min(runs, key=lambda r: r[1][0].ssr)
@@ -487,12 +511,13 @@ def _ladder_runs(eng: Engine, noise: NoiseModel, cal: Calibration, cal_specs: li
     return _profile_runs(eng, noise, cal, cal_specs, own, points)
 
 
-def _profile_runs(eng: Engine, noise: NoiseModel, cal: Calibration, cal_specs: list, own: list, points: list) -> list:
+def _profile_runs(eng: Engine, noise: NoiseModel, cal: Calibration, cal_specs: list, own: list, points: list,
+                  n_starts: int = CAL_STARTS) -> list:
     """The own parameters held at each of ``points`` (lists in ``own``'s order), the calibration fitted afresh
-    there from its own starts, the best LADDER_REFITS points refitted jointly. [(specs, (fit, J))]."""
+    there from its first ``n_starts`` own starts, the best LADDER_REFITS points refitted jointly. [(specs, (fit, J))]."""
     own_specs = [p for p, _ in own]
     keys = [e.key for e in cal.fitted]
-    starts = [[s[keys.index(p.name)] for p in cal_specs] for s in _spread_starts(cal, CAL_STARTS)]
+    starts = [[s[keys.index(p.name)] for p in cal_specs] for s in _spread_starts(cal, n_starts)]
     if not points:
         return []
     tasks = [(noise, cal_specs, assignment_from(own_specs, vals), starts, None, CAL_NFEV, False) for vals in points]
@@ -1021,7 +1046,7 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
             # the selection run again from that calibration, the candidate also started from its refined value
             # and from the refined joint fit as a whole (evaluate_step's joint_starts: linearised from the
             # calibration without it, a collapsed candidate collapses again); a collapsed candidate (collapsed())
-            # first restarted in its own range (grid_profile)
+            # first restarted in its own range (grid_profile), and not rescued when that restart collapses again
             # The model without the effect that the rescue compares with is the better (lower SSR) of the first
             # calibration and the refined one less the effect, re-polished as the first was: the refined
             # calibration was fitted with the effect in, and less it, a few iterations from there could leave
@@ -1034,6 +1059,8 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
                 sel = _state_from(v, [cid])
                 if id(v) in collapsed_ids:
                     sel = grid_profile(eng, noise, cal, sel)
+                    if still_collapsed(sel, cid):
+                        continue
                 refined = refine_selected(eng, noise, cal, state, sel)
                 ref = min([state0, polish(eng, noise, _without(refined, cid), POLISH_NFEV),
                            without_refitted(eng, noise, refined, cid)], key=lambda st: st.ssr)
