@@ -250,9 +250,11 @@ def test_a_load_path_backlash_whose_fit_collapsed_into_the_calibration_is_restar
 
 
 def test_a_collapsed_candidates_restart_that_ends_at_its_no_effect_value_ends_its_rescue():
-    """pipeline.still_collapsed: the restart's result judged on the effect's size, within 5 % of its range of the
-    no-effect value (gear backlash 0 deg over 0-5 deg; the Stribeck rise's mu_s at the kinetic mu_c), not on its
-    second parameter (omega_st has no no-effect value)."""
+    """pipeline.still_collapsed: the restart's result judged on the effect's size, within decision.BOUND_MARGIN
+    (1 %) of its range of the no-effect value (gear backlash 0 deg over 0-5 deg; the Stribeck rise's mu_s at the
+    kinetic mu_c, 4.5e-3 m in Table 2), not on its second parameter (omega_st has no no-effect value); a small
+    size that is not the effect vanishing (a load-path backlash at 0.084 mm, 4 % of its 0-2 mm range) goes on to
+    be refined."""
     from thsa_verify.model.params import resolve
     from thsa_verify.verification.diagnosis import pipeline
     from thsa_verify.verification.diagnosis.candidates import candidates
@@ -263,9 +265,12 @@ def test_a_collapsed_candidates_restart_that_ends_at_its_no_effect_value_ends_it
         specs = list(by_id[effect].params)
         return pipeline.ModelState(specs, list(values), {}, [effect], 1.0)
 
-    mu_c = by_id["noback_stribeck"].params[0].neutral
+    mu_c = 4.5e-3   # model/parameters/full.yaml noback.mu_c (Table 2)
     assert pipeline.still_collapsed(state("gear_backlash", 0.013), "gear_backlash")
     assert not pipeline.still_collapsed(state("gear_backlash", 1.0), "gear_backlash")
     assert pipeline.still_collapsed(state("noback_stribeck", mu_c + 4e-6, 200.0), "noback_stribeck")
     assert not pipeline.still_collapsed(state("noback_stribeck", 2.0 * mu_c, 200.0), "noback_stribeck")
+    assert not pipeline.still_collapsed(state("noback_stribeck", 0.5 * mu_c, 200.0), "noback_stribeck")
+    assert not pipeline.still_collapsed(state("load_path_backlash", 0.084), "load_path_backlash")
+    assert pipeline.still_collapsed(state("load_path_backlash", 0.0085), "load_path_backlash")
     assert not pipeline.still_collapsed(state("gear_backlash", 0.013), "load_path_backlash")

@@ -31,7 +31,8 @@ refinement after seed 1000's record 22, the screw-nut friction's slow-motion win
 (the model-form allowance's step and delay variants), 9800 and 9900 (the load replayed low-passed, after 9900's
 null records 8 and 9; the final re-test's joint start, after 9800's records 12, 22, 32 and 42), 10000 (measured
 with the load low-passed before the mesh damping was calibrated, after the lumped rig's clearance record, not a
-drawn one), 10100 (the mesh damping's range and the collapsed candidates' rescue, after its records 2 and 3);
+drawn one), 10100 (the mesh damping's range and the collapsed candidates' rescue, after its records 2 and 3),
+10300 (a collapsed candidate's rescue stopped when its restart collapses again, after its null record 8);
 quote the figures of a seed that was not among them.
 Records are diagnosed one after another, each with --jobs processes. The machine is shared: wall
 times measured while others work are pessimistic; the load average is printed.
@@ -137,7 +138,7 @@ def main(argv=None) -> int:
     todo = plan(args.per_effect, args.nulls, list(LUMPED_HIDDEN) if args.rig == "lumped" else None)
     if args.records is not None:
         todo = todo[:args.records]
-    hits = n_eff = false = n_null = covered = n_cov = rescues = null_rescues = 0
+    hits = n_eff = false = n_null = covered = n_cov = rescues = null_rescues = n_restarts = n_stopped = null_restarts = 0
     walls, widths, held_null = [], [], []
     cal_cov: dict[str, list[bool]] = {}
     cal_cov_local: dict[str, list[bool]] = {}
@@ -182,9 +183,14 @@ def main(argv=None) -> int:
                               f"local [{row['interval_local'][0]:.5g}, {row['interval_local'][1]:.5g}]  "
                               f"allowance {row.get('allowance', float('nan')):.3g} {row['unit']}", flush=True)
         named = [v for v in dg.causes]
-        rescued = dg.timing["near_misses_refined"]   # rescues refined and selected again (pipeline.rescues: near misses, collapsed)
+        rescued = dg.timing["rescues_refined"]   # rescues refined and selected again (pipeline.rescues: near misses, collapsed)
+        restarts = dg.timing["collapsed_restarts"]   # collapsed candidates restarted in their own range (grid_profile)
+        stopped = dg.timing["collapsed_stopped"]     # ... of which the restart collapsed again: not refined
         rescues += rescued
         null_rescues += rescued if hidden is None else 0
+        n_restarts += restarts
+        n_stopped += stopped
+        null_restarts += restarts if hidden is None else 0
         if hidden is None:
             n_null += 1
             false += bool(named)
@@ -212,7 +218,8 @@ def main(argv=None) -> int:
             ivs = {k: [float(f"{x:.5g}") for x in mine.intervals[k]] for k in scored} if mine else None
             line = (f"{hidden} {dict((k, values[k]) for k in scored)}: {'HIT' if ok else 'miss'}; named "
                     f"{[v.candidate.id for v in named] or 'nothing'}; fitted {got} {ivs}; covers {cov}")
-        print(f"[{i + 1:2d}/{len(todo)}] {wall:6.1f} s  {line}{f'  ({rescued} near miss(es) refined)' if rescued else ''}"
+        print(f"[{i + 1:2d}/{len(todo)}] {wall:6.1f} s  {line}{f'  ({rescued} rescue(s) refined)' if rescued else ''}"
+              f"{f'  ({restarts} collapsed restart(s), {stopped} collapsed again)' if restarts else ''}"
               f"{f'  calibration at the edge: {edge}' if edge else ''}", flush=True)
         if args.show_calibration and hidden is not None and mine is not None:
             for k in scored:   # how the hidden effect's interval is made: the profile and the allowance's parts
@@ -229,7 +236,8 @@ def main(argv=None) -> int:
           f"{false}/{n_null} (target <= {TARGETS['false']} in 20); coverage {covered}/{n_cov} = {coverage:.0%} "
           f"(target >= {TARGETS['coverage']:.0%}), median relative half-width {half:.1%}; wall per record mean {np.mean(walls):.1f} s, max {worst:.1f} s "
           f"(target <= {TARGETS['wall']:.0f} s for 25 s); load average {os.getloadavg()[0]:.1f}")
-    print(f"near misses refined: {rescues} ({null_rescues} on nulls)")
+    print(f"rescues refined and selected again: {rescues} ({null_rescues} on nulls); collapsed candidates restarted "
+          f"in their own range: {n_restarts} ({null_restarts} on nulls), {n_stopped} of them collapsed again")
     print(f"records with a calibration at the edge of its declared range: {n_edge}/{len(walls)}"
           + (" (" + ", ".join(f"{k} {v}" for k, v in sorted(at_edge.items())) + ")" if at_edge else ""))
     if cal_cov:

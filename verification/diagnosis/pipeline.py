@@ -352,32 +352,37 @@ def collapsed(verdicts: list) -> list:
 COLLAPSE_SHARE = 0.05   # of its range: an effect's size fitted this close to its no-effect value has collapsed
 # A collapsed candidate's gain comes mostly from its joint calibration step, so a small one is what every record
 # shows (seed 10000's null record 9: gear backlash 6.4 at 0.0036 deg, in its own windows), and the restart costs
-# a null record 50-60 s (two processes); the collapsed load-path backlash above gained 479. 100: ten times the
+# a null record 20-40 s a candidate (two processes, GRID_PROFILE_STARTS); the collapsed load-path backlash above
+# gained 479. 100: ten times the
 # "very strong" evidence of a BIC difference of 10 (Kass and Raftery 1995).
 COLLAPSE_MIN_BIC = 100.0
 
 
-def _size_at_neutral(specs, values: dict, effect: str) -> bool:
-    """``effect``'s first parameter (its size) in ``values`` within COLLAPSE_SHARE of its range of the no-effect value."""
+def _size_at_neutral(specs, values: dict, effect: str, share: float) -> bool:
+    """``effect``'s first parameter (its size) in ``values`` within ``share`` of its range of the no-effect value."""
     p0 = next((p for p in specs if p.effect == effect), None)
     if p0 is None or p0.neutral is None or p0.name not in values:
         return False
-    return abs(values[p0.name] - p0.neutral) <= COLLAPSE_SHARE * p0.span
+    return abs(values[p0.name] - p0.neutral) <= share * p0.span
 
 
 def _at_neutral(v: D.Verdict) -> bool:
     """The verdict's first own parameter (its size) fitted within COLLAPSE_SHARE of its range of the no-effect value."""
-    return _size_at_neutral(v.specs, v.parameters, v.candidate.id)
+    return _size_at_neutral(v.specs, v.parameters, v.candidate.id, COLLAPSE_SHARE)
 
 
 def still_collapsed(state: ModelState, effect: str) -> bool:
-    """A collapsed candidate's restart in its own range (grid_profile) that ended at its no-effect value again:
-    started at every grid point of its range with the calibration fitted afresh, its best fit is the effect
-    vanishing, so the record holds it at no size in its range and the rescue stops there (seed 10300's null
-    record 8: a Stribeck rise and a gear backlash collapsed at BIC gains > 100, both back at mu_s = mu_c and
-    0.013 deg after the restart; refining and selecting them again cost 100 of the record's 234 s)."""
+    """A collapsed candidate's restart in its own range (grid_profile) that ended at its no-effect value again,
+    within decision.BOUND_MARGIN of its range (the margin within which a fit counts as at its bound; stricter
+    than collapsed()'s COLLAPSE_SHARE, so that a small size the refinement's ladder can still grow, e.g. a 0.518 mm
+    load-path backlash once fitted at 0.084 mm, 4 % of its range, goes on to be refined): started at every grid
+    point of its range with the calibration fitted afresh, its best fit is the effect vanishing, so the record
+    holds it at no size in its range and the rescue stops there. Also when no grid point's fit beat the collapsed
+    one (grid_profile returns it). Seed 10300's null record 8: a Stribeck rise and a gear backlash collapsed at
+    BIC gains > 100, back at mu_s = mu_c + 4e-6 and 0.013 deg after the restart; refining and selecting them
+    again had cost 100 of the record's 234 s."""
     values = {p.name: float(t) for p, t in zip(state.specs, state.theta) if p.effect == effect}
-    return _size_at_neutral(state.specs, values, effect)
+    return _size_at_neutral(state.specs, values, effect, D.BOUND_MARGIN)
 
 
 def rescues(verdicts: list) -> list:
@@ -1039,7 +1044,7 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
         state0 = polish(eng, noise, state, POLISH_NFEV)
         t_cal = time.perf_counter()
         verdicts, causes, final = select(eng, noise, cands, state0, seed, wins, n_rep)
-        rescues_tried = 0
+        rescues_tried = restarted = stopped = 0
         reference = state0   # the model without any effect a rescued cause is re-tested against (confirm)
         if not causes:
             # near misses: refined as a selected cause would be (calibration re-fitted with the effect in), then
@@ -1047,20 +1052,22 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
             # and from the refined joint fit as a whole (evaluate_step's joint_starts: linearised from the
             # calibration without it, a collapsed candidate collapses again); a collapsed candidate (collapsed())
             # first restarted in its own range (grid_profile), and not rescued when that restart collapses again
-            # The model without the effect that the rescue compares with is the better (lower SSR) of the first
+            # (still_collapsed). The model without the effect that the rescue compares with is the better (lower SSR) of the first
             # calibration and the refined one less the effect, re-polished as the first was: the refined
             # calibration was fitted with the effect in, and less it, a few iterations from there could leave
             # it worse than the no-effect hypothesis can be, which would inflate the candidate's BIC and CV gains.
             # The no-effect side also gets the calibration fitted afresh from the refined one (without_refitted).
             collapsed_ids = {id(w) for w in collapsed(verdicts)}
             for v in rescues(verdicts):
-                rescues_tried += 1
                 cid = v.candidate.id
                 sel = _state_from(v, [cid])
                 if id(v) in collapsed_ids:
+                    restarted += 1
                     sel = grid_profile(eng, noise, cal, sel)
                     if still_collapsed(sel, cid):
+                        stopped += 1
                         continue
+                rescues_tried += 1
                 refined = refine_selected(eng, noise, cal, state, sel)
                 ref = min([state0, polish(eng, noise, _without(refined, cid), POLISH_NFEV),
                            without_refitted(eng, noise, refined, cid)], key=lambda st: st.ssr)
@@ -1148,7 +1155,7 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
               "baseline": base_pred, "calibrated": cal_pred, "extended": ext_pred}
     timing = {"wall_s": round(time.perf_counter() - t_start, 3), "calibration_s": round(t_cal - t_start, 3),
               "selection_s": round(t_sel - t_cal, 3), "simulations": n_sims, "jobs": eng.jobs,
-              "near_misses_refined": rescues_tried}
+              "rescues_refined": rescues_tried, "collapsed_restarts": restarted, "collapsed_stopped": stopped}
     return Diagnosis(measured, base, cal, noise, verdicts, causes, final, state0, gain, discrepancy, series, timing,
                      verdict, cal_table, load_bw)
 
