@@ -440,7 +440,8 @@ def grid_profile(eng: Engine, noise: NoiseModel, cal: Calibration, sel: ModelSta
     return ModelState(list(specs), list(fit.theta), fit.beta, list(sel.members), fit.ssr, J)
 
 
-def refine_selected(eng: Engine, noise: NoiseModel, cal: Calibration, robust: ModelState, sel: ModelState) -> ModelState:
+def refine_selected(eng: Engine, noise: NoiseModel, cal: Calibration, robust: ModelState, sel: ModelState,
+                    restarts: bool = True, ladder_starts: int = CAL_STARTS) -> ModelState:
     """The selected model refined jointly (calibration and effects) before its final re-test.
 
     The calibration was fitted without the effect, and the selection moved it by linearised steps only:
@@ -451,20 +452,35 @@ def refine_selected(eng: Engine, noise: NoiseModel, cal: Calibration, robust: Mo
     calibration's own starts (the file's values, a spread point of the box) with the effects' parameters
     line-searched there afresh (fitting.refit_from_start); and a ladder of each effect parameter's value
     (x0.5 .. x2; none at or past the no-effect value), the calibration re-fitted in full at each point, the
-    best two refitted jointly."""
+    best two refitted jointly.
+
+    ``restarts`` False leaves out the calibration's own restarts, ``ladder_starts`` is how many of its starts
+    the ladder's calibrations are fitted from. A rescue (diagnose: a near miss or a collapsed candidate
+    refined before its second selection) needs a calibration fitted with the effect in, not the effect's
+    final value: no restarts, the ladder from the file's values only (RESCUE_LADDER_STARTS). A rescued
+    cause's final refinement has no restarts either: its calibration was fitted afresh at the rescue (the
+    ladder, without_refitted). Measured (the SSR of each run, scratch log; the restarts won none of them):
+    seed 1000's record 22, the near miss the rescue exists for: at the rescue the ladder won by 4x (82.7 k
+    against the restarts' 322 k and the gn starts' 684 k; 95.6 k from one start), at the final refinement the
+    gn start (64.1 k, restarts 85.2 k); seed 10400's record 3 (gear backlash 2.339 deg): the ladder both times
+    (111.0 k, restarts 111.7 k; 45.8 k, restarts 46.9 k). The two cut that record from 233 s to ~190 s."""
     names = [q.name for q in robust.specs]
     alt = [robust.theta[names.index(p.name)] if p.effect == CAL and p.name in names else v
            for p, v in zip(sel.specs, sel.theta)]
     cal_specs = [p for p in sel.specs if p.effect == CAL]
     own = [(p, v) for p, v in zip(sel.specs, sel.theta) if p.effect != CAL]
     keys = [e.key for e in cal.fitted]
-    restarts = [(noise, cal_specs, [s[keys.index(p.name)] for p in cal_specs], [p for p, _ in own], [v for _, v in own],
-                 FINAL_LM) for s in _spread_starts(cal, CAL_STARTS)]
+    starts = [(noise, cal_specs, [s[keys.index(p.name)] for p in cal_specs], [p for p, _ in own], [v for _, v in own],
+               FINAL_LM) for s in _spread_starts(cal, CAL_STARTS)]
     runs = [(sel.specs, r) for r in eng.gn_many([(noise, sel.specs, sel.theta, FINAL_LM), (noise, sel.specs, alt, FINAL_LM)])]
-    runs += [(cal_specs + [p for p, _ in own], r) for r in eng.refit_many(restarts)]
-    runs += _ladder_runs(eng, noise, cal, cal_specs, own)
+    if restarts:
+        runs += [(cal_specs + [p for p, _ in own], r) for r in eng.refit_many(starts)]
+    runs += _ladder_runs(eng, noise, cal, cal_specs, own, ladder_starts)
     specs, (fit, J) = min(runs, key=lambda r: r[1][0].ssr)
     return ModelState(list(specs), list(fit.theta), fit.beta, list(sel.members), fit.ssr, J)
+
+
+RESCUE_LADDER_STARTS = 1   # a rescue's ladder fits the calibration at each point from the file's values (refine_selected)
 
 
 # Factors applied to each selected effect parameter for a nonlinear profile with the calibration re-fitted
@@ -492,7 +508,8 @@ def _past_neutral(p, v: float, x: float) -> bool:
     return (x - p.neutral) * (v - p.neutral) <= 0.0 or abs(x - p.neutral) <= D.BOUND_MARGIN * p.span
 
 
-def _ladder_runs(eng: Engine, noise: NoiseModel, cal: Calibration, cal_specs: list, own: list) -> list:
+def _ladder_runs(eng: Engine, noise: NoiseModel, cal: Calibration, cal_specs: list, own: list,
+                 n_starts: int = CAL_STARTS) -> list:
     """Each own parameter of the selected model set to LADDER multiples of its value (the others held),
     the calibration fitted afresh there (robust, from its own starts: calibrate()); the best points
     then refitted jointly (fitting.refit_from_start: own parameters line-searched, then
@@ -513,7 +530,7 @@ def _ladder_runs(eng: Engine, noise: NoiseModel, cal: Calibration, cal_specs: li
                 continue
             vals = [x if i == k else w for i, (_q, w) in enumerate(own)]
             points.append(vals)
-    return _profile_runs(eng, noise, cal, cal_specs, own, points)
+    return _profile_runs(eng, noise, cal, cal_specs, own, points, n_starts)
 
 
 def _profile_runs(eng: Engine, noise: NoiseModel, cal: Calibration, cal_specs: list, own: list, points: list,
@@ -1045,6 +1062,7 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
         t_cal = time.perf_counter()
         verdicts, causes, final = select(eng, noise, cands, state0, seed, wins, n_rep)
         rescues_tried = restarted = stopped = 0
+        rescued = False
         reference = state0   # the model without any effect a rescued cause is re-tested against (confirm)
         if not causes:
             # near misses: refined as a selected cause would be (calibration re-fitted with the effect in), then
@@ -1068,7 +1086,7 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
                         stopped += 1
                         continue
                 rescues_tried += 1
-                refined = refine_selected(eng, noise, cal, state, sel)
+                refined = refine_selected(eng, noise, cal, state, sel, restarts=False, ladder_starts=RESCUE_LADDER_STARTS)
                 ref = min([state0, polish(eng, noise, _without(refined, cid), POLISH_NFEV),
                            without_refitted(eng, noise, refined, cid)], key=lambda st: st.ssr)
                 again, causes, final = select(eng, noise, cands, ref, seed, wins, n_rep,
@@ -1079,12 +1097,13 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
                 if causes:
                     verdicts = verdicts + again
                     reference = ref
+                    rescued = True
                     break
             else:
                 final = state0
         final_noise = noise
         if causes:
-            final = refine_selected(eng, noise, cal, state, final)
+            final = refine_selected(eng, noise, cal, state, final, restarts=not rescued)
             checks, causes, final, final_noise = confirm(eng, cands, causes, final, seed, wins, n_rep, reference)
             verdicts.extend(checks)
         # final values and profile intervals of the named causes, widened by the model-form allowance: the
