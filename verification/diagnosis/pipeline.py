@@ -353,8 +353,7 @@ COLLAPSE_SHARE = 0.05   # of its range: an effect's size fitted this close to it
 # A collapsed candidate's gain comes mostly from its joint calibration step, so a small one is what every record
 # shows (seed 10000's null record 9: gear backlash 6.4 at 0.0036 deg, in its own windows), and the restart costs
 # a null record 20-40 s a candidate (two processes, GRID_PROFILE_STARTS); the collapsed load-path backlash above
-# gained 479. 100: ten times the
-# "very strong" evidence of a BIC difference of 10 (Kass and Raftery 1995).
+# gained 479. 100: ten times the "very strong" evidence of a BIC difference of 10 (Kass and Raftery 1995).
 COLLAPSE_MIN_BIC = 100.0
 
 
@@ -463,17 +462,18 @@ def refine_selected(eng: Engine, noise: NoiseModel, cal: Calibration, robust: Mo
     seed 1000's record 22, the near miss the rescue exists for: at the rescue the ladder won by 4x (82.7 k
     against the restarts' 322 k and the gn starts' 684 k; 95.6 k from one start), at the final refinement the
     gn start (64.1 k, restarts 85.2 k); seed 10400's record 3 (gear backlash 2.339 deg): the ladder both times
-    (111.0 k, restarts 111.7 k; 45.8 k, restarts 46.9 k). The two cut that record from 233 s to ~190 s."""
+    (111.0 k, restarts 111.7 k; 45.8 k, restarts 46.9 k). The rescue's cut took that record from 233 s to
+    200 s (the final refinement's cut, 13 s of restarts there, not timed on its own)."""
     names = [q.name for q in robust.specs]
     alt = [robust.theta[names.index(p.name)] if p.effect == CAL and p.name in names else v
            for p, v in zip(sel.specs, sel.theta)]
     cal_specs = [p for p in sel.specs if p.effect == CAL]
     own = [(p, v) for p, v in zip(sel.specs, sel.theta) if p.effect != CAL]
     keys = [e.key for e in cal.fitted]
-    starts = [(noise, cal_specs, [s[keys.index(p.name)] for p in cal_specs], [p for p, _ in own], [v for _, v in own],
-               FINAL_LM) for s in _spread_starts(cal, CAL_STARTS)]
     runs = [(sel.specs, r) for r in eng.gn_many([(noise, sel.specs, sel.theta, FINAL_LM), (noise, sel.specs, alt, FINAL_LM)])]
     if restarts:
+        starts = [(noise, cal_specs, [s[keys.index(p.name)] for p in cal_specs], [p for p, _ in own],
+                   [v for _, v in own], FINAL_LM) for s in _spread_starts(cal, CAL_STARTS)]
         runs += [(cal_specs + [p for p, _ in own], r) for r in eng.refit_many(starts)]
     runs += _ladder_runs(eng, noise, cal, cal_specs, own, ladder_starts)
     specs, (fit, J) = min(runs, key=lambda r: r[1][0].ssr)
@@ -1070,9 +1070,9 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
             # and from the refined joint fit as a whole (evaluate_step's joint_starts: linearised from the
             # calibration without it, a collapsed candidate collapses again); a collapsed candidate (collapsed())
             # first restarted in its own range (grid_profile), and not rescued when that restart collapses again
-            # (still_collapsed). The model without the effect that the rescue compares with is the better (lower SSR) of the first
-            # calibration and the refined one less the effect, re-polished as the first was: the refined
-            # calibration was fitted with the effect in, and less it, a few iterations from there could leave
+            # (still_collapsed). The model without the effect that the rescue compares with is the better (lower
+            # SSR) of the first calibration and the refined one less the effect, re-polished as the first was: the
+            # refined calibration was fitted with the effect in, and less it, a few iterations from there could leave
             # it worse than the no-effect hypothesis can be, which would inflate the candidate's BIC and CV gains.
             # The no-effect side also gets the calibration fitted afresh from the refined one (without_refitted).
             collapsed_ids = {id(w) for w in collapsed(verdicts)}
