@@ -440,41 +440,37 @@ def grid_profile(eng: Engine, noise: NoiseModel, cal: Calibration, sel: ModelSta
 
 
 def refine_selected(eng: Engine, noise: NoiseModel, cal: Calibration, robust: ModelState, sel: ModelState,
-                    restarts: bool = True, ladder_starts: int = CAL_STARTS) -> ModelState:
+                    ladder_starts: int = CAL_STARTS) -> ModelState:
     """The selected model refined jointly (calibration and effects) before its final re-test.
 
     The calibration was fitted without the effect, and the selection moved it by linearised steps only:
     what it absorbed of the effect (delays, phase margin, efficiency against a clearance's delay) stays
-    absorbed. Levenberg-Marquardt from four starts, the lowest SSR wins: the selection's values; the
-    robust calibration (before the Gaussian polish, which a structural error can pull into a
-    compensating basin, e.g. efficiency against sensor gain) with the effects' values; and each of the
-    calibration's own starts (the file's values, a spread point of the box) with the effects' parameters
-    line-searched there afresh (fitting.refit_from_start); and a ladder of each effect parameter's value
-    (x0.5 .. x2; none at or past the no-effect value), the calibration re-fitted in full at each point, the
-    best two refitted jointly.
+    absorbed. Levenberg-Marquardt from two starts: the selection's values; the robust calibration (before
+    the Gaussian polish, which a structural error can pull into a compensating basin, e.g. efficiency
+    against sensor gain) with the effects' values; and a ladder of each effect's size (x0.5 .. x2; none at
+    or past the no-effect value), the calibration re-fitted in full at each point from its first
+    ``ladder_starts`` own starts, the best two refitted jointly. The lowest SSR wins.
 
-    ``restarts`` False leaves out the calibration's own restarts, ``ladder_starts`` is how many of its starts
-    the ladder's calibrations are fitted from. A rescue (diagnose: a near miss or a collapsed candidate
-    refined before its second selection) needs a calibration fitted with the effect in, not the effect's
-    final value: no restarts, the ladder from the file's values only (RESCUE_LADDER_STARTS). A rescued
-    cause's final refinement has no restarts either: its calibration was fitted afresh at the rescue (the
-    ladder, without_refitted). Measured (the SSR of each run, scratch log; the restarts won none of them):
-    seed 1000's record 22, the near miss the rescue exists for: at the rescue the ladder won by 4x (82.7 k
-    against the restarts' 322 k and the gn starts' 684 k; 95.6 k from one start), at the final refinement the
-    gn start (64.1 k, restarts 85.2 k); seed 10400's record 3 (gear backlash 2.339 deg): the ladder both times
-    (111.0 k, restarts 111.7 k; 45.8 k, restarts 46.9 k). The rescue's cut took that record from 233 s to
-    200 s (the final refinement's cut, 13 s of restarts there, not timed on its own)."""
+    A rescue (diagnose: a near miss or a collapsed candidate refined before its second selection) needs a
+    calibration fitted with the effect in, not the effect's final value: its ladder fits from the file's
+    values only (RESCUE_LADDER_STARTS).
+
+    No restarts of the calibration's own starts with the effect line-searched there (fitting.refit_from_start,
+    d081688's cure for a pawl clearance whose calibration had taken up its delay, before the ladder
+    existed): the ladder re-fits the calibration in full from those starts, and logging every run's SSR
+    (scratch) in 16 refinements, the restarts won none. Seed 10500's records 1-6 (one per effect) and its
+    five Stribeck records 6-46 at the final refinement: the gn starts won 4, the ladder 6; the restarts came
+    closest on record 36 (48 403 against the ladder's 48 372) and record 4 (52 577 against 52 573). The six
+    rescue refinements (seed 1000 record 22, seed 10100 record 2, seed 10400 record 3, rescue and final):
+    the ladder won by up to 4x (82.7 k against the restarts' 322 k). They cost a Stribeck record 17 s of its
+    177 s (seed 10500 record 46, tools/time_diagnose_stages.py, quiet machine), the dearest record of the
+    bench."""
     names = [q.name for q in robust.specs]
     alt = [robust.theta[names.index(p.name)] if p.effect == CAL and p.name in names else v
            for p, v in zip(sel.specs, sel.theta)]
     cal_specs = [p for p in sel.specs if p.effect == CAL]
     own = [(p, v) for p, v in zip(sel.specs, sel.theta) if p.effect != CAL]
-    keys = [e.key for e in cal.fitted]
     runs = [(sel.specs, r) for r in eng.gn_many([(noise, sel.specs, sel.theta, FINAL_LM), (noise, sel.specs, alt, FINAL_LM)])]
-    if restarts:
-        starts = [(noise, cal_specs, [s[keys.index(p.name)] for p in cal_specs], [p for p, _ in own],
-                   [v for _, v in own], FINAL_LM) for s in _spread_starts(cal, CAL_STARTS)]
-        runs += [(cal_specs + [p for p, _ in own], r) for r in eng.refit_many(starts)]
     runs += _ladder_runs(eng, noise, cal, cal_specs, own, ladder_starts)
     specs, (fit, J) = min(runs, key=lambda r: r[1][0].ssr)
     return ModelState(list(specs), list(fit.theta), fit.beta, list(sel.members), fit.ssr, J)
@@ -1062,7 +1058,6 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
         t_cal = time.perf_counter()
         verdicts, causes, final = select(eng, noise, cands, state0, seed, wins, n_rep)
         rescues_tried = restarted = stopped = 0
-        rescued = False
         reference = state0   # the model without any effect a rescued cause is re-tested against (confirm)
         if not causes:
             # near misses: refined as a selected cause would be (calibration re-fitted with the effect in), then
@@ -1086,7 +1081,7 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
                         stopped += 1
                         continue
                 rescues_tried += 1
-                refined = refine_selected(eng, noise, cal, state, sel, restarts=False, ladder_starts=RESCUE_LADDER_STARTS)
+                refined = refine_selected(eng, noise, cal, state, sel, ladder_starts=RESCUE_LADDER_STARTS)
                 ref = min([state0, polish(eng, noise, _without(refined, cid), POLISH_NFEV),
                            without_refitted(eng, noise, refined, cid)], key=lambda st: st.ssr)
                 again, causes, final = select(eng, noise, cands, ref, seed, wins, n_rep,
@@ -1097,13 +1092,12 @@ def diagnose(measured: Measured, base: Config, effects: list[str] | None = None,
                 if causes:
                     verdicts = verdicts + again
                     reference = ref
-                    rescued = True
                     break
             else:
                 final = state0
         final_noise = noise
         if causes:
-            final = refine_selected(eng, noise, cal, state, final, restarts=not rescued)
+            final = refine_selected(eng, noise, cal, state, final)
             checks, causes, final, final_noise = confirm(eng, cands, causes, final, seed, wins, n_rep, reference)
             verdicts.extend(checks)
         # final values and profile intervals of the named causes, widened by the model-form allowance: the
