@@ -3,8 +3,9 @@
 On the 5.2 record (one speed reversal under 29 kN) a pawl clearance delays the no-back's engagement
 once; a calibration fitted without the clearance takes up a third of that delay (command delay,
 phase margin, efficiency against the current-sensor gain), and local joint steps from there stayed
-in that basin (2.74 deg named for 4.0). The selected model is now re-fitted from the calibration's
-own starts with the effect in it (pipeline.refine_selected): the clearance and the file's
+in that basin (2.74 deg named for 4.0). The selected model is now refined with the calibration
+re-fitted in full with the effect in it (pipeline.refine_selected: a ladder of the clearance's
+size, the calibration fitted from its own starts at each point): the clearance and the file's
 calibration values come back. A 24.5 s record: about 2 min, so `slow` (the acceptance check
 `run-all diagnose` runs the same record).
 """

@@ -33,8 +33,9 @@ null records 8 and 9; the final re-test's joint start, after 9800's records 12, 
 with the load low-passed before the mesh damping was calibrated, after the lumped rig's clearance record, not a
 drawn one), 10100 (the mesh damping's range and the collapsed candidates' rescue, after its records 2 and 3),
 10300 (a collapsed candidate's rescue stopped when its restart collapses again, after its null record 8),
-10400 (a rescue's refinement without the calibration's restarts, after its record 3); quote the figures of a
-seed that was not among them.
+10400 (a rescue's refinement without the calibration's restarts, after its record 3), 10500 (no refinement
+restarts the calibration, after its records 1-6 and its Stribeck records); quote the figures of a seed that
+was not among them.
 Records are diagnosed one after another, each with --jobs processes. The machine is shared: wall
 times measured while others work are pessimistic; the load average is printed.
 """

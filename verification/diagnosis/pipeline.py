@@ -445,26 +445,27 @@ def refine_selected(eng: Engine, noise: NoiseModel, cal: Calibration, robust: Mo
 
     The calibration was fitted without the effect, and the selection moved it by linearised steps only:
     what it absorbed of the effect (delays, phase margin, efficiency against a clearance's delay) stays
-    absorbed. Levenberg-Marquardt from two starts: the selection's values; the robust calibration (before
-    the Gaussian polish, which a structural error can pull into a compensating basin, e.g. efficiency
-    against sensor gain) with the effects' values; and a ladder of each effect's size (x0.5 .. x2; none at
-    or past the no-effect value), the calibration re-fitted in full at each point from its first
-    ``ladder_starts`` own starts, the best two refitted jointly. The lowest SSR wins.
+    absorbed. The runs, the lowest SSR of which wins: Levenberg-Marquardt from the selection's values and from
+    the robust calibration (before the Gaussian polish, which a structural error can pull into a
+    compensating basin, e.g. efficiency against sensor gain) with the effects' values; and a ladder of each
+    effect's size (x0.5 .. x2; none at or past the no-effect value), the calibration re-fitted in full at
+    each point from its first ``ladder_starts`` own starts, the best two points refitted jointly
+    (fitting.refit_from_start: the effect line-searched, then Levenberg-Marquardt on everything).
 
     A rescue (diagnose: a near miss or a collapsed candidate refined before its second selection) needs a
     calibration fitted with the effect in, not the effect's final value: its ladder fits from the file's
     values only (RESCUE_LADDER_STARTS).
 
-    No restarts of the calibration's own starts with the effect line-searched there (fitting.refit_from_start,
-    d081688's cure for a pawl clearance whose calibration had taken up its delay, before the ladder
-    existed): the ladder re-fits the calibration in full from those starts, and logging every run's SSR
-    (scratch) in 16 refinements, the restarts won none. Seed 10500's records 1-6 (one per effect) and its
-    five Stribeck records 6-46 at the final refinement: the gn starts won 4, the ladder 6; the restarts came
-    closest on record 36 (48 403 against the ladder's 48 372) and record 4 (52 577 against 52 573). The six
-    rescue refinements (seed 1000 record 22, seed 10100 record 2, seed 10400 record 3, rescue and final):
-    the ladder won by up to 4x (82.7 k against the restarts' 322 k). They cost a Stribeck record 17 s of its
-    177 s (seed 10500 record 46, tools/time_diagnose_stages.py, quiet machine), the dearest record of the
-    bench."""
+    No restarts from the calibration's own starts with the effect line-searched there (d081688's cure for a
+    pawl clearance whose calibration had taken up its delay, from before the ladder): the ladder re-fits the
+    calibration in full from those starts. Logging every run's SSR (scratch) in 16 refinements, the
+    restarts won none. Seed 10500's final refinements of records 1-6 (one per effect) and of its Stribeck
+    records 16, 26, 36, 46: the gn starts won 3, the ladder 7; the restarts came closest on record 36
+    (48 403 against the ladder's 48 372) and record 4 (52 577 against 52 573). The six rescue records'
+    refinements (seed 1000 record 22, seed 10100 record 2, seed 10400 record 3; the rescue's and the
+    final): the ladder won each rescue's, by up to 4x (82.7 k against the restarts' 322 k), and seed 1000's
+    final one a gn start (64.1 k, restarts 85.2 k). The restarts cost seed 10500's record 46 (a Stribeck
+    rise, the bench's dearest record) 17 s of its 177 s (tools/time_diagnose_stages.py, quiet machine)."""
     names = [q.name for q in robust.specs]
     alt = [robust.theta[names.index(p.name)] if p.effect == CAL and p.name in names else v
            for p, v in zip(sel.specs, sel.theta)]
