@@ -34,8 +34,9 @@ with the load low-passed before the mesh damping was calibrated, after the lumpe
 drawn one), 10100 (the mesh damping's range and the collapsed candidates' rescue, after its records 2 and 3),
 10300 (a collapsed candidate's rescue stopped when its restart collapses again, after its null record 8),
 10400 (a rescue's refinement without the calibration's restarts, after its record 3), 10500 (no refinement
-restarts the calibration, after its records 1-6 and its Stribeck records); quote the figures of a seed that
-was not among them.
+restarts the calibration, after its records 1-6 and its Stribeck records), 10600 (measured on first, 50 records;
+then its load-path records judged a start read off the backlash's signature, not kept); quote the figures of a
+seed that was not among them.
 Records are diagnosed one after another, each with --jobs processes. The machine is shared: wall
 times measured while others work are pessimistic; the load average is printed.
 """
