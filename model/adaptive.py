@@ -116,6 +116,7 @@ from thsa_verify.model.drivetrain import (
     screw_axial, screw_nut, screw_rotation, upper_gimbal, write_row,
 )
 from thsa_verify.model.components.noback import pawl_lower, pawl_upper
+from thsa_verify.model.linear_implicit import implicit_step, work_array
 
 # Error coordinates: the states, except that where a force reads the difference of two large
 # coordinates the error is weighed on that difference (as model/ivp_reference.py integrates them):
@@ -186,6 +187,10 @@ DEFAULT_TOL = 1.0
 # it the error control lets such a mode ring at the tolerance's level: with 3e-4 s the held nut of
 # hold-tension-limit-load moves by 17 nm after 2 s, with 2e-4 s by 1e-13 mm (tests/test_solver.py).
 H_MAX = 2e-4      # s
+# Mechanics steps (integrate's ``mechanics``) and the largest step each takes: the kernel's plant step
+# (explicit springs: H_MAX) or model/linear_implicit.py (every spring and damper implicit; its steps are
+# bounded by the log rows they land on).
+MECHANICS: dict[str, float] = {"explicit": H_MAX, "implicit": 1.0}
 
 
 @njit(cache=True, inline="always")
@@ -380,6 +385,17 @@ def emcu_pass(p, ctl, fx, active, summ, events, cmd, load, faults, dt_log, k_nex
 
 
 @njit(cache=True, inline="always")
+def _mechanics(p, ctl, fx, s, m, fig, row, T_em_mean, F_L, implicit, W):
+    """One mechanics step of p.run.dt: the kernel's plant step, or with ``implicit`` the linearly implicit
+    one of model/linear_implicit.py; returns the mode bits."""
+    if implicit:
+        mode, _a, _b = implicit_step(p, ctl, fx, s, m, fig, T_em_mean, F_L, W)
+    else:
+        mode, _a, _b = plant_step(p, ctl, fx, s, m, fig, row, False, False, T_em_mean, F_L)
+    return mode
+
+
+@njit(cache=True, inline="always")
 def _copy_slot(Yf, M, a, b):
     Yf[b, :] = Yf[a, :]
     M[b].st_du = M[a].st_du; M[b].st_dl = M[a].st_dl; M[b].st_ru = M[a].st_ru; M[b].st_rl = M[a].st_rl
@@ -397,7 +413,7 @@ def _emcu_copy(ctl_b, fx_b, sum_b, acts, a, b):
 
 @njit(cache=True, error_model="numpy")
 def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max, atol, Ys, Yf, M, ctls, ctl_b, fxs, fx_b,
-                  sums, sum_b, acts, stats, mode_rejects, state_limits):
+                  sums, sum_b, acts, stats, mode_rejects, state_limits, implicit, W, one_pass, trace):
     """Integrate from state ``Ys[Y]`` over the kernel's ``n_steps`` steps of ``p.run.dt``, steps chosen by error.
 
     ``p`` is this run's own parameter record (its ``run.dt`` is rewritten step by step; on entry it is
@@ -463,7 +479,8 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
     quiet_until = np.full(N_MODES, -np.inf)      # a chattering mode is not located before this time
     window_start = np.full(N_MODES, -np.inf)     # rejections each mode caused since this time
     window_rejects = np.zeros(N_MODES)
-    mode_1 = 0; mode_2 = 0; k_mid = 0; k_end = 0; cur_1 = 0.0; cur_2 = 0.0
+    mode_1 = 0; mode_2 = 0; k_mid = 0; k_end = 0; cur_1 = 0.0; cur_2 = 0.0; q_cur2 = 0.0; q_load2 = 0.0
+    switch_mask = ~((1 << 14) | (1 << 15)) if implicit else -1
 
     while True:
         s = Ys[Y]
@@ -527,45 +544,73 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
             for j in range(N_DENSE):
                 V1[j] = V0[j] + acc[j] * h
                 P1[j] = P0[j] + h * V0[j] + 0.5 * acc[j] * h * h
-            c_t, q_cur, q_load, cur_b, _k = emcu_pass(p, ctl, fx, active, summary, events, cmd, load, faults, dt_log,
-                                                      k_next, t, tb, t, h, P0, V0, P1, V1, s.cur)
-            if c_t >= 0.0:
-                _emcu_copy(ctl_b, fx_b, sum_b, acts, SNAP, LIVE)
-                cut = c_t
-                stats[10] += 1.0
-                continue
-            _copy_slot(Yf, M, Y, BIG)
-            p.run.dt = h
-            mode_b, _a, _b = plant_step(p, ctl, fx, Ys[BIG], M[BIG], sums[FIG_BIG], log[scratch_row], False, False,
-                                        k_t * q_cur / h, q_load / h)
-            Ys[BIG].cur = cur_b
-            _emcu_copy(ctl_b, fx_b, sum_b, acts, SNAP, LIVE)
-            # ---- two half steps: EMCU on the full step's dense output
-            _dense_from(Ys[BIG], P1, V1)
-            c_t, q_cur, q_load, cur_1, k_mid = emcu_pass(p, ctl, fx, active, summary, events, cmd, load, faults,
-                                                         dt_log, k_next, t, tm, t, h, P0, V0, P1, V1, s.cur)
-            if c_t < 0.0:
+            if one_pass:
+                # one EMCU pass on the extrapolation, split at the midpoint: the full step and the half steps
+                # receive the same torque and load, each over its own span
+                c_t, q_cur, q_load, cur_1, k_mid = emcu_pass(p, ctl, fx, active, summary, events, cmd, load, faults,
+                                                             dt_log, k_next, t, tm, t, h, P0, V0, P1, V1, s.cur)
+                if c_t < 0.0:
+                    c_t, q_cur2, q_load2, cur_2, k_end = emcu_pass(p, ctl, fx, active, summary, events, cmd, load,
+                                                                   faults, dt_log, k_mid, tm, tb, t, h, P0, V0, P1,
+                                                                   V1, cur_1)
+                if c_t >= 0.0:
+                    _emcu_copy(ctl_b, fx_b, sum_b, acts, SNAP, LIVE)
+                    cut = c_t
+                    stats[10] += 1.0
+                    continue
+                _copy_slot(Yf, M, Y, BIG)
+                p.run.dt = h
+                mode_b = _mechanics(p, ctl, fx, Ys[BIG], M[BIG], sums[FIG_BIG], log[scratch_row],
+                                    k_t * (q_cur + q_cur2) / h, (q_load + q_load2) / h, implicit, W)
+                Ys[BIG].cur = cur_2
                 _copy_slot(Yf, M, Y, HALF)
                 p.run.dt = tm - t
-                mode_1, _a, _b = plant_step(p, ctl, fx, Ys[HALF], M[HALF], summary, log[scratch_row], False, False,
-                                            k_t * q_cur / (tm - t), q_load / (tm - t))
-                Ys[HALF].cur = cur_1
-                _dense_from(Ys[HALF], Pm, Vm)
-                c_t, q_cur, q_load, cur_2, k_end = emcu_pass(p, ctl, fx, active, summary, events, cmd, load, faults,
-                                                             dt_log, k_mid, tm, tb, tm, tb - tm, Pm, Vm, P1, V1, cur_1)
-            if c_t >= 0.0:
+                mode_1 = _mechanics(p, ctl, fx, Ys[HALF], M[HALF], summary, log[scratch_row], k_t * q_cur / (tm - t),
+                                    q_load / (tm - t), implicit, W)
+                p.run.dt = tb - tm
+                mode_2 = _mechanics(p, ctl, fx, Ys[HALF], M[HALF], summary, log[scratch_row],
+                                    k_t * q_cur2 / (tb - tm), q_load2 / (tb - tm), implicit, W)
+                Ys[HALF].cur = cur_2
+            else:
+                c_t, q_cur, q_load, cur_b, _k = emcu_pass(p, ctl, fx, active, summary, events, cmd, load, faults, dt_log,
+                                                          k_next, t, tb, t, h, P0, V0, P1, V1, s.cur)
+                if c_t >= 0.0:
+                    _emcu_copy(ctl_b, fx_b, sum_b, acts, SNAP, LIVE)
+                    cut = c_t
+                    stats[10] += 1.0
+                    continue
+                _copy_slot(Yf, M, Y, BIG)
+                p.run.dt = h
+                mode_b = _mechanics(p, ctl, fx, Ys[BIG], M[BIG], sums[FIG_BIG], log[scratch_row], k_t * q_cur / h,
+                                    q_load / h, implicit, W)
+                Ys[BIG].cur = cur_b
                 _emcu_copy(ctl_b, fx_b, sum_b, acts, SNAP, LIVE)
-                cut = c_t
-                stats[10] += 1.0
-                continue
-            p.run.dt = tb - tm
-            mode_2, _a, _b = plant_step(p, ctl, fx, Ys[HALF], M[HALF], summary, log[scratch_row], False, False,
-                                        k_t * q_cur / (tb - tm), q_load / (tb - tm))
-            Ys[HALF].cur = cur_2
+                # ---- two half steps: EMCU on the full step's dense output
+                _dense_from(Ys[BIG], P1, V1)
+                c_t, q_cur, q_load, cur_1, k_mid = emcu_pass(p, ctl, fx, active, summary, events, cmd, load, faults,
+                                                             dt_log, k_next, t, tm, t, h, P0, V0, P1, V1, s.cur)
+                if c_t < 0.0:
+                    _copy_slot(Yf, M, Y, HALF)
+                    p.run.dt = tm - t
+                    mode_1 = _mechanics(p, ctl, fx, Ys[HALF], M[HALF], summary, log[scratch_row], k_t * q_cur / (tm - t),
+                                        q_load / (tm - t), implicit, W)
+                    Ys[HALF].cur = cur_1
+                    _dense_from(Ys[HALF], Pm, Vm)
+                    c_t, q_cur, q_load, cur_2, k_end = emcu_pass(p, ctl, fx, active, summary, events, cmd, load, faults,
+                                                                 dt_log, k_mid, tm, tb, tm, tb - tm, Pm, Vm, P1, V1, cur_1)
+                if c_t >= 0.0:
+                    _emcu_copy(ctl_b, fx_b, sum_b, acts, SNAP, LIVE)
+                    cut = c_t
+                    stats[10] += 1.0
+                    continue
+                p.run.dt = tb - tm
+                mode_2 = _mechanics(p, ctl, fx, Ys[HALF], M[HALF], summary, log[scratch_row], k_t * q_cur / (tb - tm),
+                                    q_load / (tb - tm), implicit, W)
+                Ys[HALF].cur = cur_2
             stats[3] += 3.0
             # ---- switching points
             at_min = h < 1.5 * h_min * (1.0 + 1e-9)    # h_min, or the last sliver before a row (< 1.5 h_min)
-            diff = (mode_b ^ mode_1) | (mode_1 ^ mode_2)
+            diff = ((mode_b ^ mode_1) | (mode_1 ^ mode_2)) & switch_mask
             located = 0
             for b in range(N_MODES):
                 if (diff >> b) & 1:
@@ -596,6 +641,7 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
                         quiet_until[b] = t + T_CHATTER
                         stats[7] += 1.0
                     last_located[b] = t
+            worst = -1
             if switched:
                 stats[4] += 1.0
                 _copy_slot(Yf, M, HALF, Y)             # at the switch: the two half steps as they are
@@ -606,8 +652,11 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
                 worst = 0
                 error_coordinates(p, Yf, HALF, Ys[HALF], ec_half)
                 error_coordinates(p, Yf, BIG, Ys[BIG], ec_big)
+                n_acc = int(stats[0])
                 for j in range(Yf.shape[1]):
                     e = abs(ec_half[j] - ec_big[j]) / (tol * atol[j])
+                    if n_acc < trace.shape[0] and trace.shape[1] > 4 + j:
+                        trace[n_acc, 4 + j] = e
                     if e > err:
                         err = e
                         worst = j
@@ -623,8 +672,14 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
                 mh = M[HALF]
                 M[Y].st_du = mh.st_du; M[Y].st_dl = mh.st_dl; M[Y].st_ru = mh.st_ru
                 M[Y].st_rl = mh.st_rl; M[Y].st_br = mh.st_br; M[Y].tl_stuck = mh.tl_stuck
-                fac = 4.0 if err < 1e-4 else min(4.0, 0.9 / math.sqrt(err))
+                fac = 2.0 if err < 1e-4 else min(2.0, 0.9 / math.sqrt(err))
             # ---- accepted
+            n_acc = int(stats[0])
+            if n_acc < trace.shape[0]:
+                trace[n_acc, 0] = t
+                trace[n_acc, 1] = h
+                trace[n_acc, 2] = -1.0 if switched else worst
+                trace[n_acc, 3] = attempts
             _dense_from(Ys[Y], P1, V1)
             for j in range(N_DENSE):
                 acc[j] = (V1[j] - V0[j]) / h
@@ -648,7 +703,8 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
     return status
 
 
-def integrate(p, x0, cmd, load, faults, n_steps, log, events, summary, tol=DEFAULT_TOL, h_min=None, h_max=None):
+def integrate(p, x0, cmd, load, faults, n_steps, log, events, summary, tol=DEFAULT_TOL, h_min=None, h_max=None,
+              mechanics="implicit", one_pass=True, trace=None):
     """Run ``run_multirate`` on a copy of ``p`` from state ``x0``; returns (status, solver counts, rejections by mode).
 
     ``log`` holds ``n_steps // run.log_every + 1`` rows as for run_kernel; ``summary`` is filled as
@@ -665,7 +721,10 @@ def integrate(p, x0, cmd, load, faults, n_steps, log, events, summary, tol=DEFAU
     own[0] = p
     dt = float(p["run"]["dt"])
     h_min = dt / 8.0 if h_min is None else float(h_min)
-    h_max = H_MAX if h_max is None else float(h_max)
+    if mechanics not in MECHANICS:
+        raise ValueError(f"mechanics must be one of {', '.join(MECHANICS)}, got {mechanics!r}")
+    implicit = mechanics == "implicit"
+    h_max = MECHANICS[mechanics] if h_max is None else float(h_max)
     Ys = np.zeros(N_SLOTS, L.STATE_DTYPE)
     Ys[Y] = x0
     M = np.zeros(N_SLOTS, L.MEMO_DTYPE)
@@ -680,7 +739,8 @@ def integrate(p, x0, cmd, load, faults, n_steps, log, events, summary, tol=DEFAU
     status = run_multirate(own[0], cmd, load, faults, n_steps, work_log, events, float(tol), h_min, h_max, ATOL_VECTOR, Ys,
                            Ys.view(np.float64).reshape(N_SLOTS, -1), M, ctls, ctls.view(np.uint8).reshape(2, -1), fxs,
                            fxs.view(np.uint8).reshape(2, -1), sums, sums.view(np.uint8).reshape(3, -1), acts, stats,
-                           mode_rejects, state_limits)
+                           mode_rejects, state_limits, implicit, work_array(), one_pass,
+                           np.zeros((0, 4)) if trace is None else trace)
     log[:] = work_log[:-1]
     for name in L.SUMMARY_DTYPE.names:
         summary[name] = sums[LIVE][name]
