@@ -166,7 +166,8 @@ N_MODES = len(MODES)
 STATS: tuple[str, ...] = ("accepted steps", "rejected for error", "rejected at a switch", "plant evaluations",
                           "switches located at h_min", "smallest step (s)", "largest step (s)",
                           "chattering modes let through", "step wanted when the control stalled (s)",
-                          "EMCU samples ticked", "steps cut at an EMCU decision")
+                          "EMCU samples ticked", "steps cut at an EMCU decision",
+                          "steps set by the EMCU's predicted motor speed")
 STALLED = 5          # summary.fail_code: the step control stalled (model.simulator.FAIL_STATES)
 # A mode located twice within this time is chattering (e.g. the gear efficiency's power-flow direction
 # while the motor stands still, its speed at round-off level): its toggles are not located until it has
@@ -174,9 +175,10 @@ STALLED = 5          # summary.fail_code: the step control stalled (model.simula
 T_CHATTER = 1e-3    # s (the log period)
 MAX_REJECTS = 12    # a mode that rejects more steps than this within T_CHATTER is chattering too
 N_STATS = len(STATS)
-# Slots of the state work arrays: the accepted state, the full step, the half steps, a scratch copy.
-Y, BIG, HALF, SCRATCH = 0, 1, 2, 3
-N_SLOTS = 4
+# Slots of the state work arrays: the accepted state, the full step, the half steps, a scratch copy, the
+# step's start (the log rows inside a step are interpolated between it and the accepted state).
+Y, BIG, HALF, SCRATCH, START = 0, 1, 2, 3, 4
+N_SLOTS = 5
 # Slots of the EMCU records (controller, fault effects, summary): the live one, its snapshot at the
 # step's start (restored when a step is rejected), and (summary only) the full step's scratch figures.
 LIVE, SNAP, FIG_BIG = 0, 1, 2
@@ -190,7 +192,7 @@ H_MAX = 2e-4      # s
 # Mechanics steps (integrate's ``mechanics``) and the largest step each takes: the kernel's plant step
 # (explicit springs: H_MAX) or model/linear_implicit.py (every spring and damper implicit; its steps are
 # bounded by the log rows they land on).
-MECHANICS: dict[str, float] = {"explicit": H_MAX, "implicit": 1.0}
+MECHANICS: dict[str, float] = {"explicit": H_MAX, "implicit": 1e-2}
 
 
 @njit(cache=True, inline="always")
@@ -316,7 +318,7 @@ def _n_active(active):
 
 @njit(cache=True, error_model="numpy")
 def emcu_pass(p, ctl, fx, active, summ, events, cmd, load, faults, dt_log, k_next, ta, tb, t_i, H_i, P0, V0, P1, V1,
-              cur):
+              cur, row_every, ctl_bytes, fx_bytes, snap_ctl, snap_fx, snap_cur, snap_k, n_snap):
     """The EMCU and the motor current from ``ta`` to ``tb``, the mechanics given by a dense output.
 
     The dense output runs from (P0, V0) at ``t_i`` to (P1, V1) at ``t_i + H_i`` (``_hermite`` on the
@@ -329,6 +331,11 @@ def emcu_pass(p, ctl, fx, active, summ, events, cmd, load, faults, dt_log, k_nex
     Returns (cut, integral of the current over the pass (A*s), integral of the load F_L (N*s), current at
     the end, next sample). ``cut`` is -1, or the time of the sample at which a POB engaged or a fault
     began (the pass stops there, right after that tick: the mechanics must change at it).
+
+    Log rows inside the step (every ``row_every``-th sample; 0: none): right after such a sample's tick
+    the controller and fault-effect records (their byte views ``ctl_bytes``, ``fx_bytes``) and the current
+    are copied into slot ``n_snap[0]`` of ``snap_ctl``, ``snap_fx``, ``snap_cur`` (``snap_k`` the sample),
+    so the row can be written once the step is accepted, from the state interpolated at that sample.
     """
     ctrl_every = int(p.derived.ctrl_every)
     R = p.motor.R_s
@@ -378,6 +385,14 @@ def emcu_pass(p, ctl, fx, active, summ, events, cmd, load, faults, dt_log, k_nex
         x_n = _hermite(tau, H_i, P0[3], V0[3], P1[3], V1[3])
         w_s = V0[1] + (V1[1] - V0[1]) * u_b
         emcu_tick(p, ctl, fx, active, faults, cmd, load, k, t_k, th_m, w_b, th_s, w_s, x_s, x_n, cur, events, summ)
+        if row_every > 0 and k % row_every == 0 and n_snap[0] < snap_cur.shape[0]:
+            # a log row's sample inside the step: the EMCU records as the row reads them, right after the tick
+            j = n_snap[0]
+            snap_ctl[j, :] = ctl_bytes
+            snap_fx[j, :] = fx_bytes
+            snap_cur[j] = cur
+            snap_k[j] = k
+            n_snap[0] = j + 1
         k += 1
         if ctl.b1 != b1 or ctl.b2 != b2 or (n_act < active.shape[0] and _n_active(active) != n_act):
             return t_k, imp_cur, imp_load, cur, k
@@ -393,6 +408,51 @@ def _mechanics(p, ctl, fx, s, m, fig, row, T_em_mean, F_L, implicit, W):
     else:
         mode, _a, _b = plant_step(p, ctl, fx, s, m, fig, row, False, False, T_em_mean, F_L)
     return mode
+
+
+# Position-speed pairs of the state (STATE order): cubic Hermite between a step's ends; the rest linear.
+_INDEX = {name: k for k, name in enumerate(L.STATE)}
+_PAIRS = tuple((_INDEX[q], _INDEX[v]) for q, v in (
+    ("th_m", "w_m"), ("th_s", "w_s"), ("th_u", "w_u"), ("th_l", "w_l"), ("x_s", "v_s"), ("x_g", "v_g"), ("x_n", "v_n"),
+    ("d_b", "v_b")))
+_POSITION = np.zeros(len(L.STATE), dtype=np.int64) - 1       # index of each position's speed, -1 if not a position
+for _q, _v in _PAIRS:
+    _POSITION[_q] = _v
+
+
+@njit(cache=True, inline="always")
+def _interpolate(Yf, a, b, out, tau, H):
+    """State row ``out`` = the step from row ``a`` to row ``b`` (length ``H``) at ``tau``: positions by cubic
+    Hermite through their speeds, everything else linear."""
+    u = tau / H
+    for i in range(Yf.shape[1]):
+        v = _POSITION[i]
+        if v >= 0:
+            Yf[out, i] = _hermite(tau, H, Yf[a, i], Yf[a, v], Yf[b, i], Yf[b, v])
+        else:
+            Yf[out, i] = Yf[a, i] + (Yf[b, i] - Yf[a, i]) * u
+
+
+@njit(cache=True, inline="always")
+def _copy_memo(M, a, b):
+    M[b].st_du = M[a].st_du; M[b].st_dl = M[a].st_dl; M[b].st_ru = M[a].st_ru; M[b].st_rl = M[a].st_rl
+    M[b].st_br = M[a].st_br; M[b].tl_stuck = M[a].tl_stuck; M[b].x_n0 = M[a].x_n0
+
+
+@njit(cache=True)
+def _log_row(p, ctl, fx, s, m, fig, row, t, dt_log, blk_u, blk_l, first, T_block, events, summary):
+    """The kernel's log row at ``t`` from state ``s`` (a scratch copy: the kernel's force evaluation with its
+    own step, the current by its own step) and the EMCU records ``ctl``, ``fx`` as they were at ``t``; the
+    ratchet states judged as the kernel judges them, with their events. Returns (blk_u, blk_l)."""
+    dt_mech = p.run.dt
+    p.run.dt = dt_log
+    _mode, T_cu, T_cl = plant_step(p, ctl, fx, s, m, fig, row, True, True, 0.0, ctl.F_L)
+    p.run.dt = dt_mech
+    blk_u, blk_l = ratchet_observation(T_cu, T_cl, T_block, blk_u, blk_l, first, events, summary, t)
+    row.t = t
+    row.ratchet_upper_blocked = 1.0 if blk_u else 0.0
+    row.ratchet_lower_blocked = 1.0 if blk_l else 0.0
+    return blk_u, blk_l
 
 
 @njit(cache=True, inline="always")
@@ -413,7 +473,8 @@ def _emcu_copy(ctl_b, fx_b, sum_b, acts, a, b):
 
 @njit(cache=True, error_model="numpy")
 def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max, atol, Ys, Yf, M, ctls, ctl_b, fxs, fx_b,
-                  sums, sum_b, acts, stats, mode_rejects, state_limits, implicit, W, one_pass, trace):
+                  sums, sum_b, acts, stats, mode_rejects, state_limits, implicit, W, trace, row_every, snap_ctl, snap_ctl_b, snap_fx,
+                  snap_fx_b, snap_cur, snap_k):
     """Integrate from state ``Ys[Y]`` over the kernel's ``n_steps`` steps of ``p.run.dt``, steps chosen by error.
 
     ``p`` is this run's own parameter record (its ``run.dt`` is rewritten step by step; on entry it is
@@ -473,13 +534,13 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
     ec_half = np.zeros(Yf.shape[1])
     ec_big = np.zeros(Yf.shape[1])
     P0 = np.zeros(N_DENSE); V0 = np.zeros(N_DENSE); P1 = np.zeros(N_DENSE); V1 = np.zeros(N_DENSE)
-    Pm = np.zeros(N_DENSE); Vm = np.zeros(N_DENSE)
     acc = np.zeros(N_DENSE)                      # accelerations of the last accepted step (the full step's prediction)
     last_located = np.full(N_MODES, -np.inf)     # when each mode's switch was last located
     quiet_until = np.full(N_MODES, -np.inf)      # a chattering mode is not located before this time
     window_start = np.full(N_MODES, -np.inf)     # rejections each mode caused since this time
     window_rejects = np.zeros(N_MODES)
     mode_1 = 0; mode_2 = 0; k_mid = 0; k_end = 0; cur_1 = 0.0; cur_2 = 0.0; q_cur2 = 0.0; q_load2 = 0.0
+    n_snap = np.zeros(1, dtype=np.int64)
     switch_mask = ~((1 << 14) | (1 << 15)) if implicit else -1
 
     while True:
@@ -494,14 +555,8 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
         # ------------------------------------------------------------ observation: the kernel's row
         if j_log < n_rows and (j_log * log_every) * dt_log == t:
             _copy_slot(Yf, M, Y, SCRATCH)
-            p.run.dt = dt_log
-            row = log[j_log]
-            _mode, T_cu, T_cl = plant_step(p, ctl, fx, Ys[SCRATCH], M[SCRATCH], sums[FIG_BIG], row, True, True, 0.0,
-                                           ctl.F_L)
-            blk_u, blk_l = ratchet_observation(T_cu, T_cl, T_block, blk_u, blk_l, j_log == 0, events, summary, t)
-            row.t = t
-            row.ratchet_upper_blocked = 1.0 if blk_u else 0.0
-            row.ratchet_lower_blocked = 1.0 if blk_l else 0.0
+            blk_u, blk_l = _log_row(p, ctl, fx, Ys[SCRATCH], M[SCRATCH], sums[FIG_BIG], log[j_log], t, dt_log, blk_u,
+                                    blk_l, j_log == 0, T_block, events, summary)
             j_log += 1
             code = diverged(s.w_m, s.x_n, x_n0, s.cur, s.w_s, s.x_s, s.w_l, s.w_u)
             if code != 0:
@@ -511,11 +566,11 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
                 break
         if t >= t_end:
             break
-        # ------------------------------------------------------------ one accepted step, ending by the next row
-        t_cap = min((j_log * log_every) * dt_log, t_end) if j_log < n_rows else t_end
+        # ------------------------------------------------------------ one accepted step
         cut = math.inf                           # an EMCU decision inside: the step ends at that sample
         attempts = 0
         _dense_from(s, P0, V0)
+        _copy_slot(Yf, M, Y, START)
         while True:
             attempts += 1
             if attempts > max_attempts:          # the step control stalled: an error, never a verdict
@@ -524,13 +579,13 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
                 stats[8] = h_next
                 status = 1
                 break
-            t_stop = min(t_cap, cut)
+            t_stop = min(t_end, cut)
             rest = t_stop - t
             if h_next > h_max:
                 h_next = h_max
             if h_next >= rest:
                 tb = t_stop
-            elif rest - h_next < 0.5 * h_min:    # no sliver left before the row: split what is left
+            elif rest - h_next < 0.5 * h_min:    # no sliver left before the end: split what is left
                 tb = t + 0.5 * rest
             else:
                 tb = t + h_next
@@ -540,76 +595,42 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
                 attempts = max_attempts
                 continue
             _emcu_copy(ctl_b, fx_b, sum_b, acts, LIVE, SNAP)
-            # ---- the full step: EMCU on the quadratic extrapolation of the last step's motion
+            # ---- one EMCU pass on the quadratic extrapolation of the last step's motion, split at the midpoint:
+            # the full step and the two half steps receive the same torque and load, each over its own span
             for j in range(N_DENSE):
                 V1[j] = V0[j] + acc[j] * h
                 P1[j] = P0[j] + h * V0[j] + 0.5 * acc[j] * h * h
-            if one_pass:
-                # one EMCU pass on the extrapolation, split at the midpoint: the full step and the half steps
-                # receive the same torque and load, each over its own span
-                c_t, q_cur, q_load, cur_1, k_mid = emcu_pass(p, ctl, fx, active, summary, events, cmd, load, faults,
-                                                             dt_log, k_next, t, tm, t, h, P0, V0, P1, V1, s.cur)
-                if c_t < 0.0:
-                    c_t, q_cur2, q_load2, cur_2, k_end = emcu_pass(p, ctl, fx, active, summary, events, cmd, load,
-                                                                   faults, dt_log, k_mid, tm, tb, t, h, P0, V0, P1,
-                                                                   V1, cur_1)
-                if c_t >= 0.0:
-                    _emcu_copy(ctl_b, fx_b, sum_b, acts, SNAP, LIVE)
-                    cut = c_t
-                    stats[10] += 1.0
-                    continue
-                _copy_slot(Yf, M, Y, BIG)
-                p.run.dt = h
-                mode_b = _mechanics(p, ctl, fx, Ys[BIG], M[BIG], sums[FIG_BIG], log[scratch_row],
-                                    k_t * (q_cur + q_cur2) / h, (q_load + q_load2) / h, implicit, W)
-                Ys[BIG].cur = cur_2
-                _copy_slot(Yf, M, Y, HALF)
-                p.run.dt = tm - t
-                mode_1 = _mechanics(p, ctl, fx, Ys[HALF], M[HALF], summary, log[scratch_row], k_t * q_cur / (tm - t),
-                                    q_load / (tm - t), implicit, W)
-                p.run.dt = tb - tm
-                mode_2 = _mechanics(p, ctl, fx, Ys[HALF], M[HALF], summary, log[scratch_row],
-                                    k_t * q_cur2 / (tb - tm), q_load2 / (tb - tm), implicit, W)
-                Ys[HALF].cur = cur_2
-            else:
-                c_t, q_cur, q_load, cur_b, _k = emcu_pass(p, ctl, fx, active, summary, events, cmd, load, faults, dt_log,
-                                                          k_next, t, tb, t, h, P0, V0, P1, V1, s.cur)
-                if c_t >= 0.0:
-                    _emcu_copy(ctl_b, fx_b, sum_b, acts, SNAP, LIVE)
-                    cut = c_t
-                    stats[10] += 1.0
-                    continue
-                _copy_slot(Yf, M, Y, BIG)
-                p.run.dt = h
-                mode_b = _mechanics(p, ctl, fx, Ys[BIG], M[BIG], sums[FIG_BIG], log[scratch_row], k_t * q_cur / h,
-                                    q_load / h, implicit, W)
-                Ys[BIG].cur = cur_b
+            n_snap[0] = 0
+            c_t, q_cur, q_load, cur_1, k_mid = emcu_pass(p, ctl, fx, active, summary, events, cmd, load, faults, dt_log,
+                                                         k_next, t, tm, t, h, P0, V0, P1, V1, s.cur, row_every,
+                                                         ctl_b[LIVE], fx_b[LIVE], snap_ctl_b, snap_fx_b, snap_cur,
+                                                         snap_k, n_snap)
+            if c_t < 0.0:
+                c_t, q_cur2, q_load2, cur_2, k_end = emcu_pass(p, ctl, fx, active, summary, events, cmd, load, faults,
+                                                               dt_log, k_mid, tm, tb, t, h, P0, V0, P1, V1, cur_1,
+                                                               row_every, ctl_b[LIVE], fx_b[LIVE], snap_ctl_b,
+                                                               snap_fx_b, snap_cur, snap_k, n_snap)
+            if c_t >= 0.0:
                 _emcu_copy(ctl_b, fx_b, sum_b, acts, SNAP, LIVE)
-                # ---- two half steps: EMCU on the full step's dense output
-                _dense_from(Ys[BIG], P1, V1)
-                c_t, q_cur, q_load, cur_1, k_mid = emcu_pass(p, ctl, fx, active, summary, events, cmd, load, faults,
-                                                             dt_log, k_next, t, tm, t, h, P0, V0, P1, V1, s.cur)
-                if c_t < 0.0:
-                    _copy_slot(Yf, M, Y, HALF)
-                    p.run.dt = tm - t
-                    mode_1 = _mechanics(p, ctl, fx, Ys[HALF], M[HALF], summary, log[scratch_row], k_t * q_cur / (tm - t),
-                                        q_load / (tm - t), implicit, W)
-                    Ys[HALF].cur = cur_1
-                    _dense_from(Ys[HALF], Pm, Vm)
-                    c_t, q_cur, q_load, cur_2, k_end = emcu_pass(p, ctl, fx, active, summary, events, cmd, load, faults,
-                                                                 dt_log, k_mid, tm, tb, tm, tb - tm, Pm, Vm, P1, V1, cur_1)
-                if c_t >= 0.0:
-                    _emcu_copy(ctl_b, fx_b, sum_b, acts, SNAP, LIVE)
-                    cut = c_t
-                    stats[10] += 1.0
-                    continue
-                p.run.dt = tb - tm
-                mode_2 = _mechanics(p, ctl, fx, Ys[HALF], M[HALF], summary, log[scratch_row], k_t * q_cur / (tb - tm),
-                                    q_load / (tb - tm), implicit, W)
-                Ys[HALF].cur = cur_2
+                cut = c_t
+                stats[10] += 1.0
+                continue
+            _copy_slot(Yf, M, Y, BIG)
+            p.run.dt = h
+            mode_b = _mechanics(p, ctl, fx, Ys[BIG], M[BIG], sums[FIG_BIG], log[scratch_row],
+                                k_t * (q_cur + q_cur2) / h, (q_load + q_load2) / h, implicit, W)
+            Ys[BIG].cur = cur_2
+            _copy_slot(Yf, M, Y, HALF)
+            p.run.dt = tm - t
+            mode_1 = _mechanics(p, ctl, fx, Ys[HALF], M[HALF], summary, log[scratch_row], k_t * q_cur / (tm - t),
+                                q_load / (tm - t), implicit, W)
+            p.run.dt = tb - tm
+            mode_2 = _mechanics(p, ctl, fx, Ys[HALF], M[HALF], summary, log[scratch_row], k_t * q_cur2 / (tb - tm),
+                                q_load2 / (tb - tm), implicit, W)
+            Ys[HALF].cur = cur_2
             stats[3] += 3.0
             # ---- switching points
-            at_min = h < 1.5 * h_min * (1.0 + 1e-9)    # h_min, or the last sliver before a row (< 1.5 h_min)
+            at_min = h < 1.5 * h_min * (1.0 + 1e-9)    # h_min, or the last sliver before the end (< 1.5 h_min)
             diff = ((mode_b ^ mode_1) | (mode_1 ^ mode_2)) & switch_mask
             located = 0
             for b in range(N_MODES):
@@ -642,17 +663,16 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
                         stats[7] += 1.0
                     last_located[b] = t
             worst = -1
+            n_acc = int(stats[0])
             if switched:
                 stats[4] += 1.0
                 _copy_slot(Yf, M, HALF, Y)             # at the switch: the two half steps as they are
                 fac = 1.0
             else:
-                # ---- error of the full step against the two half steps (mechanics and current)
+                # ---- error of the full step against the two half steps, and of the EMCU's prediction
                 err = 0.0
-                worst = 0
                 error_coordinates(p, Yf, HALF, Ys[HALF], ec_half)
                 error_coordinates(p, Yf, BIG, Ys[BIG], ec_big)
-                n_acc = int(stats[0])
                 for j in range(Yf.shape[1]):
                     e = abs(ec_half[j] - ec_big[j]) / (tol * atol[j])
                     if n_acc < trace.shape[0] and trace.shape[1] > 4 + j:
@@ -660,7 +680,17 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
                     if e > err:
                         err = e
                         worst = j
-                state_limits[worst] += 1.0
+                # The EMCU read the extrapolated motion (its speed linear over the step): how far the motor speed
+                # it read ends from the one the mechanics reached is the coupling's error, weighed as the motor
+                # speed's own (the speed loop reads it; the monitors' thresholds are far coarser).
+                e = abs(V1[0] - Ys[HALF].w_m) / (tol * atol[1])
+                if e > err:
+                    err = e
+                    worst = -2
+                if worst >= 0:
+                    state_limits[worst] += 1.0
+                else:
+                    stats[11] += 1.0
                 if not (err <= 1.0) and not at_min:      # (a NaN error is rejected too)
                     stats[1] += 1.0
                     _emcu_copy(ctl_b, fx_b, sum_b, acts, SNAP, LIVE)
@@ -668,18 +698,33 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
                     continue
                 for j in range(Yf.shape[1]):           # local extrapolation: second order
                     Yf[Y, j] = 2.0 * Yf[HALF, j] - Yf[BIG, j]
-                Ys[Y].cur = cur_2                      # the current is exact per sample: the half steps'
+                Ys[Y].cur = cur_2                      # the current is exact per sample
                 mh = M[HALF]
                 M[Y].st_du = mh.st_du; M[Y].st_dl = mh.st_dl; M[Y].st_ru = mh.st_ru
                 M[Y].st_rl = mh.st_rl; M[Y].st_br = mh.st_br; M[Y].tl_stuck = mh.tl_stuck
                 fac = 2.0 if err < 1e-4 else min(2.0, 0.9 / math.sqrt(err))
             # ---- accepted
-            n_acc = int(stats[0])
             if n_acc < trace.shape[0]:
                 trace[n_acc, 0] = t
                 trace[n_acc, 1] = h
                 trace[n_acc, 2] = -1.0 if switched else worst
                 trace[n_acc, 3] = attempts
+            # ---- the log rows inside the step, from the state interpolated at their samples
+            for j in range(n_snap[0]):
+                t_r = (snap_k[j] * ctrl_every) * dt_log
+                _interpolate(Yf, START, Y, SCRATCH, t_r - t, h)
+                Ys[SCRATCH].cur = snap_cur[j]
+                _copy_memo(M, Y, SCRATCH)
+                blk_u, blk_l = _log_row(p, snap_ctl[j], snap_fx[j], Ys[SCRATCH], M[SCRATCH], sums[FIG_BIG],
+                                        log[j_log], t_r, dt_log, blk_u, blk_l, j_log == 0, T_block, events, summary)
+                j_log += 1
+                sc = Ys[SCRATCH]
+                code = diverged(sc.w_m, sc.x_n, x_n0, sc.cur, sc.w_s, sc.x_s, sc.w_l, sc.w_u)
+                if code != 0:
+                    summary.fail_time = t_r
+                    summary.fail_code = code
+                    status = 1
+                    break
             _dense_from(Ys[Y], P1, V1)
             for j in range(N_DENSE):
                 acc[j] = (V1[j] - V0[j]) / h
@@ -690,7 +735,7 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
                 stats[5] = h
             if h > stats[6]:
                 stats[6] = h
-            if h >= h_next * (1.0 - 1e-9) or fac < 1.0:   # a step cut short by a row or a decision keeps h_next unless it erred
+            if h >= h_next * (1.0 - 1e-9) or fac < 1.0:   # a step cut short by the end or a decision keeps h_next unless it erred
                 h_next = max(h_min, h * fac)
             t = tb
             break
@@ -704,7 +749,7 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
 
 
 def integrate(p, x0, cmd, load, faults, n_steps, log, events, summary, tol=DEFAULT_TOL, h_min=None, h_max=None,
-              mechanics="implicit", one_pass=True, trace=None):
+              mechanics="implicit", trace=None):
     """Run ``run_multirate`` on a copy of ``p`` from state ``x0``; returns (status, solver counts, rejections by mode).
 
     ``log`` holds ``n_steps // run.log_every + 1`` rows as for run_kernel; ``summary`` is filled as
@@ -733,15 +778,26 @@ def integrate(p, x0, cmd, load, faults, n_steps, log, events, summary, tol=DEFAU
     sums = np.zeros(3, L.SUMMARY_DTYPE)
     acts = np.zeros((2, faults.shape[0]), dtype=np.bool_)
     work_log = np.zeros(log.shape[0] + 1, L.CHANNEL_DTYPE)
+    ctrl_rows = log_every // ctrl_every          # EMCU samples per log row
+    n_snap = int(math.ceil(h_max / (log_every * dt))) + 2   # log rows a step can hold
+    snap_ctl = np.zeros(n_snap, L.CONTROLLER_DTYPE)
+    snap_fx = np.zeros(n_snap, L.FAULT_EFFECTS_DTYPE)
     stats = np.zeros(N_STATS)
     mode_rejects = np.zeros(N_MODES)
     state_limits = np.zeros(len(L.STATE))
     status = run_multirate(own[0], cmd, load, faults, n_steps, work_log, events, float(tol), h_min, h_max, ATOL_VECTOR, Ys,
                            Ys.view(np.float64).reshape(N_SLOTS, -1), M, ctls, ctls.view(np.uint8).reshape(2, -1), fxs,
                            fxs.view(np.uint8).reshape(2, -1), sums, sums.view(np.uint8).reshape(3, -1), acts, stats,
-                           mode_rejects, state_limits, implicit, work_array(), one_pass,
-                           np.zeros((0, 4)) if trace is None else trace)
+                           mode_rejects, state_limits, implicit, work_array(), np.zeros((0, 4)) if trace is None else trace,
+                           ctrl_rows, snap_ctl, snap_ctl.view(np.uint8).reshape(n_snap, -1), snap_fx,
+                           snap_fx.view(np.uint8).reshape(n_snap, -1), np.zeros(n_snap), np.zeros(n_snap, np.int64))
     log[:] = work_log[:-1]
+    # A log row inside a step is written (with its ratchet events) once the step is accepted, after the EMCU
+    # events of the whole step: the events in time order (stable: at one sample the tick's come first, as in
+    # the kernel).
+    n_ev = int(sums[LIVE]["n_events"])
+    order = np.argsort(events[:n_ev, 0], kind="stable")
+    events[:n_ev] = events[:n_ev][order]
     for name in L.SUMMARY_DTYPE.names:
         summary[name] = sums[LIVE][name]
     counts = {name: float(v) for name, v in zip(STATS, stats)}

@@ -214,14 +214,16 @@ def implicit_step(p, ctl, fx, s, m, fig, T_em, F_L, W):
     lp_contact = C_u > 0.0 or C_l > 0.0
     k_lp = 0.0                                        # restoring stiffness and damping of F_lp (on the screw +F_lp)
     c_lp = 0.0
+    k_u = 0.0                                         # stiffness of each disk's normal load in x_rel
+    k_l = 0.0
     if nb.F_p - lp.k_ds * x_rel > 0.0 and N_l - C_l > 0.0:       # lower stack loaded
-        k_lp += lp.k_ds; c_lp += lp.d_ds
+        k_lp += lp.k_ds; c_lp += lp.d_ds; k_l += lp.k_ds
     if nb.F_p + lp.k_ds * x_rel > 0.0 and N_u - C_u > 0.0:       # upper stack loaded
-        k_lp += lp.k_ds; c_lp += lp.d_ds
+        k_lp += lp.k_ds; c_lp += lp.d_ds; k_u += lp.k_ds
     if C_l > 0.0:
-        k_lp += lp.k_p_l; c_lp += lp.d_pb
+        k_lp += lp.k_p_l; c_lp += lp.d_pb; k_l += lp.k_p_l
     if C_u > 0.0:
-        k_lp += lp.k_p_u; c_lp += lp.d_pb
+        k_lp += lp.k_p_u; c_lp += lp.d_pb; k_u += lp.k_p_u
     g_lp = h * (h * k_lp + c_lp)
     f_lp = h * (F_lp - h * k_lp * v_rel)
     H[AXIAL, AXIAL] += g_lp
@@ -248,8 +250,11 @@ def implicit_step(p, ctl, fx, s, m, fig, T_em, F_L, W):
     # acts as a damper k h + c on the step's velocity change.
     k_st = nb.k_stick
     g_st = h * (k_st * h + d.c_disk)
-    F_du, st_du, T_du = disk_friction(p, s.F_du, m.st_du, s.w_s - s.w_u, N_u)
-    F_dl, st_dl, T_dl = disk_friction(p, s.F_dl, m.st_dl, s.w_s - s.w_l, N_l)
+    # the disks' normal loads (eq. 7 via Fig. 6) at the step's midpoint, as the screw-nut friction's above
+    N_u_mid = max(N_u + 0.5 * h * k_u * v_rel, 0.0) if N_u > 0.0 else 0.0
+    N_l_mid = max(N_l - 0.5 * h * k_l * v_rel, 0.0) if N_l > 0.0 else 0.0
+    F_du, st_du, T_du = disk_friction(p, s.F_du, m.st_du, s.w_s - s.w_u, N_u_mid)
+    F_dl, st_dl, T_dl = disk_friction(p, s.F_dl, m.st_dl, s.w_s - s.w_l, N_l_mid)
     F_ru, st_ru, T_ru = freewheel_friction(p, s.F_ru, m.st_ru, s.w_u)
     F_rl, st_rl, T_rl = freewheel_friction(p, s.F_rl, m.st_rl, s.w_l)
     clearance = nb.clearance

@@ -47,12 +47,16 @@ def test_paper_5_1_window_agrees_with_dt8():
             assert abs(a[k] - b[k]) <= 1e-3 + 1e-9, k
     assert a["t_fb_l_s"] is not None
     assert [e[1] for e in ref.events] == [e[1] for e in ada.events]
-    # fewer steps than the dt/8 reference; multirate: mechanics steps cross EMCU samples (up to the log
-    # period), while the EMCU ticked at every one of the 25001 samples of 0..2.5 s exactly once
+    # fewer steps than the dt/8 reference; multirate: mechanics steps cross EMCU samples and log rows, while
+    # the EMCU ticked at every one of the 25001 samples of 0..2.5 s exactly once
     assert ada.solver["accepted steps"] < 2.5 / (ref.dt) / 4
-    assert 1e-4 < ada.solver["largest step (s)"] <= 1e-3 + 1e-15
+    assert 1e-3 < ada.solver["largest step (s)"] <= 1e-2 + 1e-15
     assert ada.solver["EMCU samples ticked"] == 25001
     assert np.array_equal(ada.t, ref.t)
+    # the rows inside a step (interpolated) read as the reference's: trim speed, current, primary-path force
+    assert np.max(np.abs(ada["trim_speed_mm_s"] - ref["trim_speed_mm_s"])) < 0.05
+    assert np.max(np.abs(ada["motor_current_A"] - ref["motor_current_A"])) < 0.05
+    assert np.max(np.abs(ada["primary_path_force_N"] - ref["primary_path_force_N"])) < 20.0
 
 
 def test_jam_detection_and_freeze_agree_with_dt8():

@@ -389,6 +389,10 @@ def _floor_kernels():
         k = 0
         cur = S[0].cur
         ticked = 0
+        # no log rows recorded here (row_every 0): empty snapshot arrays
+        _b0 = np.zeros(1, np.uint8); _b1 = np.zeros(1, np.uint8)
+        _s0 = np.zeros((0, 1), np.uint8); _s1 = np.zeros((0, 1), np.uint8)
+        _sc = np.zeros(0); _sk = np.zeros(0, np.int64); _ns = np.zeros(1, np.int64)
         while k + span < n:
             a = S[k]
             b = S[k + span]
@@ -399,7 +403,7 @@ def _floor_kernels():
             ta = k * ce * dt
             tb = (k + span) * ce * dt
             _c, _qi, _ql, cur, k2 = A.emcu_pass(p, ctl, fx, active, summ, events, cmd, load, faults, dt, k, ta, tb, ta,
-                                                tb - ta, P0, V0, P1, V1, cur)
+                                                tb - ta, P0, V0, P1, V1, cur, 0, _b0, _b1, _s0, _s1, _sc, _sk, _ns)
             ticked += k2 - k
             k += span
         return ticked
