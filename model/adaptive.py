@@ -388,8 +388,10 @@ def emcu_pass(p, ctl, fx, active, summ, events, cmd, load, faults, dt_log, k_nex
         if row_every > 0 and k % row_every == 0 and n_snap[0] < snap_cur.shape[0]:
             # a log row's sample inside the step: the EMCU records as the row reads them, right after the tick
             j = n_snap[0]
-            snap_ctl[j, :] = ctl_bytes
-            snap_fx[j, :] = fx_bytes
+            for i in range(ctl_bytes.shape[0]):
+                snap_ctl[j, i] = ctl_bytes[i]
+            for i in range(fx_bytes.shape[0]):
+                snap_fx[j, i] = fx_bytes[i]
             snap_cur[j] = cur
             snap_k[j] = k
             n_snap[0] = j + 1
@@ -465,10 +467,18 @@ def _copy_slot(Yf, M, a, b):
 @njit(cache=True, inline="always")
 def _emcu_copy(ctl_b, fx_b, sum_b, acts, a, b):
     """EMCU records (controller, fault effects, summary with its events count, fault flags): slot a -> b."""
-    ctl_b[b, :] = ctl_b[a, :]
-    fx_b[b, :] = fx_b[a, :]
-    sum_b[b, :] = sum_b[a, :]
-    acts[b, :] = acts[a, :]
+    _copy_row(ctl_b, a, b)
+    _copy_row(fx_b, a, b)
+    _copy_row(sum_b, a, b)
+    _copy_row(acts, a, b)
+
+
+@njit(cache=True, inline="always")
+def _copy_row(x, a, b):
+    """Row a -> row b of a 2-D array, element by element (numba's slice assignment of a byte view's rows
+    costs ~10x this loop, which LLVM turns into a block copy)."""
+    for j in range(x.shape[1]):
+        x[b, j] = x[a, j]
 
 
 @njit(cache=True, error_model="numpy")

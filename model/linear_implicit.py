@@ -110,6 +110,13 @@ def _solve(H, r, x, Am, Ams, Asm, rm, Au, Aus, ru, Al, Als, rl, Ag, Aga, rg, fix
     return dw_m, (ru - Aus * x[SCREW]) / Au, (rl - Als * x[SCREW]) / Al, (rg - Aga * x[AXIAL]) / Ag
 
 
+@njit(cache=True, inline="always")
+def _stribeck_slope(nb, v, normal):
+    """d/dv of eq. (10)'s sliding torque sign(v) [mu_c + (mu_s - mu_c) exp(-(v/v_st)^2)] |N| (N*m*s/rad)."""
+    r = v / nb.omega_st
+    return -2.0 * (nb.mu_s - nb.mu_c) * abs(normal) * abs(r) * math.exp(-r * r) / nb.omega_st
+
+
 @njit(cache=True, error_model="numpy")
 def implicit_step(p, ctl, fx, s, m, fig, T_em, F_L, W):
     """One linearly implicit step of length p.run.dt from state record ``s`` (advanced in place).
@@ -260,8 +267,11 @@ def implicit_step(p, ctl, fx, s, m, fig, T_em, F_L, W):
     clearance = nb.clearance
     T_cu, ref_u = pawl_upper(s.th_u, s.w_u, s.ref_u, clearance, nb.k_p, nb.d_p)
     T_cl, ref_l = pawl_lower(s.th_l, s.w_l, s.ref_l, clearance, nb.k_p, nb.d_p)
-    g_du = g_st if st_du else 0.0
-    g_dl = g_st if st_dl else 0.0
+    # A sliding disk on a wheel its pawl holds: eq. (10)'s Stribeck slope dT/dv_rel taken implicitly (negative:
+    # the friction falls as the slip speed rises; the pawl's stiffness and damping keep the wheel's row
+    # positive). On a free wheel the slope stays explicit, as in the kernel (stick-slip of the wheel alone).
+    g_du = g_st if st_du else (h * _stribeck_slope(nb, s.w_s - s.w_u, N_u_mid) if T_cu != 0.0 else 0.0)
+    g_dl = g_st if st_dl else (h * _stribeck_slope(nb, s.w_s - s.w_l, N_l_mid) if T_cl != 0.0 else 0.0)
     H[SCREW, SCREW] += g_du + g_dl                    # on the screw -T_d, on the wheel +T_d
     r[SCREW] -= h * (T_du + T_dl)
     Aus = -g_du
