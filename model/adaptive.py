@@ -116,7 +116,7 @@ from thsa_verify.model.drivetrain import (
     screw_axial, screw_nut, screw_rotation, upper_gimbal, write_row,
 )
 from thsa_verify.model.components.noback import pawl_lower, pawl_upper
-from thsa_verify.model.linear_implicit import implicit_step, work_array
+from thsa_verify.model.linear_implicit import STATE_MODE_BITS, implicit_step, state_mode, work_array
 
 # Error coordinates: the states, except that where a force reads the difference of two large
 # coordinates the error is weighed on that difference (as model/ivp_reference.py integrates them):
@@ -641,7 +641,10 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
             stats[3] += 3.0
             # ---- switching points
             at_min = h < 1.5 * h_min * (1.0 + 1e-9)    # h_min, or the last sliver before the end (< 1.5 h_min)
-            diff = ((mode_b ^ mode_1) | (mode_1 ^ mode_2)) & switch_mask
+            # a switch inside the second half shows only at the step's end: the contacts' modes of the end state
+            # (of the two half steps: the extrapolated end is only taken where no mode changed)
+            mode_e = state_mode(p, fx, Ys[HALF], M[HALF])
+            diff = ((mode_b ^ mode_1) | (mode_1 ^ mode_2) | ((mode_2 ^ mode_e) & STATE_MODE_BITS)) & switch_mask
             located = 0
             for b in range(N_MODES):
                 if (diff >> b) & 1:

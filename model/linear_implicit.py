@@ -370,3 +370,35 @@ def implicit_step(p, ctl, fx, s, m, fig, T_em, F_L, W):
 def work_array() -> np.ndarray:
     """The work array ``implicit_step`` takes (matrix, right-hand side, element vectors, a saved matrix)."""
     return np.zeros((2 * N_HUB + 5, N_HUB))
+
+
+# Mode bits (model/adaptive.py MODES) that the state alone decides: the contacts closed or open, the disk
+# springs loaded, the pawls engaged, the efficiency's power-flow direction, the jam stop in contact. The
+# stick flags are decided by each step at its start and are compared between the steps' starts instead.
+STATE_MODE_BITS = sum(1 << b for b in (6, 7, 8, 9, 10, 11, 12, 13, 16, 17))
+
+
+@njit(cache=True, error_model="numpy")
+def state_mode(p, fx, s, m):
+    """The STATE_MODE_BITS of state ``s`` as ``implicit_step`` would report them from it (``m``: stick flags)."""
+    d = p.derived
+    lp = p.load_path
+    nb = p.noback
+    gb = p.gearbox
+    e_rn = s.x_n - s.x_s - s.th_s * d.l2pi
+    de_rn = s.v_n - s.v_s - s.w_s * d.l2pi
+    _F_rn, rn_closed = backlash_contact(e_rn, de_rn, lp.b_rn, lp.k_sec, lp.d_sec)
+    _F_tb, tb_closed = backlash_contact(s.x_s, s.v_s, lp.b_tb, lp.k_sec, lp.d_sec)
+    att_closed = True
+    if fx.att_gap > 0.0:
+        _F_att, att_closed = backlash_contact(s.x_g, s.v_g, fx.att_gap, lp.k_att, lp.d_att)
+    _F_lp, N_u, N_l, C_u, C_l = load_path_forces(s.x_s - s.x_g, s.v_s - s.v_g, nb.F_p, lp.k_ds, lp.d_ds, lp.k_p_u,
+                                                 lp.k_p_l, lp.b_pb, lp.d_pb)
+    T_cu, _ru = pawl_upper(s.th_u, s.w_u, s.ref_u, nb.clearance, nb.k_p, nb.d_p)
+    T_cl, _rl = pawl_lower(s.th_l, s.w_l, s.ref_l, nb.clearance, nb.k_p, nb.d_p)
+    T_tl, _phidot = mesh_and_limiter(s.th_m / gb.i - (s.th_s + s.phi), s.w_m / gb.i - s.w_s, d.half_backlash_g, gb.k_g,
+                                     gb.d_g, gb.T_tl, gb.breakout_ratio, m.tl_stuck)
+    _F_stop, c_stop = jam_stop(p, fx, s.x_n, s.v_n)
+    return (_bit(tb_closed, 6) | _bit(rn_closed, 7) | _bit(att_closed, 8) | _bit(C_u > 0.0 or C_l > 0.0, 9)
+            | _bit(N_u > 0.0, 10) | _bit(N_l > 0.0, 11) | _bit(T_cu != 0.0, 12) | _bit(T_cl != 0.0, 13)
+            | _bit(T_tl * s.w_m > 0.0, 16) | _bit(c_stop != 0.0, 17))
