@@ -1,62 +1,68 @@
 """A compiled variable-step, multirate integrator for the drive train of model/drivetrain.py (issue 14).
 
-Same equations, same component functions, same EMCU: this module holds no physics of its own. One
-mechanical step of length ``h`` is the fixed kernel's plant step (model/drivetrain.py: every force from
-the current state, each body's own damping implicit, the balls by backward Euler, elasto-plastic
-stick-slip) with ``p.run.dt = h``; what is new is how ``h`` is chosen and how the EMCU is coupled.
+Same equations, same component functions, same EMCU: this module holds no physics of its own. What is
+new is how a mechanics step is taken, how long it is, and how the EMCU is coupled to it.
 
-Multirate coupling (the lead's reading of issue 14's "the EMCU and monitors still run at dt_ctrl":
-they *tick* at every dt_ctrl sample with the values their sensors would read then; the mechanics'
-steps need not land on every sample):
+Mechanics step (``integrate(..., mechanics=)``): ``implicit`` (the default) is model/linear_implicit.py,
+the linearly implicit step of the same equations with every spring and damper implicit in the step's
+discrete mode (steps up to 10 ms); ``explicit`` is the kernel's own plant step with ``p.run.dt = h``
+(every force from the step's start, each body's own damping implicit: its springs bound it to H_MAX =
+0.2 ms). The explicit one is kept to show what the implicit one buys (tools/bench_sim.py).
 
-- The mechanics take error-controlled steps across EMCU samples (up to ``H_MAX``, two samples, bounded
-  by the explicit springs' stability; every step also lands on each logged row). Over a step the EMCU (fault schedule, monitors, brakes, speed and current loops,
-  section 3.4 and section 2) ticks at every sample ``t_k = k * ctrl_every * dt`` (the kernel's time, bit
-  for bit) from the sensor values at ``t_k`` given by the step's dense output: cubic Hermite on the
-  angles and positions (from their end values and speeds), linear on the speeds.
-- The motor current (L_s di/dt = u - R_s i - k_e w_m, model/components/motor.py) is integrated exactly
-  per sample for the inverter's piecewise-constant voltage ``u`` and the linear back-EMF; the
-  mechanics receive the step's mean electromagnetic torque ``k_t * mean(i)`` and mean load ``F_L``.
-- Dense output needs the step's end, which needs the torque: the full step's EMCU pass runs on a
-  quadratic extrapolation of the mechanics (speeds and accelerations of the last accepted step); the
-  two half steps' passes run on the full step's dense output. The coupling error therefore is inside
-  the step-doubling estimate (full step against two half steps, on mechanics and current alike).
-- An EMCU decision that changes the mechanics (a POB engaging, a fault's onset) at a sample inside a
-  step cuts the step there and retries it; the change then applies from that sample on, as in the
-  kernel. A detection (drive frozen, inverter off) changes only the current and is taken in the pass.
-- All EMCU state (controller, fault effects, monitor figures, events) is advanced tentatively and
-  rolled back with a rejected step, so the accepted run sees every sample exactly once.
+Multirate coupling (issue 14's "the EMCU and monitors still run at dt_ctrl": they *tick* at every dt_ctrl
+sample with the values their sensors would read then; the mechanics' steps need not land on samples):
 
-Error control by step doubling with local (Richardson) extrapolation: from the same state one step of
-``h`` and two of ``h/2``; ``2 * y(h/2, h/2) - y(h)`` is kept (second order; for the stiff decaying modes,
-which the kernel takes implicitly, 2 R(z/2)^2 - R(z) of implicit Euler's R(z) = 1/(1 - z) is L-stable).
-The current is kept from the half steps (it is exact per sample). The error is weighed per coordinate
-against ``ERROR_COORDINATES`` times ``tol``.
+- Over a step the EMCU (fault schedule, monitors, brakes, speed and current loops, section 3.4 and
+  section 2) ticks at every sample ``t_k = k * ctrl_every * dt`` (the kernel's time, bit for bit) in one
+  pass, from the sensor values a quadratic extrapolation of the last accepted step's motion gives
+  (``emcu_pass``: cubic Hermite on the angles and positions, linear on the speeds).
+- The motor current (L_s di/dt = u - R_s i - k_e w_m, model/components/motor.py) is integrated exactly per
+  sample for the inverter's piecewise-constant voltage ``u`` and the linear back-EMF; the mechanics receive
+  the mean electromagnetic torque ``k_t * mean(i)`` and the mean load ``F_L`` of the span they step over.
+- The coupling's error is checked: the motor speed the EMCU read at the step's end (extrapolated) against
+  the one the mechanics reached, weighed as the motor speed's error coordinate (the speed loop reads it;
+  the monitors' thresholds are far coarser).
+- An EMCU decision that changes the mechanics (a POB engaging, a fault's onset) at a sample inside a step
+  cuts the step there and retries it; the change then applies from that sample on, as in the kernel. A
+  detection (drive frozen, inverter off) changes only the current and is taken in the pass.
+- All EMCU state (controller, fault effects, monitor figures, events) is advanced tentatively and rolled
+  back with a rejected step, so the accepted run sees every sample exactly once.
 
-Events: each plant step reports the discrete mode it ended in (``MODES``: stick/slip of every
-friction contact and of the torque limiter, contacts open or closed, pawl engaged or ratcheting, the
-gear efficiency's power-flow direction, the jam stop). A step whose two halves or whose full step
-ended in different modes contains a switching point: it is rejected and cut until ``h_min``, where the
-two half steps are kept as they are (no extrapolation across a switch). Modes that toggle faster than
-they can be located (``T_CHATTER``) are error-controlled only.
+Error control by step doubling with local (Richardson) extrapolation: from the same state one step of ``h``
+and two of ``h/2`` (the EMCU pass split at the midpoint gives each its own torque and load);
+``2 * y(h/2, h/2) - y(h)`` is kept (second order; for the stiff decaying modes 2 R(z/2)^2 - R(z) of the
+linearly implicit Euler step's R(z) = 1/(1 - z) is L-stable). The error is weighed per coordinate against
+``ERROR_COORDINATES`` times ``tol``.
 
-Sliding mode of the held motor: with the POBs holding, the gear efficiency's power-flow switch
-(motor_side_torque: T/(i eta) while the motor drives, T eta/i while the gear drives it) has no consistent
-branch at w_m = 0 when the first would reverse the shaft and the second drive it on. The fixed kernel
-chatters there (w_m flips sign step by step: 0.31 rpm at dt, 0.04-0.08 rpm at dt/8 on paper-5.3-jam,
-the mean motion zero); ``plant_step`` takes its Filippov limit, w_m = 0 with the motor-side torque between
-the two branches. Equivalent to the kernel to its step: the jam's post-freeze drift 0.3949 um against
-0.3954 um at dt/8; it took 700 000 steps of ~9 us to resolve the chatter, 92 000 now.
+Events: each mechanics step reports the discrete mode it started in (``MODES``: stick/slip of every
+friction contact and of the torque limiter, contacts open or closed, pawls engaged or ratcheting, the gear
+efficiency's power-flow direction, the jam stop), and the end state's contact modes are read too
+(model/linear_implicit.py state_mode), so a switch inside the second half step is seen. A step whose
+sub-steps or end differ in mode contains a switching point: it is rejected and cut until ``h_min``, where
+the two half steps are kept as they are (no extrapolation across a switch). Modes that toggle faster than
+they can be located (``T_CHATTER``) are error-controlled only. With the implicit mechanics a pawl's
+ratcheting (its tooth reference following the wheel, bits 14-15) is not located: no force changes there.
 
-Exact stick: a stuck contact under a constant load below breakaway is a fixed point of the kernel's
-step for any ``h`` (zero velocities, balanced forces, the bristle unchanged), hence of the
-extrapolated step too: no creep.
+Sliding mode of the efficiency's switch: the gear efficiency's power-flow switch (motor_side_torque:
+T/(i eta) while the motor drives, T eta/i while the gear drives it) has no consistent branch at w_m = 0
+when the first would reverse the shaft and the second drive it on (the POBs holding the motor, or the
+speed loop holding it still under load). The fixed kernel chatters there (w_m flips sign step by step:
+0.31 rpm at dt, 0.04-0.08 rpm at dt/8 on paper-5.3-jam, the mean motion zero); both mechanics steps take
+its Filippov limit, w_m = 0 with the motor-side torque between the two branches (the explicit one only
+under the POBs).
 
-Logging: every ``log_dt`` (a multiple of ``dt_ctrl``, a step boundary) the row is what the fixed kernel
-logs from the same state (its force evaluation with the kernel's ``dt``, on a scratch copy); the
-ratchet blocked/free events are judged at those samples exactly as in the kernel. Run-wide figures
-(peaks, limiter slip, post-freeze drift) are taken at every accepted half step, the current's peaks at
-every sample.
+Exact stick: a stuck contact under a constant load below breakaway is a fixed point of both mechanics
+steps for any ``h`` (zero velocities, balanced forces, the bristle unchanged), hence of the extrapolated
+step too: no creep.
+
+Logging: the row of every ``log_dt`` (a multiple of ``dt_ctrl``) is what the fixed kernel logs from the
+state at that time (its force evaluation with the kernel's ``dt``, on a scratch copy; ``_log_row``). A row
+inside a step is written once the step is accepted, from the state interpolated at its sample (positions
+by cubic Hermite through their speeds, the rest linear) and the EMCU records and current as the pass had
+them right after that sample's tick; its ratchet events then follow the step's EMCU events in the record
+and ``integrate`` puts all events in time order (stable: at one sample the tick's first, as in the
+kernel). Run-wide figures (peaks, limiter slip, post-freeze drift) are taken at every accepted half step,
+the current's peaks at every sample.
 
 ``integrate`` fills the same log, events and summary records as ``run_kernel`` and returns the status
 and the solver's counts (``STATS``). Choose it with ``simulate(..., solver="adaptive")``, ``verify
@@ -64,43 +70,36 @@ simulate --solver adaptive`` or ``solver: {method: {value: adaptive, source: ...
 configuration; ``solver.tol`` (unit "-", default ``DEFAULT_TOL``) scales the error weights.
 tools/bench_sim.py --solvers measures it against the fixed kernel and the kernel at dt/8.
 
-Measured there (13:19 UTC, load ~6 on 2 cores): at tol 1 it agrees with the kernel at dt/8 to 0.021 %
-(5.2), 0.041 % (5.1), 0.167 % (jam) and 0.562 % (load-path failure), but it takes 3.7x (jam) to 5.8x
-(load-path failure) the fixed kernel's time (40-55x real time). The steps are set by the error of the
-ball-screw contact deflection (mean 40-65 us) and every attempt costs three plant steps and two EMCU
-passes. A looser tol lets the steps cross samples, and the coupling error, which the full-against-half
-estimate underrates (both passes read the same predicted motion), then moves 5.2's E_vmax by 1.4 % at
-tol 10 (0.1 % with the steps held to dt_ctrl); loosening only the ball deflections' weights (x10)
-moves 5.2's E_vmean by 0.025 pt. The load-path failure's 0.562 % is the dt/8 reference's own error:
-the kernel's E_vmax there converges at first order (dt/2 .. dt/32: 2581.9, 2558.8, 2545.3, 2538.2,
-2534.1 %; Richardson limit 2530.0 %), and this solver gives 2531.0 %.
+Measured (session 17, 2 cores, load ~1, quiet; wall time of ``integrate`` against ``run_kernel`` on the same
+inputs, best of 3; tools/bench_sim.py --solvers gives the same ratios on simulate()'s CPU time, noisier):
+
+    case                          fixed    adaptive   speed-up  attempts  vs dt/8 (dt/32 on the load-path failure)
+    paper-5.2-triangular-speed    121.6 ms  54.3 ms   2.24x     22 098    indexes 0.076 %, events identical
+    paper-5.1-triangular-load      75.2 ms  69.7 ms   1.08x     39 912    0.028 %
+    paper-5.3-jam                  32.4 ms  18.1 ms   1.79x      8 880    0.190 %
+    paper-5.3-load-path-failure    44.0 ms  19.9 ms   2.21x      8 653    0.491 %
+
+The explicit mechanics in the same loop: 0.41x (5.2) and 0.38x (jam). An attempt costs 1.75-2.5 us: three
+mechanics steps (0.28 us each), one EMCU pass (~50 ns a sample), the rows inside (~0.17 us each). What sets
+the steps: on 5.2's steady ramps the screw angle's first-order estimate (1.6 ms steps), at its reversals the
+screw speed (0.2-0.3 ms) where the blocked disk slides slowly; on 5.1 the load ramp (0.32-0.43 ms on the
+screw and nut speeds; with the load held constant the same phases take 9 ms steps): the friction levels
+that follow the load are taken at the step's start (the disks' at its midpoint). Not yet the issue's 5x.
+What it still needs: those load-dependent friction levels in the step's Jacobian (the disks' couple the
+screw and wheel rows to the axial and gimbal columns, so the gimbal leaf must be eliminated first; the
+helix friction's gradient stamped into the hub was tried and made the jam's lower freewheel toggle, 18 000
+switch rejections, so it is not kept), an embedded error estimate (two stages of one matrix instead of
+three steps an attempt), and the EMCU's own floor (~12 ms of 5.2's 24.5 s).
 
 Cost floor of any compiled variable-step solver here (issue 14, step 1; ``tools/bench_sim.py --floor``,
 session 5, load ~6 on 2 cores, CPU s on one thread). The EMCU must tick at every dt_ctrl sample whatever
 the method, so the budget is counted per sample: the fixed kernel takes 310-335 ns a sample (5.2: 76 ms
-for 245 000 samples), so ">= 5x" leaves 62-67 ns a sample and ">= 1000x real time" 100 ns.
-
-- EMCU alone (``emcu_pass``: tick, dense output, exact current; one pass a step): 62-74 ns a sample
-  for steps of one sample (93-119 % of the 5x budget: a solver stepping sample by sample cannot be 5x
-  faster whatever its mechanics cost), 24-32 ns for steps of 10 samples (36-51 %). A second pass a
-  step (a corrector, or step doubling as this module does) doubles it.
-- The coupling error does not need it: with the kernel's exact mechanics and the EMCU reading a one-pass
-  quadratic extrapolation over macro steps, the worst paper index moves 0.04 / 0.15 / 0.34 % on 5.2
-  for 1 / 5 / 10 ms steps and <= 0.008 % on 5.1, the jam and the load-path failure (the kernel's own
-  per-step current is kept there, so the back-EMF seen through a predicted speed is not in this figure).
-  The 0.8-1.9 % that a loose tol moved here is therefore not the EMCU reading a predicted trajectory:
-  it is the explicit mechanics' error or the current's coupling (mean torque from a predicted back-EMF).
-- One plant step (every force and the body updates, a right-hand side's worth) 140-205 ns; dense LU
-  with pivoting n = 25: 4.3 us factor + solve, 0.48 us solve; n = 12: 0.66 / 0.15 us.
-- What the mechanics need: LSODA on the continuous reference takes 1697 steps and 472 Jacobians on 5.2
-  (2630 and 690 on 5.1); the Jacobian has 95-108 structural nonzeros of 841, 14-15 RHS by compressed
-  finite differences.
-- So a 2-stage Rosenbrock on LSODA's steps, plus the EMCU floor, costs 95 % (5.2) and 153 % (5.1) of the
-  5x budget with dense FD Jacobians, 69 % and 94 % with compressed FD and a 12-state stiff block, before
-  any event location or rejected step; 43-95 % of the 1000x-real-time budget. The 1000x target is
-  reachable in principle; 5x only with the Jacobian compressed or analytic, the LU reduced to the stiff
-  block and reused across steps, and the switching events located in a few extra steps each. This
-  module's design (explicit springs, step doubling, 40-65 us steps) is 20-50x off it.
+for 245 000 samples), so ">= 5x" leaves 62-67 ns a sample and ">= 1000x real time" 100 ns. The EMCU alone
+(``emcu_pass``: tick, dense output, exact current; one pass a step) costs 62-74 ns a sample for steps of
+one sample, 24-32 ns for steps of 10 samples; with the kernel's exact mechanics and the EMCU reading a
+one-pass quadratic extrapolation over macro steps, the worst paper index moves 0.04 / 0.15 / 0.34 % on 5.2
+for 1 / 5 / 10 ms steps and <= 0.008 % on 5.1, the jam and the load-path failure. LSODA on the continuous
+reference takes 1697 steps and 472 Jacobians on 5.2 (2630 and 690 on 5.1).
 """
 from __future__ import annotations
 
@@ -183,15 +182,17 @@ N_SLOTS = 5
 # step's start (restored when a step is rejected), and (summary only) the full step's scratch figures.
 LIVE, SNAP, FIG_BIG = 0, 1, 2
 DEFAULT_TOL = 1.0
-# Largest mechanics step: two EMCU samples. The springs act explicitly in the kernel's step (only each
-# body's own damping is implicit), so the stiffest lightly damped mode bounds the step: the upper gimbal
-# on its attachment (k_att / m_ug: 4080 rad/s, zeta 0.4) and the bristles of the stuck contacts. Beyond
-# it the error control lets such a mode ring at the tolerance's level: with 3e-4 s the held nut of
-# hold-tension-limit-load moves by 17 nm after 2 s, with 2e-4 s by 1e-13 mm (tests/test_solver.py).
+# Largest step of the explicit mechanics (the kernel's plant step): two EMCU samples. Its springs act
+# explicitly (only each body's own damping is implicit), so the stiffest lightly damped mode bounds the
+# step: the upper gimbal on its attachment (k_att / m_ug: 4080 rad/s, zeta 0.4) and the bristles of the
+# stuck contacts. Beyond it the error control lets such a mode ring at the tolerance's level: with 3e-4 s
+# the held nut of hold-tension-limit-load moved by 17 nm after 2 s, with 2e-4 s by 1e-13 mm (measured
+# when it was the only mechanics).
 H_MAX = 2e-4      # s
 # Mechanics steps (integrate's ``mechanics``) and the largest step each takes: the kernel's plant step
-# (explicit springs: H_MAX) or model/linear_implicit.py (every spring and damper implicit; its steps are
-# bounded by the log rows they land on).
+# (H_MAX) or model/linear_implicit.py (every spring and damper implicit: 10 ms, where the EMCU reading the
+# one-pass extrapolation moves 5.2's worst index by 0.34 % in the cost floor's emulation below; the
+# coupling check bounds it step by step).
 MECHANICS: dict[str, float] = {"explicit": H_MAX, "implicit": 1e-2}
 
 
@@ -483,8 +484,8 @@ def _copy_row(x, a, b):
 
 @njit(cache=True, error_model="numpy")
 def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max, atol, Ys, Yf, M, ctls, ctl_b, fxs, fx_b,
-                  sums, sum_b, acts, stats, mode_rejects, state_limits, implicit, W, trace, row_every, snap_ctl, snap_ctl_b, snap_fx,
-                  snap_fx_b, snap_cur, snap_k):
+                  sums, sum_b, acts, stats, mode_rejects, state_limits, implicit, W, trace, row_every, snap_ctl,
+                  snap_ctl_b, snap_fx, snap_fx_b, snap_cur, snap_k):
     """Integrate from state ``Ys[Y]`` over the kernel's ``n_steps`` steps of ``p.run.dt``, steps chosen by error.
 
     ``p`` is this run's own parameter record (its ``run.dt`` is rewritten step by step; on entry it is
@@ -495,8 +496,12 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
     records ``ctls`` (2 CONTROLLER_DTYPE), ``fxs`` (2 FAULT_EFFECTS_DTYPE), ``sums`` (3 SUMMARY_DTYPE:
     ``sums[LIVE]`` is the run's summary), each with its byte view, and ``acts`` (2 x faults flags).
     ``stats`` (N_STATS) receives the counts, ``mode_rejects`` (N_MODES) how often each mode's switch
-    rejected a step, ``state_limits`` which error coordinate set each step. Returns 0, or 1 if the
-    run diverged or the step control stalled (``sums[LIVE]`` then holds the time and the code).
+    rejected a step, ``state_limits`` which error coordinate set each step. ``implicit`` chooses the
+    mechanics step (model/linear_implicit.py, work array ``W``; else the kernel's plant step); ``trace``
+    as ``integrate``'s (0 rows: none). The log rows inside a step: every ``row_every``-th EMCU sample,
+    their EMCU records kept in ``snap_ctl`` / ``snap_fx`` (with byte views), ``snap_cur``, ``snap_k``
+    (emcu_pass). Returns 0, or 1 if the run diverged or the step control stalled (``sums[LIVE]`` then
+    holds the time and the code).
     """
     dt_log = p.run.dt
     dt_c = p.control.dt_ctrl
@@ -748,7 +753,8 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
                 stats[5] = h
             if h > stats[6]:
                 stats[6] = h
-            if h >= h_next * (1.0 - 1e-9) or fac < 1.0:   # a step cut short by the end or a decision keeps h_next unless it erred
+            # a step cut short by the end or a decision keeps h_next unless it erred
+            if h >= h_next * (1.0 - 1e-9) or fac < 1.0:
                 h_next = max(h_min, h * fac)
             t = tb
             break
@@ -767,7 +773,10 @@ def integrate(p, x0, cmd, load, faults, n_steps, log, events, summary, tol=DEFAU
 
     ``log`` holds ``n_steps // run.log_every + 1`` rows as for run_kernel; ``summary`` is filled as
     run_kernel fills it. ``h_min`` defaults to the kernel's step / 8 (switching points located as
-    finely as the dt/8 reference resolves them).
+    finely as the dt/8 reference resolves them); ``h_max`` to the mechanics' own (``MECHANICS``).
+    ``trace``, if given (rows x (4 + 25)), receives for each accepted step its start, length, the error
+    coordinate that set it (-1 a located switch, -2 the EMCU's prediction), the attempts it took, and
+    each error coordinate's weighed error (tools/bench_sim.py's "where the steps go" reads the counts).
     """
     ctrl_every, log_every = int(p["derived"]["ctrl_every"]), int(p["run"]["log_every"])
     if log_every % ctrl_every != 0:
@@ -801,7 +810,8 @@ def integrate(p, x0, cmd, load, faults, n_steps, log, events, summary, tol=DEFAU
     status = run_multirate(own[0], cmd, load, faults, n_steps, work_log, events, float(tol), h_min, h_max, ATOL_VECTOR, Ys,
                            Ys.view(np.float64).reshape(N_SLOTS, -1), M, ctls, ctls.view(np.uint8).reshape(2, -1), fxs,
                            fxs.view(np.uint8).reshape(2, -1), sums, sums.view(np.uint8).reshape(3, -1), acts, stats,
-                           mode_rejects, state_limits, implicit, work_array(), np.zeros((0, 4)) if trace is None else trace,
+                           mode_rejects, state_limits, implicit, work_array(),
+                           np.zeros((0, 4)) if trace is None else trace,
                            ctrl_rows, snap_ctl, snap_ctl.view(np.uint8).reshape(n_snap, -1), snap_fx,
                            snap_fx.view(np.uint8).reshape(n_snap, -1), np.zeros(n_snap), np.zeros(n_snap, np.int64))
     log[:] = work_log[:-1]

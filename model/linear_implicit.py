@@ -2,10 +2,10 @@
 
 The fixed kernel (model/drivetrain.py) takes every force from the state at the step's start and only each
 body's *own* damping implicitly; its springs are explicit, so its step is bound by the stiffest lightly
-damped mode (the upper gimbal on its attachment, 4080 rad/s) and, long before that, by the accuracy of
-the stiff contacts it couples explicitly (the ball contacts of eq. 1: model/adaptive.py's steps were set
-by the ball-screw deflection's error, 40-65 us). This step is the linearly implicit (Rosenbrock-Euler)
-step of the same equations in the discrete mode the step starts in:
+damped mode (the upper gimbal on its attachment, 4080 rad/s) and, long before that, by the accuracy of the
+stiff contacts it couples explicitly (model/adaptive.py's explicit steps were set by the ball-screw
+deflection's error, 40-65 us). This step is the linearly implicit (Rosenbrock-Euler) step of the same
+equations in the discrete mode the step starts in:
 
     (M - h G) dv = h F,    G = h dF/dq + dF/dv,    F = the forces at the start (+ h dF/dq v),
     q+ = q + h (v + dv)
@@ -13,18 +13,24 @@ step of the same equations in the discrete mode the step starts in:
 over the eight bodies of Fig. 2 (motor shaft, screw rotation, the two ratchet wheels, screw axial, upper
 gimbal, nut/THS, the recirculating balls of eq. 2). Within a mode every force element of the model is
 affine in positions and speeds (the mesh, eq. 1's ball contacts, eq. 7's load path, the secondary paths,
-the pawls of eq. 8-9, the jam stop; the stuck friction contacts are bristles, F+ = F + k h v+), so G is
-their exact Jacobian and a step is exact for the linear spring-damper network; the friction that slides
-(eq. 10's Stribeck disks, the freewheels, the POBs, the screw-nut friction's Coulomb level) is taken at
-the step's start, as in the kernel, the screw-nut friction's slope (eq. 5 regularised) implicitly. The
-torque-limiter slip (massless hub, model/components/gearbox.py) stays explicit, as in the kernel.
+the pawls of eq. 8-9, the jam stop; a stuck friction contact is a bristle, F+ = F + k h v_rel+), so G is
+their exact Jacobian and the step is exact for the linear spring-damper network up to its first-order
+time discretisation. Taken at the step's start, as in the kernel: the sliding friction's level (eq. 10's
+Stribeck disks, the freewheels, the POBs, the screw-nut friction's Coulomb level of eq. 5), the
+torque-limiter slip (massless hub, model/components/gearbox.py) and the pawls' ratcheting. Taken
+implicitly beyond the kernel: the screw-nut friction's regularised slope (as the kernel's own-damping
+does); the Stribeck slope dT/dv of a disk sliding on a wheel its pawl holds (its low slip speeds at a
+reversal set the steps otherwise; on a free wheel the negative slope would take the wheel's row
+negative, so it stays explicit there); and each disk's normal load (eq. 7 via Fig. 6) is taken at the
+step's midpoint from the load path's rate at the start (a level held at its start lags a load ramp).
 
-Each element is written ``_element(A, r, h, a, b, F, k, c, v)``: a scalar force ``F`` (N or N*m) of the
-generalised coordinate ``a . q`` with stiffness ``k = dF/d(a.q)`` and damping ``c = dF/d(a.v)``, acting
-on the bodies as ``b * F``. The matrix is 8 x 8 (dense LU with partial pivoting, ~0.2 us).
+The screw rotation, the screw axial motion, the nut and the balls are coupled all to all (the hub: a dense
+4 x 4 block); the motor, the wheels and the gimbal touch one hub body each and are eliminated onto it
+first; 0.28 us a step. The efficiency's sliding mode at w_m = 0 (model/adaptive.py) is found by solving
+with the other power-flow branch when the start's would end the step in it.
 
-The same mode bits, pawl torques and run-wide figures as model/adaptive.py plant_step report, so the
-error control, the switch location and the EMCU coupling of model/adaptive.py are unchanged.
+``implicit_step`` reports the same mode bits, pawl torques and run-wide figures as model/adaptive.py
+plant_step; ``state_mode`` the bits the state alone decides, for the switch search at a step's end.
 """
 from __future__ import annotations
 

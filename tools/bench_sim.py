@@ -15,7 +15,8 @@ For both paper scenarios (configuration ``full``) this prints:
 4. the adaptive solver (model/adaptive.py: multirate, the mechanics' error-controlled steps cross the
    EMCU samples, the EMCU ticks at every sample from the dense output) and the fixed-step kernel side by
    side, runs alternated, for paper-5.2, paper-5.1, a jam and a load-path failure: CPU time, real-time
-   factor, steps, plant (right-hand-side) evaluations, Jacobians (none: each body's damping is implicit, as in the kernel),
+   factor, steps, plant (right-hand-side) evaluations, Jacobians (each implicit mechanics step assembles its own
+   analytically: as many as plant evaluations, no finite differences),
    and the agreement of every paper index, switching event and fault figure with the fixed kernel at
    dt/8 (at dt/32 on the load-path failure, where dt/8 is 0.6 % off the converged E_vmax:
    REFERENCE_DIVISOR) and with LSODA where section 3 ran; then where the adaptive steps go;
@@ -304,11 +305,12 @@ def solver_section(repeats, out, ivp=None):
         rej = st["rejected for error"] + st["rejected at a switch"]
         out(f"    {cid:<28}{case.duration_s:>6.1f}{t_fix:>9.4f}{t_ada:>9.4f}{t_fix / t_ada:>8.2f}x"
             f"{case.duration_s / t_fix:>7.0f}x{case.duration_s / t_ada:>7.0f}x{r_fix.summary['steps']:>10.0f}"
-            f"{st['accepted steps']:>10.0f}{st['plant evaluations']:>10.0f}{rej:>9.0f}{0:>4d}{t8:>8.3f}")
+            f"{st['accepted steps']:>10.0f}{st['plant evaluations']:>10.0f}{rej:>9.0f}{'=ev':>4}{t8:>8.3f}")
         rows.append((case, r_fix, r_ada, r8))
         times.append((t_fix, t_ada))
     out("    steps fix = fixed steps of dt; plant ev = plant steps the adaptive solver evaluated (3 per attempt: one of h,")
-    out("    two of h/2); jac = Jacobian evaluations (none); ref s = the fixed kernel at dt/8 (the accuracy reference;")
+    out("    two of h/2); jac = Jacobian evaluations (=ev: every implicit step assembles its own, analytically, from the")
+    out("    elements of its mode; no finite differences); ref s = the fixed kernel at dt/8 (the accuracy reference;")
     out("    dt/32 for " + ", ".join(REFERENCE_DIVISOR) + ", whose dt/8 is 0.6 % off the converged E_vmax)")
     out("")
     out("    agreement with the fixed kernel at dt/8, dt/32 where marked (issue 14: indexes 0.5 %, clocks 1 ms, events "
