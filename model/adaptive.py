@@ -124,12 +124,19 @@ from thsa_verify.model.linear_implicit import STATE_MODE_BITS, implicit_step, st
 # axial position. Each weight is about what its force resolves (an error of one weight moves it by
 # ~1 N or 0.01-0.1 N*m); ``tol`` scales them all. The pawl references themselves are not weighed, and the
 # approach not beyond -clearance: while a wheel ratchets its reference trails it by one step (h * omega),
-# with the pawl out of contact.
+# with the pawl out of contact. The screw angle, the screw speed and the nut speed (session 17: 1e-5 rad,
+# 5e-5 rad/s, 5e-6 m/s; were 1e-6, 1e-5, 1e-6, finer than any force or index reads them, and set the
+# implicit mechanics' steps on 5.2's speed ramps and 5.1's load ramp): the absolute screw angle reaches a
+# force only through the secondary nut's e_rn (1e-5 rad * l_s/2pi * k_sec = 1.9 N when closed; the ball
+# contacts and the mesh have their own coordinates), the screw speed through the mesh and bristle dampers
+# and the Stribeck and helix slopes (2.5e-3 to 0.04 N*m), the nut speed through the contact dampers (1-3 N)
+# and the trim speed (0.005 mm/s; 5.2's E_vmax peak needs 0.006 mm/s for 0.5 %). tools/bench_sim.py
+# --solvers shows the indexes within 0.1 % of dt/8 on 5.2, 5.1 and the jam with them.
 ERROR_COORDINATES: dict[str, float] = {
-    "mesh deflection th_m/i - th_s - phi": 1e-7, "w_m": 1e-2, "phi": 1e-7, "th_s": 1e-6, "w_s": 1e-5,
+    "mesh deflection th_m/i - th_s - phi": 1e-7, "w_m": 1e-2, "phi": 1e-7, "th_s": 1e-5, "w_s": 5e-5,
     "upper pawl approach th_u - ref_u": 1e-7, "w_u": 1e-4, "lower pawl approach ref_l - th_l": 1e-7, "w_l": 1e-4,
     "ref_u": math.inf, "ref_l": math.inf, "primary path deflection x_s - x_g": 2e-8, "v_s": 1e-5,
-    "x_g": 2e-9, "v_g": 1e-5, "ball-nut deflection a_x x_n - d_b": 5e-9, "v_n": 1e-6,
+    "x_g": 2e-9, "v_g": 1e-5, "ball-nut deflection a_x x_n - d_b": 5e-9, "v_n": 5e-6,
     "ball-screw deflection d_b - a_th th_s - a_x x_s": 5e-9, "v_b": 1e-3, "cur": 1e-3, "F_du": 0.05,
     "F_dl": 0.05, "F_ru": 0.01, "F_rl": 0.01, "F_br": 0.01,
 }
@@ -489,8 +496,8 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
     """Integrate from state ``Ys[Y]`` over the kernel's ``n_steps`` steps of ``p.run.dt``, steps chosen by error.
 
     ``p`` is this run's own parameter record (its ``run.dt`` is rewritten step by step; on entry it is
-    the kernel's step, which the log rows use). ``cmd``, ``load``, ``faults``, ``log`` (one scratch row
-    more than run_kernel's) and ``events`` as run_kernel's. ``tol`` scales ``atol`` (per state, STATE
+    the kernel's step, which the log rows use). ``cmd``, ``load``, ``faults``, ``log`` and ``events`` as
+    run_kernel's. ``tol`` scales ``atol`` (per state, STATE
     order); ``h_min`` is the smallest step (switching points are located to it). Work arrays: ``Ys``
     (N_SLOTS STATE_DTYPE rows) with ``Yf`` its float64 view, ``M`` (N_SLOTS MEMO_DTYPE rows); the EMCU
     records ``ctls`` (2 CONTROLLER_DTYPE), ``fxs`` (2 FAULT_EFFECTS_DTYPE), ``sums`` (3 SUMMARY_DTYPE:
@@ -512,7 +519,7 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
     i_g = p.gearbox.i
     t_end = n_steps * dt_log
     n_rows = n_steps // log_every + 1
-    scratch_row = log.shape[0] - 1
+    scratch = np.zeros(1, log.dtype)          # a row the explicit plant step is handed (it writes none)
 
     # ---------------------------------------------------------------- start, as run_chunk's fresh start
     s = Ys[Y]
@@ -632,15 +639,15 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
                 continue
             _copy_slot(Yf, M, Y, BIG)
             p.run.dt = h
-            mode_b = _mechanics(p, ctl, fx, Ys[BIG], M[BIG], sums[FIG_BIG], log[scratch_row],
+            mode_b = _mechanics(p, ctl, fx, Ys[BIG], M[BIG], sums[FIG_BIG], scratch[0],
                                 k_t * (q_cur + q_cur2) / h, (q_load + q_load2) / h, implicit, W)
             Ys[BIG].cur = cur_2
             _copy_slot(Yf, M, Y, HALF)
             p.run.dt = tm - t
-            mode_1 = _mechanics(p, ctl, fx, Ys[HALF], M[HALF], summary, log[scratch_row], k_t * q_cur / (tm - t),
+            mode_1 = _mechanics(p, ctl, fx, Ys[HALF], M[HALF], summary, scratch[0], k_t * q_cur / (tm - t),
                                 q_load / (tm - t), implicit, W)
             p.run.dt = tb - tm
-            mode_2 = _mechanics(p, ctl, fx, Ys[HALF], M[HALF], summary, log[scratch_row], k_t * q_cur2 / (tb - tm),
+            mode_2 = _mechanics(p, ctl, fx, Ys[HALF], M[HALF], summary, scratch[0], k_t * q_cur2 / (tb - tm),
                                 q_load2 / (tb - tm), implicit, W)
             Ys[HALF].cur = cur_2
             stats[3] += 3.0
@@ -799,7 +806,6 @@ def integrate(p, x0, cmd, load, faults, n_steps, log, events, summary, tol=DEFAU
     fxs = np.zeros(2, L.FAULT_EFFECTS_DTYPE)
     sums = np.zeros(3, L.SUMMARY_DTYPE)
     acts = np.zeros((2, faults.shape[0]), dtype=np.bool_)
-    work_log = np.zeros(log.shape[0] + 1, L.CHANNEL_DTYPE)
     ctrl_rows = log_every // ctrl_every          # EMCU samples per log row
     n_snap = int(math.ceil(h_max / (log_every * dt))) + 2   # log rows a step can hold
     snap_ctl = np.zeros(n_snap, L.CONTROLLER_DTYPE)
@@ -807,14 +813,13 @@ def integrate(p, x0, cmd, load, faults, n_steps, log, events, summary, tol=DEFAU
     stats = np.zeros(N_STATS)
     mode_rejects = np.zeros(N_MODES)
     state_limits = np.zeros(len(L.STATE))
-    status = run_multirate(own[0], cmd, load, faults, n_steps, work_log, events, float(tol), h_min, h_max, ATOL_VECTOR, Ys,
+    status = run_multirate(own[0], cmd, load, faults, n_steps, log, events, float(tol), h_min, h_max, ATOL_VECTOR, Ys,
                            Ys.view(np.float64).reshape(N_SLOTS, -1), M, ctls, ctls.view(np.uint8).reshape(2, -1), fxs,
                            fxs.view(np.uint8).reshape(2, -1), sums, sums.view(np.uint8).reshape(3, -1), acts, stats,
                            mode_rejects, state_limits, implicit, work_array(),
                            np.zeros((0, 4)) if trace is None else trace,
                            ctrl_rows, snap_ctl, snap_ctl.view(np.uint8).reshape(n_snap, -1), snap_fx,
                            snap_fx.view(np.uint8).reshape(n_snap, -1), np.zeros(n_snap), np.zeros(n_snap, np.int64))
-    log[:] = work_log[:-1]
     # A log row inside a step is written (with its ratchet events) once the step is accepted, after the EMCU
     # events of the whole step: the events in time order (stable: at one sample the tick's come first, as in
     # the kernel).

@@ -21,8 +21,12 @@ torque-limiter slip (massless hub, model/components/gearbox.py) and the pawls' r
 implicitly beyond the kernel: the screw-nut friction's regularised slope (as the kernel's own-damping
 does); the Stribeck slope dT/dv of a disk sliding on a wheel its pawl holds (its low slip speeds at a
 reversal set the steps otherwise; on a free wheel the negative slope would take the wheel's row
-negative, so it stays explicit there); and each disk's normal load (eq. 7 via Fig. 6) is taken at the
-step's midpoint from the load path's rate at the start (a level held at its start lags a load ramp).
+negative, so it stays explicit there); and a sliding disk's dependence on its normal load (eq. 7 via
+Fig. 6, a function of the screw-gimbal deflection), so its level follows a load ramp within the step (held
+at the step's start it set 5.1's steps; it couples the screw and wheel rows to the axial and gimbal
+columns, so the gimbal is eliminated first). The screw-nut friction's dependence on the ball loads was
+tried the same way (stamped into the hub) and made the jam's lower freewheel toggle (18 000 switch
+rejections): it stays at the step's start.
 
 The screw rotation, the screw axial motion, the nut and the balls are coupled all to all (the hub: a dense
 4 x 4 block); the motor, the wheels and the gimbal touch one hub body each and are eliminated onto it
@@ -97,23 +101,36 @@ def _solve_hub(H, r, x):
 
 
 @njit(cache=True, inline="always")
-def _solve(H, r, x, Am, Ams, Asm, rm, Au, Aus, ru, Al, Als, rl, Ag, Aga, rg, fixed_motor, w_m):
+def _solve(H, r, x, Am, Ams, Asm, rm, Au, Aus, Aua, Aug, ru, Al, Als, Ala, Alg, rl, Ag, Aga, rg, Asg, fixed_motor,
+           w_m):
     """Eliminate the leaves onto the hub, solve it, back-substitute; returns (dw_m, dw_u, dw_l, dv_g).
 
-    Leaf rows: motor ``Am dw_m + Ams dw_s = rm`` (and ``Asm dw_m`` in the screw row), wheels and gimbal
-    symmetric (``Au dw_u + Aus dw_s = ru``). With ``fixed_motor`` the motor row is ``dw_m = -w_m``."""
+    Leaf rows: motor ``Am dw_m + Ams dw_s = rm`` (``Asm dw_m`` in the screw row); wheel ``Au dw_u + Aus dw_s
+    + Aua dv_s + Aug dv_g = ru`` (``Aus dw_u`` in the screw row: the disk is symmetric); gimbal ``Ag dv_g +
+    Aga dv_s = rg`` (``Aga dv_g`` in the axial row, ``Asg dv_g`` in the screw row). The gimbal is
+    eliminated first (its row has no other leaf), then the wheels, then the motor. With ``fixed_motor``
+    the motor row is ``dw_m = -w_m``."""
+    f = 1.0 / Ag
+    H[AXIAL, AXIAL] -= Aga * Aga * f
+    r[AXIAL] -= Aga * rg * f
+    H[SCREW, AXIAL] -= Asg * Aga * f
+    r[SCREW] -= Asg * rg * f
+    Aua2 = Aua - Aug * Aga * f
+    Ala2 = Ala - Alg * Aga * f
+    ru2 = ru - Aug * rg * f
+    rl2 = rl - Alg * rg * f
+    H[SCREW, SCREW] -= Aus * Aus / Au + Als * Als / Al
+    H[SCREW, AXIAL] -= Aus * Aua2 / Au + Als * Ala2 / Al
+    r[SCREW] -= Aus * ru2 / Au + Als * rl2 / Al
     if fixed_motor:
         r[SCREW] += Asm * w_m
     else:
         H[SCREW, SCREW] -= Asm * Ams / Am
         r[SCREW] -= Asm * rm / Am
-    H[SCREW, SCREW] -= Aus * Aus / Au + Als * Als / Al
-    r[SCREW] -= Aus * ru / Au + Als * rl / Al
-    H[AXIAL, AXIAL] -= Aga * Aga / Ag
-    r[AXIAL] -= Aga * rg / Ag
     _solve_hub(H, r, x)
     dw_m = -w_m if fixed_motor else (rm - Ams * x[SCREW]) / Am
-    return dw_m, (ru - Aus * x[SCREW]) / Au, (rl - Als * x[SCREW]) / Al, (rg - Aga * x[AXIAL]) / Ag
+    return (dw_m, (ru2 - Aus * x[SCREW] - Aua2 * x[AXIAL]) / Au, (rl2 - Als * x[SCREW] - Ala2 * x[AXIAL]) / Al,
+            (rg - Aga * x[AXIAL]) / Ag)
 
 
 @njit(cache=True, inline="always")
@@ -227,16 +244,18 @@ def implicit_step(p, ctl, fx, s, m, fig, T_em, F_L, W):
     lp_contact = C_u > 0.0 or C_l > 0.0
     k_lp = 0.0                                        # restoring stiffness and damping of F_lp (on the screw +F_lp)
     c_lp = 0.0
-    k_u = 0.0                                         # stiffness of each disk's normal load in x_rel
+    k_u = 0.0                                         # stiffness and damping of each disk's normal load in x_rel
     k_l = 0.0
+    c_u = 0.0
+    c_l = 0.0
     if nb.F_p - lp.k_ds * x_rel > 0.0 and N_l - C_l > 0.0:       # lower stack loaded
-        k_lp += lp.k_ds; c_lp += lp.d_ds; k_l += lp.k_ds
+        k_lp += lp.k_ds; c_lp += lp.d_ds; k_l += lp.k_ds; c_l += lp.d_ds
     if nb.F_p + lp.k_ds * x_rel > 0.0 and N_u - C_u > 0.0:       # upper stack loaded
-        k_lp += lp.k_ds; c_lp += lp.d_ds; k_u += lp.k_ds
+        k_lp += lp.k_ds; c_lp += lp.d_ds; k_u += lp.k_ds; c_u += lp.d_ds
     if C_l > 0.0:
-        k_lp += lp.k_p_l; c_lp += lp.d_pb; k_l += lp.k_p_l
+        k_lp += lp.k_p_l; c_lp += lp.d_pb; k_l += lp.k_p_l; c_l += lp.d_pb
     if C_u > 0.0:
-        k_lp += lp.k_p_u; c_lp += lp.d_pb; k_u += lp.k_p_u
+        k_lp += lp.k_p_u; c_lp += lp.d_pb; k_u += lp.k_p_u; c_u += lp.d_pb
     g_lp = h * (h * k_lp + c_lp)
     f_lp = h * (F_lp - h * k_lp * v_rel)
     H[AXIAL, AXIAL] += g_lp
@@ -263,11 +282,8 @@ def implicit_step(p, ctl, fx, s, m, fig, T_em, F_L, W):
     # acts as a damper k h + c on the step's velocity change.
     k_st = nb.k_stick
     g_st = h * (k_st * h + d.c_disk)
-    # the disks' normal loads (eq. 7 via Fig. 6) at the step's midpoint, as the screw-nut friction's above
-    N_u_mid = max(N_u + 0.5 * h * k_u * v_rel, 0.0) if N_u > 0.0 else 0.0
-    N_l_mid = max(N_l - 0.5 * h * k_l * v_rel, 0.0) if N_l > 0.0 else 0.0
-    F_du, st_du, T_du = disk_friction(p, s.F_du, m.st_du, s.w_s - s.w_u, N_u_mid)
-    F_dl, st_dl, T_dl = disk_friction(p, s.F_dl, m.st_dl, s.w_s - s.w_l, N_l_mid)
+    F_du, st_du, T_du = disk_friction(p, s.F_du, m.st_du, s.w_s - s.w_u, N_u)
+    F_dl, st_dl, T_dl = disk_friction(p, s.F_dl, m.st_dl, s.w_s - s.w_l, N_l)
     F_ru, st_ru, T_ru = freewheel_friction(p, s.F_ru, m.st_ru, s.w_u)
     F_rl, st_rl, T_rl = freewheel_friction(p, s.F_rl, m.st_rl, s.w_l)
     clearance = nb.clearance
@@ -276,16 +292,34 @@ def implicit_step(p, ctl, fx, s, m, fig, T_em, F_L, W):
     # A sliding disk on a wheel its pawl holds: eq. (10)'s Stribeck slope dT/dv_rel taken implicitly (negative:
     # the friction falls as the slip speed rises; the pawl's stiffness and damping keep the wheel's row
     # positive). On a free wheel the slope stays explicit, as in the kernel (stick-slip of the wheel alone).
-    g_du = g_st if st_du else (h * _stribeck_slope(nb, s.w_s - s.w_u, N_u_mid) if T_cu != 0.0 else 0.0)
-    g_dl = g_st if st_dl else (h * _stribeck_slope(nb, s.w_s - s.w_l, N_l_mid) if T_cl != 0.0 else 0.0)
+    g_du = g_st if st_du else (h * _stribeck_slope(nb, s.w_s - s.w_u, N_u) if T_cu != 0.0 else 0.0)
+    g_dl = g_st if st_dl else (h * _stribeck_slope(nb, s.w_s - s.w_l, N_l) if T_cl != 0.0 else 0.0)
+    # A sliding disk's torque follows its normal load (eq. 7 via Fig. 6), a function of the screw-gimbal
+    # deflection x_rel = x_s - x_g: dT/dx_rel = (T/N) dN/dx_rel (and the same for the speed through the
+    # stacks' and contact's damping), taken implicitly: a level held at the step's start lags a load ramp.
+    # On the screw -T, on the wheel +T: the screw and wheel rows get axial and gimbal columns.
+    gx_u = 0.0
+    if not st_du and N_u > 0.0:
+        gx_u = h * (h * k_u + c_u) * T_du / N_u          # T_du's rise with x_rel (N_u rises with it)
+    gx_l = 0.0
+    if not st_dl and N_l > 0.0:
+        gx_l = -h * (h * k_l + c_l) * T_dl / N_l         # N_l falls as x_rel rises
+    fx_u = h * h * k_u * v_rel * T_du / N_u if gx_u != 0.0 else 0.0
+    fx_l = -h * h * k_l * v_rel * T_dl / N_l if gx_l != 0.0 else 0.0
     H[SCREW, SCREW] += g_du + g_dl                    # on the screw -T_d, on the wheel +T_d
-    r[SCREW] -= h * (T_du + T_dl)
+    r[SCREW] -= h * (T_du + T_dl) + fx_u + fx_l
+    H[SCREW, AXIAL] += gx_u + gx_l                    # (the x_rel dependence: axial +, gimbal -)
+    Asg = -(gx_u + gx_l)
+    Aua = -gx_u
+    Aug = gx_u
+    Ala = -gx_l
+    Alg = gx_l
     Aus = -g_du
     Als = -g_dl
     Au = nb.J_rw + g_du + (g_st if st_ru else 0.0)
     Al = nb.J_rw + g_dl + (g_st if st_rl else 0.0)
-    ru = h * (T_du - T_ru)
-    rl = h * (T_dl - T_rl)
+    ru = h * (T_du - T_ru) + fx_u
+    rl = h * (T_dl - T_rl) + fx_l
     if T_cu != 0.0:                                   # pawl (eq. 8): T_c = -(k_p pen + d_p w) on the wheel
         Au += h * (h * nb.k_p + nb.d_p)
         ru += h * (T_cu - h * nb.k_p * s.w_u)
@@ -311,21 +345,21 @@ def implicit_step(p, ctl, fx, s, m, fig, T_em, F_L, W):
     r0[:] = r
     e = e_fwd if motor_drives else e_bwd
     dw_m, dw_u, dw_l, dv_g = _solve(H, r, x, Am_base + g_mesh * e / i_g, -g_mesh * e, Asm, rm_base - e * f_mesh,
-                                    Au, Aus, ru, Al, Als, rl, Ag, Aga, rg, False, s.w_m)
+                                    Au, Aus, Aua, Aug, ru, Al, Als, Ala, Alg, rl, Ag, Aga, rg, Asg, False, s.w_m)
     if T_tl != 0.0 and (T_tl * (s.w_m + dw_m) > 0.0) != motor_drives:
         H[:, :] = H0
         r[:] = r0
         e_o = e_bwd if motor_drives else e_fwd
         dw_o, _u, _l, _g = _solve(H, r, x, Am_base + g_mesh * e_o / i_g, -g_mesh * e_o, Asm, rm_base - e_o * f_mesh,
-                                  Au, Aus, ru, Al, Als, rl, Ag, Aga, rg, False, s.w_m)
+                                  Au, Aus, Aua, Aug, ru, Al, Als, Ala, Alg, rl, Ag, Aga, rg, Asg, False, s.w_m)
         H[:, :] = H0
         r[:] = r0
         if (T_tl * (s.w_m + dw_o) > 0.0) == motor_drives:      # the other branch flips back: sliding
-            dw_m, dw_u, dw_l, dv_g = _solve(H, r, x, 1.0, 0.0, Asm, -s.w_m, Au, Aus, ru, Al, Als, rl, Ag, Aga, rg,
+            dw_m, dw_u, dw_l, dv_g = _solve(H, r, x, 1.0, 0.0, Asm, -s.w_m, Au, Aus, Aua, Aug, ru, Al, Als, Ala, Alg, rl, Ag, Aga, rg, Asg,
                                             True, s.w_m)
         else:                                                  # a real reversal: the start's branch, as the kernel
             dw_m, dw_u, dw_l, dv_g = _solve(H, r, x, Am_base + g_mesh * e / i_g, -g_mesh * e, Asm,
-                                            rm_base - e * f_mesh, Au, Aus, ru, Al, Als, rl, Ag, Aga, rg, False, s.w_m)
+                                            rm_base - e * f_mesh, Au, Aus, Aua, Aug, ru, Al, Als, Ala, Alg, rl, Ag, Aga, rg, Asg, False, s.w_m)
 
     # ---------------------------------------------------------------- mode, figures, update
     mode = (_bit(st_du, 0) | _bit(st_dl, 1) | _bit(st_ru, 2) | _bit(st_rl, 3) | _bit(st_br, 4) | _bit(tl_stuck, 5)
