@@ -144,6 +144,17 @@ ATOL_VECTOR = np.array(list(ERROR_COORDINATES.values()))
 assert len(ATOL_VECTOR) == len(L.STATE)
 
 
+# A pawl's approach is a force only once it touches (k_p * 1e-7 rad = 0.06 N*m); short of the tooth its error
+# only shifts the engagement, by error / wheel speed: weighed 100x coarser there (1e-5 rad, 10 us at 1 rad/s,
+# where the issue asks the switching clocks to 1 ms), continuously through contact.
+APPROACH_OPEN_SCALE = 0.01
+
+
+@njit(cache=True, inline="always")
+def _approach(a):
+    return a if a >= 0.0 else APPROACH_OPEN_SCALE * a
+
+
 @njit(cache=True, inline="always")
 def error_coordinates(p, Yf, slot, s, out):
     """``out`` = the error coordinates (ERROR_COORDINATES order) of state row ``slot`` (record ``s``)."""
@@ -151,8 +162,8 @@ def error_coordinates(p, Yf, slot, s, out):
     d = p.derived
     out[0] = s.th_m / p.gearbox.i - s.th_s - s.phi
     c = p.noback.clearance                 # beyond -c the wheel ratchets: the approach stops there
-    out[5] = max(s.th_u - s.ref_u, -c)
-    out[7] = max(s.ref_l - s.th_l, -c)
+    out[5] = _approach(max(s.th_u - s.ref_u, -c))
+    out[7] = _approach(max(s.ref_l - s.th_l, -c))
     out[11] = s.x_s - s.x_g
     out[15] = d.a_x * s.x_n - s.d_b
     out[17] = s.d_b - d.a_th * s.th_s - d.a_x * s.x_s
