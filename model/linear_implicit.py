@@ -60,6 +60,12 @@ LEAVES: tuple[tuple[str, str], ...] = (("th_m", "w_m"), ("th_u", "w_u"), ("th_l"
 SCREW, AXIAL, NUT, BALL = range(len(HUB))
 N_HUB = len(HUB)
 
+# The power-flow direction is reported as a mode (a switch to locate) only while the mesh carries more than
+# this: below it the efficiency's jump of the motor-side torque, |T| (1/(i eta) - eta/i), is < 3e-8 N*m, and an
+# idle mesh's round-off (1e-12 N*m, the motor at 1e-10 rpm on hold-tension-limit-load) would otherwise flip it
+# at every step and have each flip located. The step itself still takes the branch of the sign.
+T_FLOW_EPS = 1e-6   # N*m
+
 
 @njit(cache=True, inline="always")
 def _bit(flag, k):
@@ -365,7 +371,8 @@ def implicit_step(p, ctl, fx, s, m, fig, T_em, F_L, W):
     mode = (_bit(st_du, 0) | _bit(st_dl, 1) | _bit(st_ru, 2) | _bit(st_rl, 3) | _bit(st_br, 4) | _bit(tl_stuck, 5)
             | _bit(tb_closed, 6) | _bit(rn_closed, 7) | _bit(att_closed, 8) | _bit(lp_contact, 9) | _bit(N_u > 0.0, 10)
             | _bit(N_l > 0.0, 11) | _bit(T_cu != 0.0, 12) | _bit(T_cl != 0.0, 13) | _bit(ref_u != s.ref_u, 14)
-            | _bit(ref_l != s.ref_l, 15) | _bit(motor_drives, 16) | _bit(c_stop != 0.0, 17) | _bit(br_holding, 18))
+            | _bit(ref_l != s.ref_l, 15) | _bit(motor_drives and abs(T_tl) > T_FLOW_EPS, 16) | _bit(c_stop != 0.0, 17)
+            | _bit(br_holding, 18))
     run_wide_figures(fig, ctl, s.cur, T_em, T_tl, phidot, h, F_tb, F_rn, F_lp, st_br, s.w_m, s.x_n)
     if abs(F_bs * d.a_th) > fig.peak_T_bs:
         fig.peak_T_bs = abs(F_bs * d.a_th)
@@ -441,4 +448,4 @@ def state_mode(p, fx, s, m):
     _F_stop, c_stop = jam_stop(p, fx, s.x_n, s.v_n)
     return (_bit(tb_closed, 6) | _bit(rn_closed, 7) | _bit(att_closed, 8) | _bit(C_u > 0.0 or C_l > 0.0, 9)
             | _bit(N_u > 0.0, 10) | _bit(N_l > 0.0, 11) | _bit(T_cu != 0.0, 12) | _bit(T_cl != 0.0, 13)
-            | _bit(T_tl * s.w_m > 0.0, 16) | _bit(c_stop != 0.0, 17))
+            | _bit(T_tl * s.w_m > 0.0 and abs(T_tl) > T_FLOW_EPS, 16) | _bit(c_stop != 0.0, 17))
