@@ -70,26 +70,29 @@ simulate --solver adaptive`` or ``solver: {method: {value: adaptive, source: ...
 configuration; ``solver.tol`` (unit "-", default ``DEFAULT_TOL``) scales the error weights.
 tools/bench_sim.py --solvers measures it against the fixed kernel and the kernel at dt/8.
 
-Measured (session 17, 2 cores, load ~1, quiet; wall time of ``integrate`` against ``run_kernel`` on the same
-inputs, best of 3; tools/bench_sim.py --solvers gives the same ratios on simulate()'s CPU time, noisier):
+Measured (session 17, 2 cores, load ~0.9; ``integrate`` against ``run_kernel`` on the same inputs, wall
+time, best of 3, two runs; the machine's speed varies by up to 1.8x between runs, the ratios less):
 
-    case                          fixed    adaptive   speed-up  attempts  vs dt/8 (dt/32 on the load-path failure)
-    paper-5.2-triangular-speed    121.6 ms  54.3 ms   2.24x     22 098    indexes 0.076 %, events identical
-    paper-5.1-triangular-load      75.2 ms  69.7 ms   1.08x     39 912    0.028 %
-    paper-5.3-jam                  32.4 ms  18.1 ms   1.79x      8 880    0.190 %
-    paper-5.3-load-path-failure    44.0 ms  19.9 ms   2.21x      8 653    0.491 %
+    case                          fixed     adaptive  speed-up   attempts  vs dt/8 (dt/32 on the load-path failure)
+    paper-5.2-triangular-speed    131.8 ms  32.6 ms   3.95-4.04x   8 714   indexes 0.106 %, events identical
+    paper-5.1-triangular-load      79.4 ms  30.7 ms   2.59-2.61x  12 697   0.060 %
+    paper-5.3-jam                  34.0 ms  13.6 ms   2.50-2.61x   5 786   0.190 %
+    paper-5.3-load-path-failure    49.4 ms  14.6 ms   3.39-3.84x   5 049   0.491 % (the fixed kernel: 8.6 %)
 
-The explicit mechanics in the same loop: 0.41x (5.2) and 0.38x (jam). An attempt costs 1.75-2.5 us: three
-mechanics steps (0.28 us each), one EMCU pass (~50 ns a sample), the rows inside (~0.17 us each). What sets
-the steps: on 5.2's steady ramps the screw angle's first-order estimate (1.6 ms steps), at its reversals the
-screw speed (0.2-0.3 ms) where the blocked disk slides slowly; on 5.1 the load ramp (0.32-0.43 ms on the
-screw and nut speeds; with the load held constant the same phases take 9 ms steps): the friction levels
-that follow the load are taken at the step's start (the disks' at its midpoint). Not yet the issue's 5x.
-What it still needs: those load-dependent friction levels in the step's Jacobian (the disks' couple the
-screw and wheel rows to the axial and gimbal columns, so the gimbal leaf must be eliminated first; the
-helix friction's gradient stamped into the hub was tried and made the jam's lower freewheel toggle, 18 000
-switch rejections, so it is not kept), an embedded error estimate (two stages of one matrix instead of
-three steps an attempt), and the EMCU's own floor (~12 ms of 5.2's 24.5 s).
+tools/bench_sim.py --solvers (simulate()'s CPU time, its Python overhead in both): 3.13x, 2.21x, 2.24x,
+2.80x; 289-398x real time. On every one of the 22 simulation cases of the suite it runs, with the same
+events as the kernel, and is closer to the kernel at dt/8 than the kernel at dt (freeplay, hold and slow
+jam cases checked: 4-7x closer). The explicit mechanics in the same loop: 0.41x (5.2) and 0.38x (jam).
+
+An attempt costs 2.2-3.8 us: three mechanics steps (0.28 us each), one EMCU pass (~50 ns a sample: 5.2's
+245 000 samples are ~12 ms of its 32.6), the log rows inside (~0.18 us each: ~4.4 ms). What sets the steps:
+on 5.2's steady ramps the screw angle's first-order estimate (5 ms steps), at its reversals the blocked
+disk's bristle and the screw speed; on 5.1 the nut speed under the load ramp (1.2 ms; with the load held
+constant the same phases take 9 ms steps; which term of the ramp sets it is not found: it stays with
+the disks' or the helix friction switched off); on the jam the mesh deflection and the disk bristle. Not yet the
+issue's 5x (5.2 is at 4x; 5.1 and the jam at 2.5x). What it still needs: the nut-speed error under a load
+ramp found and taken implicitly, an embedded error estimate (two stages of one matrix instead of three
+steps an attempt), and a cheaper EMCU pass (its floor is a third of 5.2's time now).
 
 Cost floor of any compiled variable-step solver here (issue 14, step 1; ``tools/bench_sim.py --floor``,
 session 5, load ~6 on 2 cores, CPU s on one thread). The EMCU must tick at every dt_ctrl sample whatever
