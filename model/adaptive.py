@@ -118,7 +118,7 @@ from thsa_verify.model.drivetrain import (
     screw_axial, screw_nut, screw_rotation, upper_gimbal, write_row,
 )
 from thsa_verify.model.components.noback import pawl_lower, pawl_upper
-from thsa_verify.model.linear_implicit import STATE_MODE_BITS, implicit_step, state_mode, work_array
+from thsa_verify.model.linear_implicit import STATE_MODE_BITS, T_FLOW_EPS, implicit_step, state_mode, work_array
 
 # Error coordinates: the states, except that where a force reads the difference of two large
 # coordinates the error is weighed on that difference (as model/ivp_reference.py integrates them):
@@ -264,7 +264,8 @@ def plant_step(p, ctl, fx, s, m, fig, row, do_log, own_current, T_em_mean, F_L):
     mode = (_bit(st_du, 0) | _bit(st_dl, 1) | _bit(st_ru, 2) | _bit(st_rl, 3) | _bit(st_br, 4) | _bit(tl_stuck, 5)
             | _bit(tb_closed, 6) | _bit(rn_closed, 7) | _bit(att_closed, 8) | _bit(lp_contact, 9) | _bit(N_u > 0.0, 10)
             | _bit(N_l > 0.0, 11) | _bit(T_cu != 0.0, 12) | _bit(T_cl != 0.0, 13) | _bit(ref_u != s.ref_u, 14)
-            | _bit(ref_l != s.ref_l, 15) | _bit(T_tl * w_m > 0.0, 16) | _bit(c_stop != 0.0, 17) | _bit(br_holding, 18))
+            | _bit(ref_l != s.ref_l, 15) | _bit(T_tl * w_m > 0.0 and abs(T_tl) > T_FLOW_EPS, 16)
+            | _bit(c_stop != 0.0, 17) | _bit(br_holding, 18))
     run_wide_figures(fig, ctl, cur, T_em, T_tl, phidot, h, F_tb, F_rn, F_lp, st_br, w_m, x_n)
     if abs(F_bs * p.derived.a_th) > fig.peak_T_bs:
         fig.peak_T_bs = abs(F_bs * p.derived.a_th)
@@ -714,8 +715,7 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
                 error_coordinates(p, Yf, BIG, Ys[BIG], ec_big)
                 for j in range(Yf.shape[1]):
                     e = abs(ec_half[j] - ec_big[j]) / (tol * atol[j])
-                    if n_acc < trace.shape[0] and trace.shape[1] > 4 + j:
-                        trace[n_acc, 4 + j] = e
+                    ec_big[j] = e                          # (kept for the trace)
                     if e > err:
                         err = e
                         worst = j
@@ -726,10 +726,6 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
                 if e > err:
                     err = e
                     worst = -2
-                if worst >= 0:
-                    state_limits[worst] += 1.0
-                else:
-                    stats[11] += 1.0
                 if not (err <= 1.0) and not at_min:      # (a NaN error is rejected too)
                     stats[1] += 1.0
                     _emcu_copy(ctl_b, fx_b, sum_b, acts, SNAP, LIVE)
@@ -743,13 +739,19 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
                 M[Y].st_rl = mh.st_rl; M[Y].st_br = mh.st_br; M[Y].tl_stuck = mh.tl_stuck
                 fac = 2.0 if err < 1e-4 else min(2.0, 0.9 / math.sqrt(err))
             # ---- accepted
+            if worst >= 0:
+                state_limits[worst] += 1.0
+            elif worst == -2:
+                stats[11] += 1.0
             if n_acc < trace.shape[0]:
                 trace[n_acc, 0] = t
                 trace[n_acc, 1] = h
                 trace[n_acc, 2] = -1.0 if switched else worst
                 trace[n_acc, 3] = attempts
+                for j in range(min(Yf.shape[1], trace.shape[1] - 4)):
+                    trace[n_acc, 4 + j] = 0.0 if switched else ec_big[j]
             # ---- the log rows inside the step, from the state interpolated at their samples
-            for j in range(n_snap[0]):
+            for j in range(min(n_snap[0], n_rows - j_log)):
                 t_r = (snap_k[j] * ctrl_every) * dt_log
                 _interpolate(Yf, START, Y, SCRATCH, t_r - t, h)
                 Ys[SCRATCH].cur = snap_cur[j]

@@ -29,12 +29,13 @@ tried the same way (stamped into the hub) and made the jam's lower freewheel tog
 rejections): it stays at the step's start.
 
 The screw rotation, the screw axial motion, the nut and the balls are coupled all to all (the hub: a dense
-4 x 4 block); the motor, the wheels and the gimbal touch one hub body each and are eliminated onto it
-first; 0.28 us a step. The efficiency's sliding mode at w_m = 0 (model/adaptive.py) is found by solving
+4 x 4 block); the motor, the wheels and the gimbal are leaves eliminated onto it first (the motor and the
+gimbal touch one hub body each, a wheel the screw and, through its disk's normal load, the axial motion
+and the gimbal; the gimbal goes first); 0.28 us a step. The efficiency's sliding mode at w_m = 0 (model/adaptive.py) is found by solving
 with the other power-flow branch when the start's would end the step in it.
 
-``implicit_step`` reports the same mode bits, pawl torques and run-wide figures as model/adaptive.py
-plant_step; ``state_mode`` the bits the state alone decides, for the switch search at a step's end.
+``implicit_step`` reports the same mode bits (the power-flow bit with the same T_FLOW_EPS), pawl
+torques and run-wide figures as model/adaptive.py plant_step; ``state_mode`` the bits the state alone decides, for the switch search at a step's end.
 """
 from __future__ import annotations
 
@@ -53,8 +54,8 @@ from thsa_verify.model.drivetrain import (
 
 # Bodies and their coordinates (STATE names). The screw rotation, the screw axial motion, the nut and the
 # balls are coupled all to all (eq. 1-6: ball contacts, helix friction, secondary nut): the hub, solved as
-# a dense 4 x 4 block; the motor shaft, the two ratchet wheels and the upper gimbal each touch one hub body
-# only (mesh, disks, load path) and are eliminated onto it first.
+# a dense 4 x 4 block; the motor shaft, the two ratchet wheels and the upper gimbal are leaves (mesh, disks,
+# load path), eliminated onto it first (_solve).
 HUB: tuple[tuple[str, str], ...] = (("th_s", "w_s"), ("x_s", "v_s"), ("x_n", "v_n"), ("d_b", "v_b"))
 LEAVES: tuple[tuple[str, str], ...] = (("th_m", "w_m"), ("th_u", "w_u"), ("th_l", "w_l"), ("x_g", "v_g"))
 SCREW, AXIAL, NUT, BALL = range(len(HUB))
@@ -89,8 +90,9 @@ def _hub_element(H, r, h, a, F, k, c, v):
 
 @njit(cache=True, inline="always")
 def _solve_hub(H, r, x):
-    """x = H^-1 r for the 4 x 4 hub (Gaussian elimination; H is M + h G of passive elements and the
-    eliminated leaves: positive definite, so no pivoting). H and r are overwritten."""
+    """x = H^-1 r for the 4 x 4 hub (Gaussian elimination without pivoting: the masses plus h G of passive
+    elements is symmetric positive definite, for which that is stable; the disks' normal-load terms, not
+    symmetric, and a held wheel's negative Stribeck slope perturb it a little). H and r are overwritten."""
     for c in range(N_HUB):
         inv = 1.0 / H[c, c]
         for i in range(c + 1, N_HUB):
