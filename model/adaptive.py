@@ -82,7 +82,7 @@ time, best of 3, two runs; the machine's speed varies by up to 1.8x between runs
 tools/bench_sim.py --solvers (simulate()'s CPU time, its Python overhead in both): 3.13x, 2.21x, 2.24x,
 2.80x; 289-398x real time. On every one of the 22 simulation cases of the suite it runs, with the same
 events as the kernel, and is closer to the kernel at dt/8 than the kernel at dt (freeplay, hold and slow
-jam cases checked: 4-7x closer). The explicit mechanics in the same loop: 0.41x (5.2) and 0.38x (jam).
+jam cases checked: 4-7x closer). The explicit mechanics in the same loop: 0.39x (5.2) and 0.27x (jam).
 
 An attempt costs 2.2-3.8 us: three mechanics steps (0.28 us each), one EMCU pass (~50 ns a sample: 5.2's
 245 000 samples are ~12 ms of its 32.6), the log rows inside (~0.18 us each: ~4.4 ms). What sets the steps:
