@@ -18,7 +18,12 @@ sample with the values their sensors would read then; the mechanics' steps need 
   (``emcu_pass``: cubic Hermite on the angles and positions, linear on the speeds).
 - The motor current (L_s di/dt = u - R_s i - k_e w_m, model/components/motor.py) is integrated exactly per
   sample for the inverter's piecewise-constant voltage ``u`` and the linear back-EMF; the mechanics receive
-  the mean electromagnetic torque ``k_t * mean(i)`` and the mean load ``F_L`` of the span they step over.
+  the mean electromagnetic torque ``k_t * mean(i)`` of the span they step over and the load ``F_L`` at its
+  end (the last sample's, held there). The end value is the linearly implicit step's consistent forcing:
+  the stiff chain's quasi-static response to a load ramp is then exact, where the span's mean put a
+  step-size-dependent offset between the full step and the half steps (it set 5.1's steps at 1.2 ms under
+  its load ramp; with the end value 5.1 takes 7 277 steps instead of 12 569 and agrees with dt/8 to
+  0.001 % instead of 0.060 %); the extrapolated pair's load is the midpoint rule's.
 - The coupling's error is checked: the motor speed the EMCU read at the step's end (extrapolated) against
   the one the mechanics reached, weighed as the motor speed's error coordinate (the speed loop reads it;
   the monitors' thresholds are far coarser).
@@ -40,8 +45,11 @@ efficiency's power-flow direction, the jam stop), and the end state's contact mo
 (model/linear_implicit.py state_mode), so a switch inside the second half step is seen. A step whose
 sub-steps or end differ in mode contains a switching point: it is rejected and cut until ``h_min``, where
 the two half steps are kept as they are (no extrapolation across a switch). Modes that toggle faster than
-they can be located (``T_CHATTER``) are error-controlled only. With the implicit mechanics a pawl's
-ratcheting (its tooth reference following the wheel, bits 14-15) is not located: no force changes there.
+they can be located (``T_CHATTER``) are error-controlled only. With the implicit mechanics two kinds of
+switch are not located, as no force jumps there: a pawl's ratcheting (its tooth reference following the
+wheel, bits 14-15), and a freewheel's stick-slip (bits 2-3: its static and kinetic torques are the same
+T_rw of Table 2; at that limit the decision flips on round-off, and the frozen jam's lower wheel had 18 000
+such switches located after a 1e-12 change of its load).
 
 Sliding mode of the efficiency's switch: the gear efficiency's power-flow switch (motor_side_torque:
 T/(i eta) while the motor drives, T eta/i while the gear drives it) has no consistent branch at w_m = 0
@@ -74,25 +82,25 @@ Measured (session 17, 2 cores, load ~0.9; ``integrate`` against ``run_kernel`` o
 time, best of 3, two runs; the machine's speed varies by up to 1.8x between runs, the ratios less):
 
     case                          fixed     adaptive  speed-up   attempts  vs dt/8 (dt/32 on the load-path failure)
-    paper-5.2-triangular-speed    131.8 ms  32.6 ms   3.95-4.04x   8 714   indexes 0.106 %, events identical
-    paper-5.1-triangular-load      79.4 ms  30.7 ms   2.59-2.61x  12 697   0.060 %
-    paper-5.3-jam                  34.0 ms  13.6 ms   2.50-2.61x   5 786   0.190 %
-    paper-5.3-load-path-failure    49.4 ms  14.6 ms   3.39-3.84x   5 049   0.491 % (the fixed kernel: 8.6 %)
+    paper-5.2-triangular-speed    128.5 ms  27.2 ms   4.40-4.72x   7 174   indexes 0.109 %, events identical
+    paper-5.1-triangular-load      78.0 ms  21.3 ms   3.50-3.67x   7 419   0.001 %
+    paper-5.3-jam                  30.9 ms  11.6 ms   2.33-2.66x   5 308   0.190 %
+    paper-5.3-load-path-failure    46.3 ms  12.9 ms   3.53-3.60x   4 826   0.491 % (the fixed kernel: 8.6 %)
 
-tools/bench_sim.py --solvers (simulate()'s CPU time, its Python overhead in both): 3.13x, 2.21x, 2.24x,
-2.80x; 289-398x real time. On every one of the 22 simulation cases of the suite it runs, with the same
-events as the kernel, and is closer to the kernel at dt/8 than the kernel at dt (freeplay, hold and slow
-jam cases checked: 4-7x closer). The explicit mechanics in the same loop: 0.39x (5.2) and 0.27x (jam).
+tools/bench_sim.py --solvers (simulate()'s CPU time, its Python overhead in both): 3.51x (5.2), 2.88x
+(5.1), 2.45x (jam), 5.22x (load-path failure, whose fixed run was slow that time: 113x real time against
+172-183x for the others); 422-644x real time. On every one of the 22 simulation cases of the suite it runs, with the same events as the kernel, and is closer to
+the kernel at dt/8 than the kernel at dt (freeplay, hold and slow jam cases checked: 4-7x closer). The
+explicit mechanics in the same loop: 0.39x (5.2) and 0.27x (jam).
 
-An attempt costs 2.2-3.8 us: three mechanics steps (0.28 us each), one EMCU pass (~50 ns a sample: 5.2's
-245 000 samples are ~12 ms of its 32.6), the log rows inside (~0.18 us each: ~4.4 ms). What sets the steps:
-on 5.2's steady ramps the screw angle's first-order estimate (5 ms steps), at its reversals the blocked
-disk's bristle and the screw speed; on 5.1 the nut speed under the load ramp (1.2 ms; with the load held
-constant the same phases take 9 ms steps; which term of the ramp sets it is not found: it stays with
-the disks' or the helix friction switched off); on the jam the mesh deflection and the disk bristle. Not yet the
-issue's 5x (5.2 is at 4x; 5.1 and the jam at 2.5x). What it still needs: the nut-speed error under a load
-ramp found and taken implicitly, an embedded error estimate (two stages of one matrix instead of three
-steps an attempt), and a cheaper EMCU pass (its floor is a third of 5.2's time now).
+An attempt costs 2.2-3.9 us: three mechanics steps (0.28 us each), one EMCU pass (~50 ns a sample: 5.2's
+245 000 samples are ~12 ms of its 27 ms), the log rows inside (~0.18 us each: ~4.4 ms). What sets the
+steps: on 5.2's steady ramps the screw angle's first-order estimate (5 ms steps), at its reversals the
+blocked disk's bristle and the screw speed; on the jam the mesh deflection and the disk bristle. Not yet
+the issue's 5x on all four (5.2 is at 4.4-4.7x, 5.1 and the load-path failure at 3.5x, the jam at 2.5x).
+What it still needs: an embedded error estimate (two stages of one matrix instead of three steps an
+attempt), a cheaper EMCU pass (its floor is over a third of 5.2's time now), and the jam's steps (after
+the freeze the mesh deflection sets them).
 
 Cost floor of any compiled variable-step solver here (issue 14, step 1; ``tools/bench_sim.py --floor``,
 session 5, load ~6 on 2 cores, CPU s on one thread). The EMCU must tick at every dt_ctrl sample whatever
@@ -578,7 +586,8 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
     window_rejects = np.zeros(N_MODES)
     mode_1 = 0; mode_2 = 0; k_mid = 0; k_end = 0; cur_1 = 0.0; cur_2 = 0.0; q_cur2 = 0.0; q_load2 = 0.0
     n_snap = np.zeros(1, dtype=np.int64)
-    switch_mask = ~((1 << 14) | (1 << 15)) if implicit else -1
+    # not located with the implicit mechanics (no force jumps there: module docstring): freewheels, ratcheting
+    switch_mask = ~((1 << 2) | (1 << 3) | (1 << 14) | (1 << 15)) if implicit else -1
 
     while True:
         s = Ys[Y]
@@ -655,15 +664,15 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
             _copy_slot(Yf, M, Y, BIG)
             p.run.dt = h
             mode_b = _mechanics(p, ctl, fx, Ys[BIG], M[BIG], sums[FIG_BIG], scratch[0],
-                                k_t * (q_cur + q_cur2) / h, (q_load + q_load2) / h, implicit, W)
+                                k_t * (q_cur + q_cur2) / h, load[min(k_end - 1, load.shape[0] - 1)], implicit, W)
             Ys[BIG].cur = cur_2
             _copy_slot(Yf, M, Y, HALF)
             p.run.dt = tm - t
             mode_1 = _mechanics(p, ctl, fx, Ys[HALF], M[HALF], summary, scratch[0], k_t * q_cur / (tm - t),
-                                q_load / (tm - t), implicit, W)
+                                load[min(k_mid - 1, load.shape[0] - 1)], implicit, W)
             p.run.dt = tb - tm
             mode_2 = _mechanics(p, ctl, fx, Ys[HALF], M[HALF], summary, scratch[0], k_t * q_cur2 / (tb - tm),
-                                q_load2 / (tb - tm), implicit, W)
+                                load[min(k_end - 1, load.shape[0] - 1)], implicit, W)
             Ys[HALF].cur = cur_2
             stats[3] += 3.0
             # ---- switching points

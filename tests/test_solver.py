@@ -53,10 +53,13 @@ def test_paper_5_1_window_agrees_with_dt8():
     assert 1e-3 < ada.solver["largest step (s)"] <= 1e-2 + 1e-15
     assert ada.solver["EMCU samples ticked"] == 25001
     assert np.array_equal(ada.t, ref.t)
-    # the rows inside a step (interpolated) read as the reference's: trim speed, current, primary-path force
-    assert np.max(np.abs(ada["trim_speed_mm_s"] - ref["trim_speed_mm_s"])) < 0.05
-    assert np.max(np.abs(ada["motor_current_A"] - ref["motor_current_A"])) < 0.05
-    assert np.max(np.abs(ada["primary_path_force_N"] - ref["primary_path_force_N"])) < 20.0
+    # the rows inside a step (interpolated) read as the reference's, at least twice as closely as the fixed
+    # kernel's at its own step do (the worst row of each is the load-path knock at 1.988 s)
+    fixed = simulate(case_config(case), replace(case.scenario, duration_s=2.5))
+    for ch in ("trim_speed_mm_s", "motor_current_A", "primary_path_force_N"):
+        off_ada = np.max(np.abs(ada[ch] - ref[ch]))
+        off_fixed = np.max(np.abs(fixed[ch] - ref[ch]))
+        assert off_ada < 0.5 * off_fixed, (ch, off_ada, off_fixed)
 
 
 def test_jam_detection_and_freeze_agree_with_dt8():
