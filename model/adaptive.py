@@ -87,11 +87,11 @@ time, best of 3, two runs; the machine's speed varies by up to 1.8x between runs
     paper-5.3-jam                  30.9 ms  11.6 ms   2.33-2.66x   5 308   0.190 %
     paper-5.3-load-path-failure    46.3 ms  12.9 ms   3.53-3.60x   4 826   0.491 % (the fixed kernel: 8.6 %)
 
-tools/bench_sim.py --solvers (simulate()'s CPU time, its Python overhead in both): 3.51x (5.2), 2.88x
-(5.1), 2.45x (jam), 5.22x (load-path failure, whose fixed run was slow that time: 113x real time against
-172-183x for the others); 422-644x real time. On every one of the 22 simulation cases of the suite it runs, with the same events as the kernel, and is closer to
-the kernel at dt/8 than the kernel at dt (freeplay, hold and slow jam cases checked: 4-7x closer). The
-explicit mechanics in the same loop: 0.39x (5.2) and 0.27x (jam).
+tools/bench_sim.py --solvers (simulate()'s CPU time, its Python overhead in both): 3.51x (5.2), 2.88x (5.1),
+2.45x (jam), 5.22x (load-path failure, whose fixed run was slow that time: 113x real time against 172-183x
+for the others); 422-644x real time. On every one of the 22 simulation cases of the suite it runs, with the
+same events as the kernel, and is closer to the kernel at dt/8 than the kernel at dt (freeplay, hold and
+slow jam cases checked: 4-7x closer). The explicit mechanics in the same loop: 0.39x (5.2) and 0.27x (jam).
 
 An attempt costs 2.2-3.9 us: three mechanics steps (0.28 us each), one EMCU pass (~50 ns a sample: 5.2's
 245 000 samples are ~12 ms of its 27 ms), the log rows inside (~0.18 us each: ~4.4 ms). What sets the

@@ -29,13 +29,15 @@ tried the same way (stamped into the hub) and made the jam's lower freewheel tog
 rejections): it stays at the step's start.
 
 The screw rotation, the screw axial motion, the nut and the balls are coupled all to all (the hub: a dense
-4 x 4 block); the motor, the wheels and the gimbal are leaves eliminated onto it first (the motor and the
+4x4 block); the motor, the wheels and the gimbal are leaves eliminated onto it first (the motor and the
 gimbal touch one hub body each, a wheel the screw and, through its disk's normal load, the axial motion
-and the gimbal; the gimbal goes first); 0.28 us a step. The efficiency's sliding mode at w_m = 0 (model/adaptive.py) is found by solving
-with the other power-flow branch when the start's would end the step in it.
+and the gimbal; the gimbal goes first); 0.28 us a step. The efficiency's sliding mode at w_m = 0
+(model/adaptive.py) is found by solving with the other power-flow branch when the start's would end the
+step in it.
 
-``implicit_step`` reports the same mode bits (the power-flow bit with the same T_FLOW_EPS), pawl
-torques and run-wide figures as model/adaptive.py plant_step; ``state_mode`` the bits the state alone decides, for the switch search at a step's end.
+``implicit_step`` reports the same mode bits (the power-flow bit with the same T_FLOW_EPS), pawl torques and
+run-wide figures as model/adaptive.py plant_step; ``state_mode`` the bits the state alone decides, for the
+switch search at a step's end.
 """
 from __future__ import annotations
 
@@ -363,11 +365,12 @@ def implicit_step(p, ctl, fx, s, m, fig, T_em, F_L, W):
         H[:, :] = H0
         r[:] = r0
         if (T_tl * (s.w_m + dw_o) > 0.0) == motor_drives:      # the other branch flips back: sliding
-            dw_m, dw_u, dw_l, dv_g = _solve(H, r, x, 1.0, 0.0, Asm, -s.w_m, Au, Aus, Aua, Aug, ru, Al, Als, Ala, Alg, rl, Ag, Aga, rg, Asg,
-                                            True, s.w_m)
+            dw_m, dw_u, dw_l, dv_g = _solve(H, r, x, 1.0, 0.0, Asm, -s.w_m, Au, Aus, Aua, Aug, ru, Al, Als, Ala, Alg,
+                                            rl, Ag, Aga, rg, Asg, True, s.w_m)
         else:                                                  # a real reversal: the start's branch, as the kernel
             dw_m, dw_u, dw_l, dv_g = _solve(H, r, x, Am_base + g_mesh * e / i_g, -g_mesh * e, Asm,
-                                            rm_base - e * f_mesh, Au, Aus, Aua, Aug, ru, Al, Als, Ala, Alg, rl, Ag, Aga, rg, Asg, False, s.w_m)
+                                            rm_base - e * f_mesh, Au, Aus, Aua, Aug, ru, Al, Als, Ala, Alg, rl, Ag,
+                                            Aga, rg, Asg, False, s.w_m)
 
     # ---------------------------------------------------------------- mode, figures, update
     mode = (_bit(st_du, 0) | _bit(st_dl, 1) | _bit(st_ru, 2) | _bit(st_rl, 3) | _bit(st_br, 4) | _bit(tl_stuck, 5)
