@@ -121,9 +121,9 @@ from numba import njit
 
 from thsa_verify.model import layout as L
 from thsa_verify.model.drivetrain import (
-    _ftz, axial_paths, disk_friction, diverged, emcu_tick, freewheel_friction, gear_train, jam_stop, load_path_damping,
+    axial_paths, disk_friction, diverged, emcu_tick, freewheel_friction, gear_train, jam_stop, load_path_damping,
     motor_electrical, motor_shaft, nut_and_ths, power_off_brakes, ratchet_observation, ratchet_wheel, run_wide_figures,
-    screw_axial, screw_nut, screw_rotation, upper_gimbal, write_row,
+    screw_axial, screw_nut, screw_rotation, store_step, upper_gimbal, write_row,
 )
 from thsa_verify.model.components.noback import pawl_lower, pawl_upper
 from thsa_verify.model.linear_implicit import STATE_MODE_BITS, T_FLOW_EPS, implicit_step, state_mode, work_array
@@ -300,21 +300,9 @@ def plant_step(p, ctl, fx, s, m, fig, row, do_log, own_current, T_em_mean, F_L):
     v_s = screw_axial(p, v_s, F_lp, F_bs, F_snt, F_tb, F_rn, c_lp, tb_closed, rn_closed, c_snf)
     v_g = upper_gimbal(p, v_g, F_lp, F_att, c_lp, att_closed)
     v_n = nut_and_ths(p, v_n, F_nb, F_snt, F_rn, F_L, F_stop, c_stop, rn_closed, c_snf)
-    w_u = _ftz(w_u); w_l = _ftz(w_l); F_ru = _ftz(F_ru); F_rl = _ftz(F_rl)
-    F_du = _ftz(F_du); F_dl = _ftz(F_dl); F_br = _ftz(F_br); w_m = _ftz(w_m); w_s = _ftz(w_s)
-    # ---------------------------------------------------------------- position update
-    s.th_m += h * w_m
-    s.phi += h * phidot
-    s.th_s += h * w_s
-    s.th_u += h * w_u
-    s.th_l += h * w_l
-    s.x_s += h * v_s
-    s.x_g += h * v_g
-    s.x_n += h * v_n
-    s.w_m = w_m; s.w_s = w_s; s.w_u = w_u; s.w_l = w_l; s.v_s = v_s; s.v_g = v_g; s.v_n = v_n
-    s.ref_u = ref_u; s.ref_l = ref_l; s.d_b = d_b; s.v_b = v_b; s.cur = cur
-    s.F_du = F_du; s.F_dl = F_dl; s.F_ru = F_ru; s.F_rl = F_rl; s.F_br = F_br
-    m.st_du = st_du; m.st_dl = st_dl; m.st_ru = st_ru; m.st_rl = st_rl; m.st_br = st_br; m.tl_stuck = tl_stuck
+    store_step(s, m, h, phidot, w_m, w_s, w_u, w_l, v_s, v_g, v_n, ref_u, ref_l, F_du, F_dl, F_ru, F_rl, F_br, st_du,
+               st_dl, st_ru, st_rl, st_br, tl_stuck)
+    s.d_b = d_b; s.v_b = v_b; s.cur = cur
     return mode, T_cu, T_cl
 
 
@@ -476,7 +464,9 @@ def _copy_memo(M, a, b):
 def _log_row(p, ctl, fx, s, m, fig, row, t, dt_log, blk_u, blk_l, first, T_block, events, summary):
     """The kernel's log row at ``t`` from state ``s`` (a scratch copy: the kernel's force evaluation with its
     own step, the current by its own step) and the EMCU records ``ctl``, ``fx`` as they were at ``t``; the
-    ratchet states judged as the kernel judges them, with their events. Returns (blk_u, blk_l)."""
+    ratchet states judged as the kernel judges them, with their events. Returns (blk_u, blk_l, the divergence
+    guards' code for the state at ``t``: 0 if none)."""
+    code = diverged(s.w_m, s.x_n, m.x_n0, s.cur, s.w_s, s.x_s, s.w_l, s.w_u)
     dt_mech = p.run.dt
     p.run.dt = dt_log
     _mode, T_cu, T_cl = plant_step(p, ctl, fx, s, m, fig, row, True, True, 0.0, ctl.F_L)
@@ -485,14 +475,13 @@ def _log_row(p, ctl, fx, s, m, fig, row, t, dt_log, blk_u, blk_l, first, T_block
     row.t = t
     row.ratchet_upper_blocked = 1.0 if blk_u else 0.0
     row.ratchet_lower_blocked = 1.0 if blk_l else 0.0
-    return blk_u, blk_l
+    return blk_u, blk_l, code
 
 
 @njit(cache=True, inline="always")
 def _copy_slot(Yf, M, a, b):
     Yf[b, :] = Yf[a, :]
-    M[b].st_du = M[a].st_du; M[b].st_dl = M[a].st_dl; M[b].st_ru = M[a].st_ru; M[b].st_rl = M[a].st_rl
-    M[b].st_br = M[a].st_br; M[b].tl_stuck = M[a].tl_stuck; M[b].x_n0 = M[a].x_n0
+    _copy_memo(M, a, b)
 
 
 @njit(cache=True, inline="always")
@@ -601,10 +590,9 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
         # ------------------------------------------------------------ observation: the kernel's row
         if j_log < n_rows and (j_log * log_every) * dt_log == t:
             _copy_slot(Yf, M, Y, SCRATCH)
-            blk_u, blk_l = _log_row(p, ctl, fx, Ys[SCRATCH], M[SCRATCH], sums[FIG_BIG], log[j_log], t, dt_log, blk_u,
-                                    blk_l, j_log == 0, T_block, events, summary)
+            blk_u, blk_l, code = _log_row(p, ctl, fx, Ys[SCRATCH], M[SCRATCH], sums[FIG_BIG], log[j_log], t, dt_log,
+                                          blk_u, blk_l, j_log == 0, T_block, events, summary)
             j_log += 1
-            code = diverged(s.w_m, s.x_n, x_n0, s.cur, s.w_s, s.x_s, s.w_l, s.w_u)
             if code != 0:
                 summary.fail_time = t
                 summary.fail_code = code
@@ -735,6 +723,8 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
                 if e > err:
                     err = e
                     worst = -2
+                if worst == -1:
+                    worst = -3                             # no error at all (a state at rest)
                 if not (err <= 1.0) and not at_min:      # (a NaN error is rejected too)
                     stats[1] += 1.0
                     _emcu_copy(ctl_b, fx_b, sum_b, acts, SNAP, LIVE)
@@ -743,9 +733,7 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
                 for j in range(Yf.shape[1]):           # local extrapolation: second order
                     Yf[Y, j] = 2.0 * Yf[HALF, j] - Yf[BIG, j]
                 Ys[Y].cur = cur_2                      # the current is exact per sample
-                mh = M[HALF]
-                M[Y].st_du = mh.st_du; M[Y].st_dl = mh.st_dl; M[Y].st_ru = mh.st_ru
-                M[Y].st_rl = mh.st_rl; M[Y].st_br = mh.st_br; M[Y].tl_stuck = mh.tl_stuck
+                _copy_memo(M, HALF, Y)                 # the stick flags the half steps ended with
                 fac = 2.0 if err < 1e-4 else min(2.0, 0.9 / math.sqrt(err))
             # ---- accepted
             if worst >= 0:
@@ -765,11 +753,10 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
                 _interpolate(Yf, START, Y, SCRATCH, t_r - t, h)
                 Ys[SCRATCH].cur = snap_cur[j]
                 _copy_memo(M, Y, SCRATCH)
-                blk_u, blk_l = _log_row(p, snap_ctl[j], snap_fx[j], Ys[SCRATCH], M[SCRATCH], sums[FIG_BIG],
-                                        log[j_log], t_r, dt_log, blk_u, blk_l, j_log == 0, T_block, events, summary)
+                blk_u, blk_l, code = _log_row(p, snap_ctl[j], snap_fx[j], Ys[SCRATCH], M[SCRATCH], sums[FIG_BIG],
+                                              log[j_log], t_r, dt_log, blk_u, blk_l, j_log == 0, T_block, events,
+                                              summary)
                 j_log += 1
-                sc = Ys[SCRATCH]
-                code = diverged(sc.w_m, sc.x_n, x_n0, sc.cur, sc.w_s, sc.x_s, sc.w_l, sc.w_u)
                 if code != 0:
                     summary.fail_time = t_r
                     summary.fail_code = code
@@ -807,8 +794,9 @@ def integrate(p, x0, cmd, load, faults, n_steps, log, events, summary, tol=DEFAU
     run_kernel fills it. ``h_min`` defaults to the kernel's step / 8 (switching points located as
     finely as the dt/8 reference resolves them); ``h_max`` to the mechanics' own (``MECHANICS``).
     ``trace``, if given (rows x (4 + 25)), receives for each accepted step its start, length, the error
-    coordinate that set it (-1 a located switch, -2 the EMCU's prediction), the attempts it took, and
-    each error coordinate's weighed error (tools/bench_sim.py's "where the steps go" reads the counts).
+    coordinate that set it (-1 a located switch, -2 the EMCU's prediction, -3 no error at all), the attempts
+    it took, and each error coordinate's weighed error (tools/bench_sim.py's "where the steps go" reads the
+    counts; tests/test_solver.py checks the trace against them).
     """
     ctrl_every, log_every = int(p["derived"]["ctrl_every"]), int(p["run"]["log_every"])
     if log_every % ctrl_every != 0:

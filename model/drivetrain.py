@@ -365,6 +365,29 @@ def nut_and_ths(p, v_n, F_nb, F_snt, F_rn, F_L, F_stop, c_stop, rn_closed, c_snf
     return v_n + p.run.dt * f_n / (p.ths.m_hs + p.run.dt * c_n)
 
 
+@njit(cache=True, inline="always")
+def store_step(s, m, h, phidot, w_m, w_s, w_u, w_l, v_s, v_g, v_n, ref_u, ref_l, F_du, F_dl, F_ru, F_rl, F_br, st_du,
+               st_dl, st_ru, st_rl, st_br, tl_stuck):
+    """The end of a mechanics step on a state record ``s`` and its stick flags ``m`` (model/adaptive.py's plant
+    step and model/linear_implicit.py's implicit one; the kernel keeps the same in locals): resting wheels and
+    unloaded bristles flushed to zero as in run_chunk, positions advanced by ``h`` times the new speeds, the
+    speeds, pawl references, bristles and stick flags stored. The balls and the current are the caller's."""
+    w_u = _ftz(w_u); w_l = _ftz(w_l); F_ru = _ftz(F_ru); F_rl = _ftz(F_rl)
+    F_du = _ftz(F_du); F_dl = _ftz(F_dl); F_br = _ftz(F_br); w_m = _ftz(w_m); w_s = _ftz(w_s)
+    s.th_m += h * w_m
+    s.phi += h * phidot
+    s.th_s += h * w_s
+    s.th_u += h * w_u
+    s.th_l += h * w_l
+    s.x_s += h * v_s
+    s.x_g += h * v_g
+    s.x_n += h * v_n
+    s.w_m = w_m; s.w_s = w_s; s.w_u = w_u; s.w_l = w_l; s.v_s = v_s; s.v_g = v_g; s.v_n = v_n
+    s.ref_u = ref_u; s.ref_l = ref_l
+    s.F_du = F_du; s.F_dl = F_dl; s.F_ru = F_ru; s.F_rl = F_rl; s.F_br = F_br
+    m.st_du = st_du; m.st_dl = st_dl; m.st_ru = st_ru; m.st_rl = st_rl; m.st_br = st_br; m.tl_stuck = tl_stuck
+
+
 # ==================================================================== observation
 @njit(cache=True, inline="always")
 def diverged(w_m, x_n, x_n0, cur, w_s, x_s, w_l, w_u):

@@ -51,7 +51,7 @@ from thsa_verify.model.components.gearbox import mesh_and_limiter
 from thsa_verify.model.components.load_path import load_path_forces
 from thsa_verify.model.components.noback import pawl_lower, pawl_upper
 from thsa_verify.model.drivetrain import (
-    _ftz, disk_friction, freewheel_friction, jam_stop, power_off_brakes, run_wide_figures,
+    disk_friction, freewheel_friction, jam_stop, power_off_brakes, run_wide_figures, store_step,
 )
 
 # Bodies and their coordinates (STATE names). The screw rotation, the screw axial motion, the nut and the
@@ -401,21 +401,10 @@ def implicit_step(p, ctl, fx, s, m, fig, T_em, F_L, W):
         F_rl += k_st * h * dw_l
     if br_holding:
         F_br += p.brake.k_stick * h * dw_m
-    w_u = _ftz(w_u); w_l = _ftz(w_l); F_ru = _ftz(F_ru); F_rl = _ftz(F_rl)
-    F_du = _ftz(F_du); F_dl = _ftz(F_dl); F_br = _ftz(F_br); w_m = _ftz(w_m); w_s = _ftz(w_s)
-    s.th_m += h * w_m
-    s.phi += h * phidot
-    s.th_s += h * w_s
-    s.th_u += h * w_u
-    s.th_l += h * w_l
-    s.x_s += h * v_s
-    s.x_g += h * v_g
-    s.x_n += h * v_n
+    store_step(s, m, h, phidot, w_m, w_s, w_u, w_l, v_s, v_g, v_n, ref_u, ref_l, F_du, F_dl, F_ru, F_rl, F_br, st_du,
+               st_dl, st_ru, st_rl, st_br, tl_stuck)
     s.d_b += h * v_b
-    s.w_m = w_m; s.w_s = w_s; s.w_u = w_u; s.w_l = w_l; s.v_s = v_s; s.v_g = v_g; s.v_n = v_n; s.v_b = v_b
-    s.ref_u = ref_u; s.ref_l = ref_l
-    s.F_du = F_du; s.F_dl = F_dl; s.F_ru = F_ru; s.F_rl = F_rl; s.F_br = F_br
-    m.st_du = st_du; m.st_dl = st_dl; m.st_ru = st_ru; m.st_rl = st_rl; m.st_br = st_br; m.tl_stuck = tl_stuck
+    s.v_b = v_b
     return mode, T_cu, T_cl
 
 

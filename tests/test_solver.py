@@ -107,3 +107,41 @@ def test_solver_method_from_the_configuration(tmp_path):
     bad.write_text("inherits: full\nsolver:\n  method: {value: adaptiv, source: x}\n")
     with pytest.raises(ConfigError, match=r"bad.yaml:3.*solver.method.value.*unknown solver 'adaptiv'.*did you mean 'adaptive'"):
         load_config(bad)
+
+
+def test_trace_records_every_accepted_step():
+    # integrate's trace (tools and the closing notes read where the steps go from it): one row per accepted
+    # step, contiguous in time, covering the run; its setter and weighed errors consistent with the counts
+    from thsa_verify.model import adaptive, layout as L
+    from thsa_verify.model.profiles import sample
+    from thsa_verify.model.simulator import build_parameters, fault_array, initial_state
+    case = load_case("paper-5.1-triangular-load")
+    sc = replace(case.scenario, duration_s=2.0)
+    p, _ = build_parameters(case_config(case), None, sc.drive, sc.brakes_engaged, sc.monitors)
+    dt, dt_ctrl = float(p["run"]["dt"]), float(p["control"]["dt_ctrl"])
+    t_ctrl = np.arange(int(round(sc.duration_s / dt_ctrl)) + 1) * dt_ctrl
+    cmd, load = sample(sc.command, t_ctrl, 1e-3, sc.duration_s), sample(sc.load, t_ctrl, 1.0, sc.duration_s)
+    x0 = initial_state(p, float(load[0]), sc.initial_gap_fraction)
+    n_steps = int(round(sc.duration_s / dt))
+    log = np.zeros(n_steps // int(p["run"]["log_every"]) + 1, L.CHANNEL_DTYPE)
+    trace = np.zeros((20000, 4 + len(L.STATE)))
+    status, counts, _modes = adaptive.integrate(p, x0, cmd, load, fault_array(sc, x0), n_steps, log,
+                                                np.zeros((L.MAX_EVENTS, 3)), np.zeros(1, L.SUMMARY_DTYPE)[0],
+                                                trace=trace)
+    assert status == 0
+    n = int(counts["accepted steps"])
+    tr = trace[:n]
+    assert np.all(trace[n:] == 0.0)
+    assert tr[0, 0] == 0.0 and np.allclose(tr[1:, 0], tr[:-1, 0] + tr[:-1, 1], rtol=0, atol=1e-12)
+    assert tr[-1, 0] + tr[-1, 1] == pytest.approx(sc.duration_s, abs=1e-12)
+    setters = tr[:, 2].astype(int)
+    by = counts["error set by"]
+    for j, name in enumerate(adaptive.ERROR_COORDINATES):
+        assert np.sum(setters == j) == by.get(name, 0), name
+    assert np.sum(setters == -1) == counts["switches located at h_min"]
+    ok = setters >= 0
+    worst = tr[ok, 4 + setters[ok]]
+    assert np.all(worst == tr[ok, 4:].max(axis=1))            # the setter is the largest weighed error
+    # an accepted step is within tolerance, or at the smallest step (dt/8), where nothing smaller is tried
+    assert np.all((worst <= 1.0 + 1e-12) | (tr[ok, 1] < 1.5 * dt / 8))
+    assert np.sum(worst <= 1.0 + 1e-12) > 0.9 * np.sum(ok)
