@@ -240,8 +240,9 @@ def plant_step(p, ctl, fx, s, m, fig, row, do_log, own_current, T_em_mean, F_L):
     own step (``motor_electrical``) and drives the torque, as in the kernel (the logged rows); without,
     the current ``s.cur`` is left alone and the motor receives ``T_em_mean``, the step's mean
     electromagnetic torque from the EMCU pass. ``F_L`` is the load on the nut over the step. With
-    ``do_log`` the row is written from the forces at the step's start (ratchet flags left to the
-    caller). Returns (mode bits, upper pawl torque, lower pawl torque).
+    ``do_log`` only the row is written, from the forces at the step's start (ratchet flags left to the
+    caller), and the state, the stick flags and ``fig`` are left as they were (mode bits 0). Returns (mode
+    bits, upper pawl torque, lower pawl torque).
     """
     h = p.run.dt
     clearance = p.noback.clearance
@@ -267,8 +268,10 @@ def plant_step(p, ctl, fx, s, m, fig, row, do_log, own_current, T_em_mean, F_L):
     F_br, st_br, T_br, br_holding = power_off_brakes(p, ctl, s.F_br, m.st_br, w_m)
     F_stop, c_stop = jam_stop(p, fx, x_n, v_n)
     if do_log:
+        # a log row reads the forces only: the state is left as it was (_log_row's record is a scratch copy)
         write_row(row, ctl, 0.0, v_n, cur, w_m, w_s, x_n, m.x_n0, x_s, e_rn, False, False, T_du, T_dl, T_em, s.phi,
                   F_lp, F_tb, F_rn, T_tl, x_g, N_u, N_l)
+        return 0, T_cu, T_cl
     mode = (_bit(st_du, 0) | _bit(st_dl, 1) | _bit(st_ru, 2) | _bit(st_rl, 3) | _bit(st_br, 4) | _bit(tl_stuck, 5)
             | _bit(tb_closed, 6) | _bit(rn_closed, 7) | _bit(att_closed, 8) | _bit(lp_contact, 9) | _bit(N_u > 0.0, 10)
             | _bit(N_l > 0.0, 11) | _bit(T_cu != 0.0, 12) | _bit(T_cl != 0.0, 13) | _bit(ref_u != s.ref_u, 14)
@@ -462,8 +465,8 @@ def _copy_memo(M, a, b):
 
 @njit(cache=True)
 def _log_row(p, ctl, fx, s, m, fig, row, t, dt_log, blk_u, blk_l, first, T_block, events, summary):
-    """The kernel's log row at ``t`` from state ``s`` (a scratch copy: the kernel's force evaluation with its
-    own step, the current by its own step) and the EMCU records ``ctl``, ``fx`` as they were at ``t``; the
+    """The kernel's log row at ``t`` from state ``s`` (the kernel's force evaluation with its own step, the
+    current by its own step; ``s`` and ``m`` are left as they were) and the EMCU records ``ctl``, ``fx`` as they were at ``t``; the
     ratchet states judged as the kernel judges them, with their events. Returns (blk_u, blk_l, the divergence
     guards' code for the state at ``t``: 0 if none)."""
     code = diverged(s.w_m, s.x_n, m.x_n0, s.cur, s.w_s, s.x_s, s.w_l, s.w_u)
@@ -589,9 +592,8 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
             stats[9] += 1.0
         # ------------------------------------------------------------ observation: the kernel's row
         if j_log < n_rows and (j_log * log_every) * dt_log == t:
-            _copy_slot(Yf, M, Y, SCRATCH)
-            blk_u, blk_l, code = _log_row(p, ctl, fx, Ys[SCRATCH], M[SCRATCH], sums[FIG_BIG], log[j_log], t, dt_log,
-                                          blk_u, blk_l, j_log == 0, T_block, events, summary)
+            blk_u, blk_l, code = _log_row(p, ctl, fx, s, M[Y], sums[FIG_BIG], log[j_log], t, dt_log, blk_u, blk_l,
+                                          j_log == 0, T_block, events, summary)
             j_log += 1
             if code != 0:
                 summary.fail_time = t
