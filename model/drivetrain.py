@@ -97,7 +97,7 @@ def monitors(p, ctl, t, th_m, w_m, th_s, w_s, x_s, x_n, events, summary):
     """
     dt_c = p.control.dt_ctrl
     i_g = p.gearbox.i
-    a_f = dt_c / (p.monitor.speed_filter_tau + dt_c)
+    a_f = p.derived.a_speed_filter
     ctl.wf_rvdt += a_f * (w_s - ctl.wf_rvdt)
     ctl.wf_mot += a_f * (w_m / i_g - ctl.wf_mot)
     disc = abs(ctl.wf_rvdt - ctl.wf_mot)
@@ -163,7 +163,7 @@ def speed_and_current_loops(p, ctl, w_m, cur):
                 dv = -lim
         ctl.v_r += dv
         if tau_cmd > 0.0:
-            ctl.v_f += (1.0 - math.exp(-dt_c / tau_cmd)) * (ctl.v_r - ctl.v_f)
+            ctl.v_f += p.derived.a_cmd_filter * (ctl.v_r - ctl.v_f)
         else:
             ctl.v_f = ctl.v_r
         w_ref = ctl.v_f * p.derived.w_per_v

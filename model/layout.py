@@ -69,6 +69,8 @@ DERIVED: dict[str, str] = {
     "Kp_w": "speed-loop PI gain (model/control_design.py)",
     "Ki_w": "speed-loop PI integral gain (model/control_design.py)",
     "ctrl_every": "kernel steps per EMCU sample: dt_ctrl / dt",
+    "a_cmd_filter": "command filter gain per EMCU sample: 1 - exp(-dt_ctrl / tau_cmd) (0 without the filter)",
+    "a_speed_filter": "monitors' speed filter gain per EMCU sample: dt_ctrl / (speed_filter_tau + dt_ctrl)",
 }
 
 # This run: step, logging, operating mode.

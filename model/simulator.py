@@ -58,6 +58,10 @@ def derived_values(p, dt: float, dt_ctrl: float, design) -> dict[str, float]:
         "c_br": 2.0 * math.sqrt(p["brake"]["k_stick"] * J_M),
         "Kp_i": p["motor"]["L_s"] * p["control"]["omega_i"], "Ki_i": p["motor"]["R_s"] * p["control"]["omega_i"],
         "Kp_w": design.Kp, "Ki_w": design.Ki, "ctrl_every": max(1, int(round(dt_ctrl / dt))),
+        # per-sample gains of the EMCU's two first-order filters (model/drivetrain.py speed_and_current_loops,
+        # monitors), the same doubles the EMCU computed at every sample before
+        "a_cmd_filter": 1.0 - math.exp(-dt_ctrl / p["control"]["tau_cmd"]) if p["control"]["tau_cmd"] > 0.0 else 0.0,
+        "a_speed_filter": dt_ctrl / (p["monitor"]["speed_filter_tau"] + dt_ctrl),
     }
 
 

@@ -36,7 +36,8 @@ def test_the_kernel_reads_every_declared_parameter_and_only_declared_ones():
     assert read - declared == set()
     # the others enter the kernel through the derived group (model.simulator.derived_values)
     assert declared - read == {("motor", "J_m"), ("motor", "n_rotors"), ("motor", "f_v"), ("gearbox", "backlash"),
-                               ("screw", "l_s"), ("screw", "beta"), ("control", "omega_i")}
+                               ("screw", "l_s"), ("screw", "beta"), ("control", "omega_i"),
+                               ("monitor", "speed_filter_tau")}
 
 
 def test_derived_values_are_exactly_the_declared_ones():
