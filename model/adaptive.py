@@ -366,28 +366,39 @@ def emcu_pass(p, ctl, fx, active, summ, events, cmd, load, faults, dt_log, k_nex
     lam = R / L_s
     dt_c = p.control.dt_ctrl
     e_c = math.exp(-lam * dt_c)
+    q_c = (1.0 - e_c) / lam
+    inv_R = 1.0 / R
+    inv_H = 1.0 / H_i
+    # the dense output's motor speed is linear: its slope, hence the particular solution's B, is the pass's
+    B = -k_e * ((V1[0] - V0[0]) * inv_H) * inv_R
     b1 = ctl.b1
     b2 = ctl.b2
     n_act = _n_active(active)
     t = ta
-    w_a = V0[0] + (V1[0] - V0[0]) * ((ta - t_i) / H_i)
+    w_a = V0[0] + (V1[0] - V0[0]) * ((ta - t_i) * inv_H)
     imp_cur = 0.0
     imp_load = 0.0
     k = k_next
+    # the next log row's sample (no integer division in the loop); none without rows
+    k_row = ((k + row_every - 1) // row_every) * row_every if row_every > 0 else -1
     while True:
         t_k = (k * ctrl_every) * dt_log
         t_b = t_k if t_k < tb else tb
-        u_b = (t_b - t_i) / H_i
+        u_b = (t_b - t_i) * inv_H
         w_b = V0[0] + (V1[0] - V0[0]) * u_b
         dlt = t_b - t
         if dlt > 0.0:
             if p.run.drive_on > 0.5 and not ctl.frozen:
                 # exact solution for u held, w_m linear: particular A + B*tau plus the decaying homogeneous part
-                B = -k_e * ((w_b - w_a) / dlt) / R
-                A = (ctl.u - k_e * w_a - L_s * B) / R
-                e = e_c if abs(dlt - dt_c) < 1e-15 else math.exp(-lam * dlt)
+                A = (ctl.u - k_e * w_a - L_s * B) * inv_R
+                if abs(dlt - dt_c) < 1e-15:
+                    e = e_c
+                    q = q_c
+                else:
+                    e = math.exp(-lam * dlt)
+                    q = (1.0 - e) / lam
                 i0 = cur - A
-                imp_cur += A * dlt + 0.5 * B * dlt * dlt + i0 * (1.0 - e) / lam
+                imp_cur += A * dlt + 0.5 * B * dlt * dlt + i0 * q
                 cur = A + B * dlt + i0 * e
                 if abs(cur) > summ.peak_cur:
                     summ.peak_cur = abs(cur)
@@ -400,14 +411,19 @@ def emcu_pass(p, ctl, fx, active, summ, events, cmd, load, faults, dt_log, k_nex
         if t_k >= tb:
             break
         # ------------------------------------------------------------ EMCU tick at t_k from the dense output
-        tau = t_k - t_i
-        th_m = _hermite(tau, H_i, P0[0], V0[0], P1[0], V1[0])
-        th_s = _hermite(tau, H_i, P0[1], V0[1], P1[1], V1[1])
-        x_s = _hermite(tau, H_i, P0[2], V0[2], P1[2], V1[2])
-        x_n = _hermite(tau, H_i, P0[3], V0[3], P1[3], V1[3])
+        # cubic Hermite (_hermite) on the positions at u_b, its four basis functions shared
+        a_b = 1.0 - u_b
+        h00 = (1.0 + 2.0 * u_b) * a_b * a_b
+        h10 = u_b * a_b * a_b * H_i
+        h01 = u_b * u_b * (3.0 - 2.0 * u_b)
+        h11 = -u_b * u_b * a_b * H_i
+        th_m = h00 * P0[0] + h10 * V0[0] + h01 * P1[0] + h11 * V1[0]
+        th_s = h00 * P0[1] + h10 * V0[1] + h01 * P1[1] + h11 * V1[1]
+        x_s = h00 * P0[2] + h10 * V0[2] + h01 * P1[2] + h11 * V1[2]
+        x_n = h00 * P0[3] + h10 * V0[3] + h01 * P1[3] + h11 * V1[3]
         w_s = V0[1] + (V1[1] - V0[1]) * u_b
         emcu_tick(p, ctl, fx, active, faults, cmd, load, k, t_k, th_m, w_b, th_s, w_s, x_s, x_n, cur, events, summ)
-        if row_every > 0 and k % row_every == 0 and n_snap[0] < snap_cur.shape[0]:
+        if k == k_row and n_snap[0] < snap_cur.shape[0]:
             # a log row's sample inside the step: the EMCU records as the row reads them, right after the tick
             j = n_snap[0]
             for i in range(ctl_bytes.shape[0]):
@@ -417,6 +433,8 @@ def emcu_pass(p, ctl, fx, active, summ, events, cmd, load, faults, dt_log, k_nex
             snap_cur[j] = cur
             snap_k[j] = k
             n_snap[0] = j + 1
+        if k == k_row:
+            k_row += row_every
         k += 1
         if ctl.b1 != b1 or ctl.b2 != b2 or (n_act < active.shape[0] and _n_active(active) != n_act):
             return t_k, imp_cur, imp_load, cur, k
