@@ -169,7 +169,8 @@ def _approach(a):
 @njit(cache=True, inline="always")
 def error_coordinates(p, Yf, slot, s, out):
     """``out`` = the error coordinates (ERROR_COORDINATES order) of state row ``slot`` (record ``s``)."""
-    out[:] = Yf[slot, :]
+    for j in range(out.shape[0]):
+        out[j] = Yf[slot, j]
     d = p.derived
     out[0] = s.th_m / p.gearbox.i - s.th_s - s.phi
     c = p.noback.clearance                 # beyond -c the wheel ratchets: the approach stops there
@@ -501,7 +502,8 @@ def _log_row(p, ctl, fx, s, m, fig, row, t, dt_log, blk_u, blk_l, first, T_block
 
 @njit(cache=True, inline="always")
 def _copy_slot(Yf, M, a, b):
-    Yf[b, :] = Yf[a, :]
+    for j in range(Yf.shape[1]):
+        Yf[b, j] = Yf[a, j]
     _copy_memo(M, a, b)
 
 
@@ -522,10 +524,13 @@ def _copy_row(x, a, b):
         x[b, j] = x[a, j]
 
 
-@njit(cache=True, error_model="numpy")
+N_WORK = 11          # run_multirate's float work rows: ec_half, ec_big, P0, V0, P1, V1, acc and four per-mode rows
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
 def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max, atol, Ys, Yf, M, ctls, ctl_b, fxs, fx_b,
                   sums, sum_b, acts, stats, mode_rejects, state_limits, implicit, W, trace, row_every, snap_ctl,
-                  snap_ctl_b, snap_fx, snap_fx_b, snap_cur, snap_k):
+                  snap_ctl_b, snap_fx, snap_fx_b, snap_cur, snap_k, work, scratch, n_snap):
     """Integrate from state ``Ys[Y]`` over the kernel's ``n_steps`` steps of ``p.run.dt``, steps chosen by error.
 
     ``p`` is this run's own parameter record (its ``run.dt`` is rewritten step by step; on entry it is
@@ -540,8 +545,12 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
     mechanics step (model/linear_implicit.py, work array ``W``; else the kernel's plant step); ``trace``
     as ``integrate``'s (0 rows: none). The log rows inside a step: every ``row_every``-th EMCU sample,
     their EMCU records kept in ``snap_ctl`` / ``snap_fx`` (with byte views), ``snap_cur``, ``snap_k``
-    (emcu_pass). Returns 0, or 1 if the run diverged or the step control stalled (``sums[LIVE]`` then
-    holds the time and the code).
+    (emcu_pass). ``work`` (``N_WORK`` x at least max(STATE, N_MODES) floats), ``scratch`` (one log row the
+    explicit plant step is handed; it writes none) and ``n_snap`` (one int) are the loop's own work arrays,
+    allocated by ``integrate``: the loop runs without the runtime's reference counting (_nrt=False: its atomic
+    increments and decrements on every array view and call were a sixth of the jam's run), so it allocates
+    nothing. Returns 0, or 1 if the run diverged or the step control stalled (``sums[LIVE]`` then holds the
+    time and the code).
     """
     dt_log = p.run.dt
     dt_c = p.control.dt_ctrl
@@ -552,7 +561,6 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
     i_g = p.gearbox.i
     t_end = n_steps * dt_log
     n_rows = n_steps // log_every + 1
-    scratch = np.zeros(1, log.dtype)          # a row the explicit plant step is handed (it writes none)
 
     # ---------------------------------------------------------------- start, as run_chunk's fresh start
     s = Ys[Y]
@@ -586,16 +594,20 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
     k_next = 0                                   # next EMCU sample to tick
     j_log = 0                                    # next log row
     max_attempts = int(8.0 * log_every * dt_log / h_min) + 100
-    ec_half = np.zeros(Yf.shape[1])
-    ec_big = np.zeros(Yf.shape[1])
-    P0 = np.zeros(N_DENSE); V0 = np.zeros(N_DENSE); P1 = np.zeros(N_DENSE); V1 = np.zeros(N_DENSE)
-    acc = np.zeros(N_DENSE)                      # accelerations of the last accepted step (the full step's prediction)
-    last_located = np.full(N_MODES, -np.inf)     # when each mode's switch was last located
-    quiet_until = np.full(N_MODES, -np.inf)      # a chattering mode is not located before this time
-    window_start = np.full(N_MODES, -np.inf)     # rejections each mode caused since this time
-    window_rejects = np.zeros(N_MODES)
+    work[:, :] = 0.0
+    ec_half = work[0, :Yf.shape[1]]
+    ec_big = work[1, :Yf.shape[1]]
+    P0 = work[2, :N_DENSE]; V0 = work[3, :N_DENSE]; P1 = work[4, :N_DENSE]; V1 = work[5, :N_DENSE]
+    acc = work[6, :N_DENSE]                      # accelerations of the last accepted step (the full step's prediction)
+    last_located = work[7, :N_MODES]             # when each mode's switch was last located
+    quiet_until = work[8, :N_MODES]              # a chattering mode is not located before this time
+    window_start = work[9, :N_MODES]             # rejections each mode caused since this time
+    window_rejects = work[10, :N_MODES]
+    last_located[:] = -np.inf
+    quiet_until[:] = -np.inf
+    window_start[:] = -np.inf
     mode_1 = 0; mode_2 = 0; k_mid = 0; k_end = 0; cur_1 = 0.0; cur_2 = 0.0; q_cur2 = 0.0; q_load2 = 0.0
-    n_snap = np.zeros(1, dtype=np.int64)
+    n_snap[0] = 0
     # not located with the implicit mechanics (no force jumps there: module docstring): freewheels, ratcheting
     switch_mask = ~((1 << 2) | (1 << 3) | (1 << 14) | (1 << 15)) if implicit else -1
 
@@ -852,7 +864,9 @@ def integrate(p, x0, cmd, load, faults, n_steps, log, events, summary, tol=DEFAU
                            mode_rejects, state_limits, implicit, work_array(),
                            np.zeros((0, 4)) if trace is None else trace,
                            ctrl_rows, snap_ctl, snap_ctl.view(np.uint8).reshape(n_snap, -1), snap_fx,
-                           snap_fx.view(np.uint8).reshape(n_snap, -1), np.zeros(n_snap), np.zeros(n_snap, np.int64))
+                           snap_fx.view(np.uint8).reshape(n_snap, -1), np.zeros(n_snap), np.zeros(n_snap, np.int64),
+                           np.zeros((N_WORK, max(len(L.STATE), N_MODES))), np.zeros(1, log.dtype),
+                           np.zeros(1, np.int64))
     # A log row inside a step is written (with its ratchet events) once the step is accepted, after the EMCU
     # events of the whole step: the events in time order (stable: at one sample the tick's come first, as in
     # the kernel).

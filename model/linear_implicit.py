@@ -150,13 +150,25 @@ def _stribeck_slope(nb, v, normal):
     return -2.0 * (nb.mu_s - nb.mu_c) * abs(normal) * abs(r) * math.exp(-r * r) / nb.omega_st
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always")
+def _copy_block(H_a, r_a, H_b, r_b):
+    """The hub's matrix and right-hand side a -> b, element by element (a slice assignment would allocate a
+    temporary for a possible overlap; implicit_step runs without the runtime's reference counting)."""
+    for i in range(H_a.shape[0]):
+        r_b[i] = r_a[i]
+        for j in range(H_a.shape[1]):
+            H_b[i, j] = H_a[i, j]
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
 def implicit_step(p, ctl, fx, s, m, fig, T_em, F_L, W):
     """One linearly implicit step of length p.run.dt from state record ``s`` (advanced in place).
 
     ``m`` holds the stick flags (MEMO_DTYPE), ``fig`` the run-wide figures (SUMMARY_DTYPE); ``T_em`` is
     the step's mean electromagnetic torque and ``F_L`` the load on the nut (model/adaptive.py's EMCU
     pass gives both; the current ``s.cur`` is left alone). ``W`` is a work array (``work_array()``).
+    Compiled without the runtime's reference counting (_nrt=False): its seven views of ``W`` cost an atomic
+    increment and decrement each, three steps an attempt; it allocates nothing.
     Returns (mode bits as model/adaptive.py MODES, upper pawl torque, lower pawl torque).
     """
     h = p.run.dt
@@ -351,19 +363,16 @@ def implicit_step(p, ctl, fx, s, m, fig, T_em, F_L, W):
     # w_m = 0, the motor-side torque between the two branches), held there by the POBs or by the speed loop
     # standing still under load. The fixed kernel chatters about it (w_m flips sign step by step, its mean
     # motion zero); here the shaft row becomes w_m+ = 0, so the chatter does not set the steps.
-    H0[:, :] = H
-    r0[:] = r
+    _copy_block(H, r, H0, r0)
     e = e_fwd if motor_drives else e_bwd
     dw_m, dw_u, dw_l, dv_g = _solve(H, r, x, Am_base + g_mesh * e / i_g, -g_mesh * e, Asm, rm_base - e * f_mesh,
                                     Au, Aus, Aua, Aug, ru, Al, Als, Ala, Alg, rl, Ag, Aga, rg, Asg, False, s.w_m)
     if T_tl != 0.0 and (T_tl * (s.w_m + dw_m) > 0.0) != motor_drives:
-        H[:, :] = H0
-        r[:] = r0
+        _copy_block(H0, r0, H, r)
         e_o = e_bwd if motor_drives else e_fwd
         dw_o, _u, _l, _g = _solve(H, r, x, Am_base + g_mesh * e_o / i_g, -g_mesh * e_o, Asm, rm_base - e_o * f_mesh,
                                   Au, Aus, Aua, Aug, ru, Al, Als, Ala, Alg, rl, Ag, Aga, rg, Asg, False, s.w_m)
-        H[:, :] = H0
-        r[:] = r0
+        _copy_block(H0, r0, H, r)
         if (T_tl * (s.w_m + dw_o) > 0.0) == motor_drives:      # the other branch flips back: sliding
             dw_m, dw_u, dw_l, dv_g = _solve(H, r, x, 1.0, 0.0, Asm, -s.w_m, Au, Aus, Aua, Aug, ru, Al, Als, Ala, Alg,
                                             rl, Ag, Aga, rg, Asg, True, s.w_m)
