@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 SHAPES = {
     "constant": {"required": ("value",), "optional": ()},
@@ -64,19 +65,39 @@ def validate(profile, where: str) -> None:
             raise ProfileError(f"{where}.{shape}: times must not decrease")
 
 
-def _triangle_unit(phase):
+@njit(cache=True, inline="always")
+def _triangle_at(phase):
     """Triangle wave of unit amplitude: 0 at phase 0, +1 at 0.25, 0 at 0.5, -1 at 0.75."""
-    ph = np.mod(phase, 1.0)
-    return np.where(ph < 0.25, 4 * ph, np.where(ph < 0.75, 2 - 4 * ph, 4 * ph - 4))
+    ph = phase % 1.0                      # Python's (and np.mod's) floor modulo: in [0, 1)
+    return 4.0 * ph if ph < 0.25 else (2.0 - 4.0 * ph if ph < 0.75 else 4.0 * ph - 4.0)
+
+
+@njit(cache=True)
+def _triangle_fill(t, delay, t0, per, amp, offset, limited, cycles, scale, out):
+    """``out`` = the triangle profile on the grid ``t`` (``cycles`` of it if ``limited``), in one compiled pass with
+    the doubles of numpy's expression (np.where over np.mod built about ten temporaries of the whole grid:
+    12 ms of 5.2's 245 001 EMCU samples, more than the adaptive solver's whole run)."""
+    for i in range(t.shape[0]):
+        tau = (t[i] - delay) - t0
+        y = offset + amp * _triangle_at(tau / per)
+        if not (tau >= 0.0 and (not limited or tau <= cycles * per)):
+            y = offset
+        out[i] = y * scale
 
 
 def sample(profile: dict, t: np.ndarray, scale: float = 1.0, duration: float | None = None) -> np.ndarray:
     shape = profile["shape"]
-    t = np.asarray(t, dtype=float) - float(profile.get("delay_s", 0.0))
     g = lambda k, d=0.0: float(profile.get(k, d))  # noqa: E731
-    if shape == "constant":
-        y = np.full_like(t, g("value"))
-    elif shape == "trapezoid":
+    if shape == "triangle":
+        tt = np.asarray(t, dtype=float)
+        out = np.empty(tt.shape)
+        _triangle_fill(np.ascontiguousarray(tt).reshape(-1), g("delay_s"), g("start_s"), g("period_s"), g("amplitude"),
+                       g("offset"), "cycles" in profile, g("cycles"), float(scale), out.reshape(-1))
+        return out
+    if shape == "constant":               # the same doubles as the grid of value times scale, one array
+        return np.full(np.shape(t), g("value") * float(scale))
+    t = np.asarray(t, dtype=float) - float(profile.get("delay_s", 0.0))
+    if shape == "trapezoid":
         amp, acc, t0 = g("amplitude"), g("accel"), g("start_s")
         t_ramp = abs(amp) / acc
         hold = g("hold_s", math.inf) if "hold_s" in profile else math.inf
@@ -86,10 +107,10 @@ def sample(profile: dict, t: np.ndarray, scale: float = 1.0, duration: float | N
         up = np.clip(tau / t_ramp, 0.0, 1.0)
         down = np.clip((tau - t_ramp - hold) / t_ramp, 0.0, 1.0)
         y = amp * (up - down)
-    elif shape in ("triangle", "sine"):
+    elif shape == "sine":
         amp, per, t0 = g("amplitude"), g("period_s"), g("start_s")
         tau = t - t0
-        w = _triangle_unit(tau / per) if shape == "triangle" else np.sin(2 * np.pi * tau / per)
+        w = np.sin(2 * np.pi * tau / per)
         y = g("offset") + amp * w
         active = tau >= 0
         if "cycles" in profile:
