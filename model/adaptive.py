@@ -143,8 +143,11 @@ from thsa_verify.model.linear_implicit import STATE_MODE_BITS, T_FLOW_EPS, impli
 # and the Stribeck and helix slopes (2.5e-3 to 0.04 N*m), the nut speed through the contact dampers (1-3 N)
 # and the trim speed (0.005 mm/s; 5.2's E_vmax peak needs 0.006 mm/s for 0.5 %). tools/bench_sim.py
 # --solvers shows the indexes within 0.1 % of dt/8 on 5.2, 5.1 and the jam with them.
+# The torque limiter's slip angle phi (session 18: 1e-5 rad, was 1e-7) reaches no force either: the mesh reads
+# the deflection th_m/i - th_s - phi, weighed on its own; only the slip channel and slip_total read phi itself
+# (1e-5 rad = 0.0006 deg of the jam's 6.1 deg). At 1e-7 it set the jam's steps through the whole slip.
 ERROR_COORDINATES: dict[str, float] = {
-    "mesh deflection th_m/i - th_s - phi": 1e-7, "w_m": 1e-2, "phi": 1e-7, "th_s": 1e-5, "w_s": 5e-5,
+    "mesh deflection th_m/i - th_s - phi": 1e-7, "w_m": 1e-2, "phi": 1e-5, "th_s": 1e-5, "w_s": 5e-5,
     "upper pawl approach th_u - ref_u": 1e-7, "w_u": 1e-4, "lower pawl approach ref_l - th_l": 1e-7, "w_l": 1e-4,
     "ref_u": math.inf, "ref_l": math.inf, "primary path deflection x_s - x_g": 2e-8, "v_s": 1e-5,
     "x_g": 2e-9, "v_g": 1e-5, "ball-nut deflection a_x x_n - d_b": 5e-9, "v_n": 5e-6,
@@ -166,9 +169,19 @@ def _approach(a):
     return a if a >= 0.0 else APPROACH_OPEN_SCALE * a
 
 
+# The upper gimbal's position is weighed as the attachment's deflection (2e-9 m * k_att ~ 1 N). Once a
+# load-path failure has put a backlash there (fx.att_gap), the attachment is a contact: inside its play the
+# position reaches no force (the primary path reads x_s - x_g, weighed on its own) and its error only shifts
+# the contact, so it is weighed as an approach, 100x coarser while open (as the pawls'). Held at 2e-9 m
+# through the play, the free gimbal set 15-60 us steps for 30 ms after the failure (1 200 of the
+# load-path-failure case's 2 900 steps).
+_X_G = list(L.STATE).index("x_g")
+
+
 @njit(cache=True, inline="always")
-def error_coordinates(p, Yf, slot, s, out):
-    """``out`` = the error coordinates (ERROR_COORDINATES order) of state row ``slot`` (record ``s``)."""
+def error_coordinates(p, fx, Yf, slot, s, out):
+    """``out`` = the error coordinates (ERROR_COORDINATES order) of state row ``slot`` (record ``s``;
+    ``fx`` the fault effects in force)."""
     for j in range(out.shape[0]):
         out[j] = Yf[slot, j]
     d = p.derived
@@ -179,6 +192,8 @@ def error_coordinates(p, Yf, slot, s, out):
     out[11] = s.x_s - s.x_g
     out[15] = d.a_x * s.x_n - s.d_b
     out[17] = s.d_b - d.a_th * s.th_s - d.a_x * s.x_s
+    if fx.att_gap > 0.0:
+        out[_X_G] = _approach(abs(s.x_g) - fx.att_gap)
 
 
 # Discrete modes a plant step reports (bit -> what it is); a change inside a step is a switching event.
@@ -740,8 +755,8 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
             else:
                 # ---- error of the full step against the two half steps, and of the EMCU's prediction
                 err = 0.0
-                error_coordinates(p, Yf, HALF, Ys[HALF], ec_half)
-                error_coordinates(p, Yf, BIG, Ys[BIG], ec_big)
+                error_coordinates(p, fx, Yf, HALF, Ys[HALF], ec_half)
+                error_coordinates(p, fx, Yf, BIG, Ys[BIG], ec_big)
                 for j in range(Yf.shape[1]):
                     e = abs(ec_half[j] - ec_big[j]) / (tol * atol[j])
                     ec_big[j] = e                          # (kept for the trace)

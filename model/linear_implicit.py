@@ -387,6 +387,16 @@ def implicit_step(p, ctl, fx, s, m, fig, T_em, F_L, W):
             | _bit(N_l > 0.0, 11) | _bit(T_cu != 0.0, 12) | _bit(T_cl != 0.0, 13) | _bit(ref_u != s.ref_u, 14)
             | _bit(ref_l != s.ref_l, 15) | _bit(motor_drives and abs(T_tl) > T_FLOW_EPS, 16) | _bit(c_stop != 0.0, 17)
             | _bit(br_holding, 18))
+    if phidot != 0.0:
+        # The limiter slips: the massless hub transmits T_tl, and the mesh deflection relaxes towards its
+        # backlash side plus T_tl / k_g with the time constant d_g / k_g (gearbox.py: k (delta - c) + d (rate -
+        # slip rate) = T_tl). Backward Euler on that relaxation, whose rate+ cancels: (1 + h k/d) delta+ =
+        # delta + h (k c + T_tl) / d. The start's slip rate (the kernel's explicit phi) erred by h (rate+ -
+        # rate), first order in the motor's acceleration while the limiter lets it run: on the jam it set
+        # 70-110 us steps over the whole slip.
+        c_bl = math.copysign(d.half_backlash_g, T_tl) if d.half_backlash_g > 0.0 else 0.0
+        delta_e = (delta + h * (gb.k_g * c_bl + T_tl) / gb.d_g) / (1.0 + h * gb.k_g / gb.d_g)
+        phidot = ((s.w_m + dw_m) / i_g - (s.w_s + x[SCREW])) + (delta - delta_e) / h
     run_wide_figures(fig, ctl, s.cur, T_em, T_tl, phidot, h, F_tb, F_rn, F_lp, st_br, s.w_m, s.x_n)
     if abs(F_bs * d.a_th) > fig.peak_T_bs:
         fig.peak_T_bs = abs(F_bs * d.a_th)
