@@ -226,7 +226,13 @@ N_SLOTS = 5
 # Slots of the EMCU records (controller, fault effects, summary): the live one, its snapshot at the
 # step's start (restored when a step is rejected), and (summary only) the full step's scratch figures.
 LIVE, SNAP, FIG_BIG = 0, 1, 2
-DEFAULT_TOL = 1.0
+# Default scale of the error weights (session 18: 4, was 1). Measured on all 22 simulation cases of the suite
+# (scratch comparison against the fixed kernel at dt/8): at 4 every event is the reference's, the worst paper
+# index is 0.18 % off dt/8 (0.11-0.19 % at 1; the load-path failure 0.491 % off dt/32 at 1, 2, 4, 8 and 16
+# alike: that offset is not the step's), the fault figures within 1 %; the track cases' indexes move from
+# 0.002-0.04 % to 0.03-0.12 %. The weights are each about what its force resolves (ERROR_COORDINATES), so 4
+# is ~4 N or 0.04-0.4 N*m per step: the steps fall by 1.9-2.3x (5.2 7 040 -> 3 820).
+DEFAULT_TOL = 4.0
 # Largest step of the explicit mechanics (the kernel's plant step): two EMCU samples. Its springs act
 # explicitly (only each body's own damping is implicit), so the stiffest lightly damped mode bounds the
 # step: the upper gimbal on its attachment (k_att / m_ug: 4080 rad/s, zeta 0.4) and the bristles of the
@@ -650,6 +656,7 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
         # ------------------------------------------------------------ one accepted step
         cut = math.inf                           # an EMCU decision inside: the step ends at that sample
         attempts = 0
+        erred = False                            # an attempt of this step was rejected for its error
         _dense_from(s, P0, V0)
         _copy_slot(Yf, M, Y, START)
         while True:
@@ -774,6 +781,7 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
                     worst = -3                             # no error at all (a state at rest)
                 if not (err <= 1.0) and not at_min:      # (a NaN error is rejected too)
                     stats[1] += 1.0
+                    erred = True
                     _emcu_copy(ctl_b, fx_b, sum_b, acts, SNAP, LIVE)
                     h_next = max(h_min, h * (0.2 if not (err < 25.0) else 0.9 / math.sqrt(err)))
                     continue
@@ -782,6 +790,8 @@ def run_multirate(p, cmd, load, faults, n_steps, log, events, tol, h_min, h_max,
                 Ys[Y].cur = cur_2                      # the current is exact per sample
                 _copy_memo(M, HALF, Y)                 # the stick flags the half steps ended with
                 fac = 2.0 if err < 1e-4 else min(2.0, 0.9 / math.sqrt(err))
+                if erred:                              # no growth right after a rejection (Hairer's facmax = 1)
+                    fac = min(fac, 1.0)
             # ---- accepted
             if worst >= 0:
                 state_limits[worst] += 1.0

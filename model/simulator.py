@@ -199,7 +199,7 @@ def simulate(cfg: Config, scenario: Scenario, dt: float | None = None, solver: s
         stats = {}
     else:
         if tol is None:
-            tol = cfg.solver["tol"].si if "tol" in cfg.solver else 1.0
+            tol = cfg.solver["tol"].si if "tol" in cfg.solver else adaptive.DEFAULT_TOL
         status, stats, by_mode = adaptive.integrate(p, x0, cmd, load, faults, n_steps, log, events, summary, tol=tol)
         stats = {"solver": "adaptive", "tol": float(tol), **stats, "rejections_by_mode": by_mode}
     wall = time.perf_counter() - start
