@@ -294,7 +294,7 @@ def plant_step(p, ctl, fx, s, m, fig, row, do_log, own_current, T_em_mean, F_L):
         write_row(row, ctl, 0.0, v_n, cur, w_m, w_s, x_n, m.x_n0, x_s, e_rn, False, False, T_du, T_dl, T_em, s.phi,
                   F_lp, F_tb, F_rn, T_tl, x_g, N_u, N_l)
         return 0, T_cu, T_cl
-    mode = (_bit(st_du, 0) | _bit(st_dl, 1) | _bit(st_ru, 2) | _bit(st_rl, 3) | _bit(st_br, 4) | _bit(tl_stuck, 5)
+    mode = (_bit(st_du, 0) | _bit(st_dl, 1) | _bit(st_ru, 2) | _bit(st_rl, 3) | _bit(st_br and (ctl.b1 or ctl.b2), 4) | _bit(tl_stuck, 5)
             | _bit(tb_closed, 6) | _bit(rn_closed, 7) | _bit(att_closed, 8) | _bit(lp_contact, 9) | _bit(N_u > 0.0, 10)
             | _bit(N_l > 0.0, 11) | _bit(T_cu != 0.0, 12) | _bit(T_cl != 0.0, 13) | _bit(ref_u != s.ref_u, 14)
             | _bit(ref_l != s.ref_l, 15) | _bit(T_tl * w_m > 0.0 and abs(T_tl) > T_FLOW_EPS, 16)

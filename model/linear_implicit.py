@@ -25,8 +25,9 @@ negative, so it stays explicit there); and a sliding disk's dependence on its no
 Fig. 6, a function of the screw-gimbal deflection), so its level follows a load ramp within the step (held
 at the step's start it set 5.1's steps; it couples the screw and wheel rows to the axial and gimbal
 columns, so the gimbal is eliminated first). The screw-nut friction's dependence on the ball loads was
-tried the same way (stamped into the hub) and made the jam's lower freewheel toggle (18 000 switch
-rejections): it stays at the step's start.
+tried the same way (stamped into the hub) in session 16 and made the jam's lower freewheel toggle (18 000
+switch rejections); since a freewheel's stick-slip is not located (model/adaptive.py) it is implicit too
+(session 18): the level follows the ball loads within the step, as the disks' follows their normal loads.
 
 The screw rotation, the screw axial motion, the nut and the balls are coupled all to all (the hub: a dense
 4x4 block); the motor, the wheels and the gimbal are leaves eliminated onto it first (the motor and the
@@ -88,6 +89,23 @@ def _hub_element(H, r, h, a, F, k, c, v):
             if g != 0.0:
                 for j in range(N_HUB):
                     H[i, j] += g * a[i] * a[j]
+
+
+@njit(cache=True, inline="always")
+def _hub_coupling(H, r, h, a, K, e0, e1, e2, e3, hk, g, v):
+    """Stamp a force ``-a F`` whose level moves by ``K`` per unit change of an element force ``k e + c e'``
+    (``e = (e0..e3) . q``; ``hk`` = h k, ``g`` = h k + c): ``r -= h a K hk e.v``, ``H += h K g a e^T``
+    (not symmetric)."""
+    ev = e0 * v[0] + e1 * v[1] + e2 * v[2] + e3 * v[3]
+    f = h * K * hk * ev
+    gg = h * K * g
+    for i in range(N_HUB):
+        if a[i] != 0.0:
+            r[i] -= a[i] * f
+            H[i, 0] += gg * a[i] * e0
+            H[i, 1] += gg * a[i] * e1
+            H[i, 2] += gg * a[i] * e2
+            H[i, 3] += gg * a[i] * e3
 
 
 @njit(cache=True, inline="always")
@@ -227,6 +245,18 @@ def implicit_step(p, ctl, fx, s, m, fig, T_em, F_L, W):
     c_snf = lim_sn * (1.0 - th_sn * th_sn) / sn.v_slide
     a[SCREW] = sn.R_e * d.cos_alpha; a[AXIAL] = -d.sin_alpha; a[NUT] = d.sin_alpha; a[BALL] = 0.0
     _hub_element(H, r, h, a, F_snt, 0.0, c_snf, v)
+    # Its level follows the ball loads within the step (eq. 5: lim = f_c (|F_bs| + |F_nb|) / 2): F_snt+ =
+    # F_snt + K sign(F) (F+ - F) for each loaded contact, F+ - F = h k_sn e.v + (h k_sn + d_sn) e.dv. Held at
+    # the step's start it set the jam's steps (w_s's error, ~400 us) while the jam stop's force builds up.
+    K_f = 0.5 * (sn.f_c + fx.f_extra) * th_sn
+    if K_f != 0.0:
+        g_c = h * sn.k_sn + sn.d_sn
+        if F_bs != 0.0:                               # e1 = d_b - a_th th_s - a_x x_s
+            kb = K_f if F_bs > 0.0 else -K_f
+            _hub_coupling(H, r, h, a, kb, -d.a_th, -d.a_x, 0.0, 1.0, h * sn.k_sn, g_c, v)
+        if F_nb != 0.0:                               # e2 = a_x x_n - d_b
+            kn = K_f if F_nb > 0.0 else -K_f
+            _hub_coupling(H, r, h, a, kn, 0.0, 0.0, d.a_x, -1.0, h * sn.k_sn, g_c, v)
 
     # ---------------------------------------------------------------- secondary (ACME) nut behind b_rn
     e_rn = s.x_n - s.x_s - s.th_s * d.l2pi
@@ -382,7 +412,7 @@ def implicit_step(p, ctl, fx, s, m, fig, T_em, F_L, W):
                                             Aga, rg, Asg, False, s.w_m)
 
     # ---------------------------------------------------------------- mode, figures, update
-    mode = (_bit(st_du, 0) | _bit(st_dl, 1) | _bit(st_ru, 2) | _bit(st_rl, 3) | _bit(st_br, 4) | _bit(tl_stuck, 5)
+    mode = (_bit(st_du, 0) | _bit(st_dl, 1) | _bit(st_ru, 2) | _bit(st_rl, 3) | _bit(st_br and (ctl.b1 or ctl.b2), 4) | _bit(tl_stuck, 5)
             | _bit(tb_closed, 6) | _bit(rn_closed, 7) | _bit(att_closed, 8) | _bit(lp_contact, 9) | _bit(N_u > 0.0, 10)
             | _bit(N_l > 0.0, 11) | _bit(T_cu != 0.0, 12) | _bit(T_cl != 0.0, 13) | _bit(ref_u != s.ref_u, 14)
             | _bit(ref_l != s.ref_l, 15) | _bit(motor_drives and abs(T_tl) > T_FLOW_EPS, 16) | _bit(c_stop != 0.0, 17)
