@@ -4,7 +4,8 @@ Each test drives the step alone, without the adaptive solver's error control, so
 step's own: at 100 times the kernel's step it follows the fixed kernel (where the kernel's own plant
 step at the same length is far off: the test exercises the implicit couplings, not a step the explicit one
 could take as well); a stuck contact under load does not creep at any step; the held motor's sliding mode
-keeps the shaft exactly still; the modes read from a state agree with those the step reports from it.
+keeps the shaft exactly still; the modes read from a state agree with those the step reports from it; a
+slipping torque limiter's mesh deflection relaxes by backward Euler; a released brake reports no stick-slip.
 """
 from __future__ import annotations
 
@@ -139,3 +140,41 @@ def test_state_mode_is_the_mode_the_step_reports_from_that_state():
         assert predicted == mode & STATE_MODE_BITS, k
         seen.add(predicted)
     assert len(seen) >= 3                               # contacts switched on the way
+
+
+def test_a_slipping_torque_limiter_relaxes_its_mesh_deflection_by_backward_euler():
+    # the jam at 3.79 s: the motor drives into the stopped screw and the torque limiter slips. Over a step of
+    # 1 ms (50 kernel steps, over half the relaxation's time constant d_g / k_g = 1.7 ms) the mesh deflection
+    # delta = th_m / i - th_s - phi moves by backward Euler towards T_tl / k_g (the end speeds cancel), which an
+    # explicit slip rate (the start's) would miss by h (rate+ - rate) while the motor accelerates
+    rec = _kernel_at("paper-5.3-jam", 3.79)
+    assert not rec["memo"]["tl_stuck"]
+    p = rec["p"]
+    i_g, k_g, d_g, T_tl = (float(p["gearbox"][k]) for k in ("i", "k_g", "d_g", "T_tl"))
+    s0 = rec["state"]
+    delta0 = s0["th_m"] / i_g - s0["th_s"] - s0["phi"]
+    h = 1e-3
+    s, m, _modes = _implicit(rec, h, 1, T_em=float(p["motor"]["k_t"]) * float(s0["cur"]))
+    assert not m["tl_stuck"]
+    c = math.copysign(float(p["derived"]["half_backlash_g"]), delta0)
+    T = math.copysign(T_tl, delta0)
+    expected = (delta0 + h * (k_g * c + T) / d_g) / (1.0 + h * k_g / d_g)
+    delta1 = s["th_m"] / i_g - s["th_s"] - s["phi"]
+    assert delta1 == pytest.approx(expected, rel=0.0, abs=1e-12)
+    # the start's slip rate on the same end positions: off by h (rate+ - rate), a thousand times the tolerance
+    rate0 = s0["w_m"] / i_g - s0["w_s"]
+    phi_explicit = s0["phi"] + h * (k_g * (delta0 - c) + d_g * rate0 - T) / d_g
+    assert abs((s["th_m"] / i_g - s["th_s"] - phi_explicit) - expected) > 1e-9
+
+
+def test_a_released_brake_reports_no_stick_slip_mode():
+    # released POBs have no friction: their bristle's stuck flag follows the motor speed's sign with no force,
+    # and reported as a mode its flips rejected steps. Applied, the flag is a real stick-slip and is reported
+    # (the jam case before its command starts: the speed loop holds the motor at rest, its speed at round-off)
+    rec = _kernel_at("paper-5.3-jam", 0.5)
+    assert not rec["ctl"]["b1"] and not rec["ctl"]["b2"] and abs(rec["state"]["w_m"]) < 1.0
+    _s, _m, modes = _implicit(rec, 1e-4, 200, T_em=float(rec["p"]["motor"]["k_t"]) * float(rec["state"]["cur"]))
+    assert all(not (mode >> 4) & 1 for mode in modes)
+    held = _kernel_at("hold-tension-limit-load", 1.0, drive=False, brakes=True)
+    _s, _m, modes = _implicit(held, 1e-3, 5)
+    assert all((mode >> 4) & 1 and (mode >> 18) & 1 for mode in modes)
