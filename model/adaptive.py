@@ -78,29 +78,34 @@ simulate --solver adaptive`` or ``solver: {method: {value: adaptive, source: ...
 configuration; ``solver.tol`` (unit "-", default ``DEFAULT_TOL``) scales the error weights.
 tools/bench_sim.py --solvers measures it against the fixed kernel and the kernel at dt/8.
 
-Measured (session 17, 2 cores, load ~0.9; ``integrate`` against ``run_kernel`` on the same inputs, wall
-time, best of 3, two runs; the machine's speed varies by up to 1.8x between runs, the ratios less):
+Measured (session 18, 2 cores, load ~0.5; ``integrate`` against ``run_kernel`` on the same inputs, CPU time
+of the thread, best of 4, two runs; default tol 4; the machine's speed varies between runs, the ratios less):
 
-    case                          fixed     adaptive  speed-up   attempts  vs dt/8 (dt/32 on the load-path failure)
-    paper-5.2-triangular-speed    128.5 ms  27.2 ms   4.40-4.72x   7 174   indexes 0.109 %, events identical
-    paper-5.1-triangular-load      78.0 ms  21.3 ms   3.50-3.67x   7 419   0.001 %
-    paper-5.3-jam                  30.9 ms  11.6 ms   2.33-2.66x   5 308   0.190 %
-    paper-5.3-load-path-failure    46.3 ms  12.9 ms   3.53-3.60x   4 826   0.491 % (the fixed kernel: 8.6 %)
+    case                          fixed     adaptive  speed-up   steps   vs dt/8 (dt/32 on the load-path failure)
+    paper-5.2-triangular-speed    57.4 ms    7.5 ms   7.49-7.73x  3 744   indexes 0.201 %, events identical
+    paper-5.1-triangular-load     34.8 ms    5.3 ms   6.44-6.67x  3 279   0.036 %
+    paper-5.3-jam                 15.3 ms    2.5 ms   5.99-6.03x  1 857   0.168 %
+    paper-5.3-load-path-failure   21.2 ms    3.3 ms   6.30-6.49x  2 368   0.491 % (the fixed kernel: 8.6 %)
 
-tools/bench_sim.py --solvers (simulate()'s CPU time, its Python overhead in both): 3.51x (5.2), 2.88x (5.1),
-2.45x (jam), 5.22x (load-path failure, whose fixed run was slow that time: 113x real time against 172-183x
-for the others); 422-644x real time. On every one of the 22 simulation cases of the suite it runs, with the
-same events as the kernel, and is closer to the kernel at dt/8 than the kernel at dt (freeplay, hold and
-slow jam cases checked: 4-7x closer). The explicit mechanics in the same loop: 0.39x (5.2) and 0.27x (jam).
+tools/bench_sim.py --solvers (simulate()'s CPU time, with its Python overhead of ~0.6-1.2 ms in both):
+6.80x (5.2), 5.65x (5.1), 5.14x (jam), 5.45x (load-path failure); 1903-2759x real time. On every one of the
+22 simulation cases of the suite it runs with the same events as the kernel at dt/8, the worst paper
+index 0.20 % off it. What moved it from 2.5-4.7x (session 17): numba's reference counting off in the loop
+and the implicit step (its locked increments were 16-55 % of the jam's samples under perf), the EMCU pass's
+per-sample arithmetic hoisted, the profiles' numpy temporaries (11 ms of simulate() on 5.2, both solvers),
+the default tol 4, and four stretches where a first-order term or a weight set the steps for no force: the
+torque limiter's slip (backward Euler on the mesh deflection's relaxation), the slip angle's weight, the
+gimbal position inside a failed attachment's play (an approach), the screw-nut friction's level (following
+the ball loads in the step), and the released brakes' stick flag (not a mode).
 
-An attempt costs 2.2-3.9 us: three mechanics steps (0.28 us each), one EMCU pass (~50 ns a sample: 5.2's
-245 000 samples are ~12 ms of its 27 ms), the log rows inside (~0.18 us each: ~4.4 ms). What sets the
-steps: on 5.2's steady ramps the screw angle's first-order estimate (5 ms steps), at its reversals the
-blocked disk's bristle and the screw speed; on the jam the mesh deflection and the disk bristle. Not yet
-the issue's 5x on all four (5.2 is at 4.4-4.7x, 5.1 and the load-path failure at 3.5x, the jam at 2.5x).
-What it still needs: an embedded error estimate (two stages of one matrix instead of three steps an
-attempt), a cheaper EMCU pass (its floor is over a third of 5.2's time now), and the jam's steps (after
-the freeze the mesh deflection sets them).
+Where the time goes now: the EMCU pass, ~25 ns a sample (5.2: ~6 ms of its 7.5), and the mechanics, ~0.8-1.3
+us an accepted step (three implicit steps, the error estimate, the log rows inside). Not in agreement yet
+(so the default stays the fixed kernel): the whole suite's margins to 3 digits. With the adaptive solver
+12 of 13 requirements' margins are the dt/8 kernel's to 3 digits (PER-001 and SAF-013, where the kernel at
+dt is 0.002-0.003 off, exactly), but THSA-PER-003's sinusoidal damping test reads 0.3288 against 0.3313:
+its c_eq converges with the largest step (79 727 N*s/m at 10 ms, 79 786 at 0.1 ms, 79 880.6 at 2e-5 s against
+the kernel's 79 880.3) and the error control does not see it (tol 0.25: 79 828): the hysteresis loop's
+energy is a small difference of large terms that no error coordinate weighs.
 
 Cost floor of any compiled variable-step solver here (issue 14, step 1; ``tools/bench_sim.py --floor``,
 session 5, load ~6 on 2 cores, CPU s on one thread). The EMCU must tick at every dt_ctrl sample whatever
