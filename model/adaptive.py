@@ -103,9 +103,12 @@ us an accepted step (three implicit steps, the error estimate, the log rows insi
 (so the default stays the fixed kernel): the whole suite's margins to 3 digits. With the adaptive solver
 12 of 13 requirements' margins are the dt/8 kernel's to 3 digits (PER-001 and SAF-013, where the kernel at
 dt is 0.002-0.003 off, exactly), but THSA-PER-003's sinusoidal damping test reads 0.3288 against 0.3313:
-its c_eq converges with the largest step (79 727 N*s/m at 10 ms, 79 786 at 0.1 ms, 79 880.6 at 2e-5 s against
-the kernel's 79 880.3) and the error control does not see it (tol 0.25: 79 828): the hysteresis loop's
-energy is a small difference of large terms that no error coordinate weighs.
+its c_eq (79 727 N*s/m at the default largest step of 10 ms, the kernel's 79 880.3 at dt and 79 880.4 at dt/8)
+is not the error control's (tol 0.25: 79 828) and does not converge with the largest step either: capped at
+0.2 / 0.1 / 0.05 ms (steps on the EMCU samples, so the 1 ms log rows fall on step boundaries) it is 0.16 /
+0.12 / 0.11 % low, at 0.04 ms (rows interpolated inside steps) 0.006 % low, at 0.02 ms 0.0003 % high; the
+kernel's own plant step in this loop behaves alike (0.05-0.17 % low on aligned caps). So the bias follows
+where the rows fall relative to the steps, not the step's truncation error: the next thing to find.
 
 Cost floor of any compiled variable-step solver here (issue 14, step 1; ``tools/bench_sim.py --floor``,
 session 5, load ~6 on 2 cores, CPU s on one thread). The EMCU must tick at every dt_ctrl sample whatever
