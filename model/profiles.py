@@ -85,6 +85,27 @@ def _triangle_fill(t, delay, t0, per, amp, offset, limited, cycles, scale, out):
         out[i] = y * scale
 
 
+@njit(cache=True, inline="always")
+def _clip01(x):
+    """np.clip(x, 0, 1), NaN kept."""
+    if x < 0.0:
+        return 0.0
+    if x > 1.0:
+        return 1.0
+    return x
+
+
+@njit(cache=True, error_model="numpy")
+def _trapezoid_fill(t, delay, t0, t_ramp, hold, amp, scale, out):
+    """``out`` = the trapezoid profile on the grid ``t``, one compiled pass with the doubles of numpy's
+    clip expression (an amplitude of 0 divides by a zero ramp time as numpy does: inf, NaN at tau = 0)."""
+    for i in range(t.shape[0]):
+        tau = (t[i] - delay) - t0
+        up = _clip01(tau / t_ramp)
+        down = _clip01((tau - t_ramp - hold) / t_ramp)
+        out[i] = (amp * (up - down)) * scale
+
+
 def sample(profile: dict, t: np.ndarray, scale: float = 1.0, duration: float | None = None) -> np.ndarray:
     shape = profile["shape"]
     g = lambda k, d=0.0: float(profile.get(k, d))  # noqa: E731
@@ -96,18 +117,19 @@ def sample(profile: dict, t: np.ndarray, scale: float = 1.0, duration: float | N
         return out
     if shape == "constant":               # the same doubles as the grid of value times scale, one array
         return np.full(np.shape(t), g("value") * float(scale))
-    t = np.asarray(t, dtype=float) - float(profile.get("delay_s", 0.0))
     if shape == "trapezoid":
         amp, acc, t0 = g("amplitude"), g("accel"), g("start_s")
         t_ramp = abs(amp) / acc
         hold = g("hold_s", math.inf) if "hold_s" in profile else math.inf
         if not math.isfinite(hold) and duration is not None:
             hold = max(duration - t0 - 2 * t_ramp - 0.5, 0.0)
-        tau = t - t0
-        up = np.clip(tau / t_ramp, 0.0, 1.0)
-        down = np.clip((tau - t_ramp - hold) / t_ramp, 0.0, 1.0)
-        y = amp * (up - down)
-    elif shape == "sine":
+        tt = np.asarray(t, dtype=float)
+        out = np.empty(tt.shape)
+        _trapezoid_fill(np.ascontiguousarray(tt).reshape(-1), g("delay_s"), t0, t_ramp, hold, amp, float(scale),
+                        out.reshape(-1))
+        return out
+    t = np.asarray(t, dtype=float) - float(profile.get("delay_s", 0.0))
+    if shape == "sine":
         amp, per, t0 = g("amplitude"), g("period_s"), g("start_s")
         tau = t - t0
         w = np.sin(2 * np.pi * tau / per)

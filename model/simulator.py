@@ -110,10 +110,13 @@ def initial_state(p: np.ndarray, F0: float, gap_fraction=None, mesh: float = 0.0
     for _ in range(200):  # F_lp is monotonic decreasing in x_rel
         mid = 0.5 * (lo + hi)
         f = load_path_forces(mid, 0.0, F_p, k_ds, 0.0, k_pu, k_pl, b_pb, 0.0)[0]
+        lo_was, hi_was = lo, hi
         if f > F0:
             lo = mid
         else:
             hi = mid
+        if lo == lo_was and hi == hi_was:     # a fixed point: every further pass repeats this one
+            break
     x_rel = 0.5 * (lo + hi)
     x_g = -F0 / lp["k_att"]
     x_s = x_g + x_rel
