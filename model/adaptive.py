@@ -107,8 +107,13 @@ its c_eq (79 727 N*s/m at the default largest step of 10 ms, the kernel's 79 880
 is not the error control's (tol 0.25: 79 828) and does not converge with the largest step either: capped at
 0.2 / 0.1 / 0.05 ms (steps on the EMCU samples, so the 1 ms log rows fall on step boundaries) it is 0.16 /
 0.12 / 0.11 % low, at 0.04 ms (rows interpolated inside steps) 0.006 % low, at 0.02 ms 0.0003 % high; the
-kernel's own plant step in this loop behaves alike (0.05-0.17 % low on aligned caps). So the bias follows
-where the rows fall relative to the steps, not the step's truncation error: the next thing to find.
+kernel's own plant step in this loop behaves alike (0.05-0.17 % low on aligned caps). A lead: the test is
+not in steady state after its three settling cycles. The nut's mean position still drifts by ~7e-5 mm a
+cycle (a slow mode through the held screw's stuck contacts), the metric's closed integral of F dx picks
+that drift up through the path's stiffness term (k/2 d(x^2)), and the drift differs between the solvers
+(kernel 7.15e-5, adaptive 6.83e-5, capped at 0.1 ms 8.26e-5 mm a cycle). So the slow creep of the stuck
+contacts under an oscillating load is the next thing to compare, and the metric might detrend or settle
+longer.
 
 Cost floor of any compiled variable-step solver here (issue 14, step 1; ``tools/bench_sim.py --floor``,
 session 5, load ~6 on 2 cores, CPU s on one thread). The EMCU must tick at every dt_ctrl sample whatever
