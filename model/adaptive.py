@@ -113,10 +113,10 @@ cycle (a slow mode through the held screw's stuck contacts), the metric's closed
 that drift up through the path's stiffness term (k/2 d(x^2)), and the drift differs between the solvers
 (kernel 7.15e-5, adaptive 6.83e-5, capped at 0.1 ms 8.26e-5 mm a cycle). So the slow creep of the stuck
 contacts under an oscillating load is the next thing to compare, and the metric might detrend or settle
-longer (its amplitude is half the peak-to-peak over all cycles, drift included). Locating the freewheels'
-stick-slip changes nothing there; the case's 540 switch rejections are all the efficiency's power-flow
-switch of the held motor (its Filippov sliding mode here, the kernel's chattering), the likeliest seat of
-the creep's difference.
+longer (its amplitude is half the peak-to-peak over all cycles, drift included). Ruled out as the seat of
+the gap (-0.19 to -0.33 % whatever was changed): locating the freewheels' stick-slip; the efficiency's
+power-flow switch of the held motor, whose toggles are all 540 of the case's switch rejections (eta = 1
+leaves -0.24 %); the bristles' stiffness (the POBs' x10, the disks' x10 and /10: -0.23 to -0.25 %).
 
 Cost floor of any compiled variable-step solver here (issue 14, step 1; ``tools/bench_sim.py --floor``,
 session 5, load ~6 on 2 cores, CPU s on one thread). The EMCU must tick at every dt_ctrl sample whatever
