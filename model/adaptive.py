@@ -66,8 +66,8 @@ step too: no creep.
 Logging: the row of every ``log_dt`` (a multiple of ``dt_ctrl``) is what the fixed kernel logs from the
 state at that time (its force evaluation with the kernel's ``dt``, on a scratch copy; ``_log_row``). A row
 inside a step is written once the step is accepted, from the state interpolated at its sample (positions
-by cubic Hermite through their speeds, the rest linear) and the EMCU records and current as the pass had
-them right after that sample's tick; its ratchet events then follow the step's EMCU events in the record
+by cubic Hermite through their speeds, the speeds as that cubic's derivative, the rest linear) and the EMCU
+records and current as the pass had them right after that sample's tick; its ratchet events then follow the step's EMCU events in the record
 and ``integrate`` puts all events in time order (stable: at one sample the tick's first, as in the
 kernel). Run-wide figures (peaks, limiter slip, post-freeze drift) are taken at every accepted half step,
 the current's peaks at every sample.
@@ -82,15 +82,16 @@ Measured (session 18, 2 cores, load ~0.5; ``integrate`` against ``run_kernel`` o
 of the thread, best of 4, two runs; default tol 4; the machine's speed varies between runs, the ratios less):
 
     case                          fixed     adaptive  speed-up   steps   vs dt/8 (dt/32 on the load-path failure)
-    paper-5.2-triangular-speed    57.4 ms    7.5 ms   7.49-7.73x  3 744   indexes 0.201 %, events identical
-    paper-5.1-triangular-load     34.8 ms    5.3 ms   6.44-6.67x  3 279   0.036 %
-    paper-5.3-jam                 15.3 ms    2.5 ms   5.99-6.03x  1 857   0.168 %
+    paper-5.2-triangular-speed    57.4 ms    7.5 ms   7.49-7.73x  3 744   indexes 0.135 %, events identical
+    paper-5.1-triangular-load     34.8 ms    5.3 ms   6.44-6.67x  3 279   0.017 %
+    paper-5.3-jam                 15.3 ms    2.5 ms   5.99-6.03x  1 857   0.185 %
     paper-5.3-load-path-failure   21.2 ms    3.3 ms   6.30-6.49x  2 368   0.491 % (the fixed kernel: 8.6 %)
 
-tools/bench_sim.py --solvers (simulate()'s CPU time, with its Python overhead of ~0.6-1.2 ms in both):
-6.80x (5.2), 5.65x (5.1), 5.14x (jam), 5.45x (load-path failure); 1903-2759x real time. On every one of the
-22 simulation cases of the suite it runs with the same events as the kernel at dt/8, the worst paper
-index 0.20 % off it. What moved it from 2.5-4.7x (session 17): numba's reference counting off in the loop
+tools/bench_sim.py --solvers (simulate()'s CPU time, with its Python overhead of ~0.6-1.2 ms in both), over
+six runs at load 0.2-0.9: 6.1-6.8x (5.2), 5.4-5.7x (5.1), 4.9-5.4x (jam; 5.19-5.41x since the set-up of
+simulate() was trimmed), 5.3-5.5x (load-path failure); 1300-2800x real time. On every one of the 22
+simulation cases of the suite it runs with the same events as the kernel at dt/8, the worst paper index
+0.21 % off it. What moved it from 2.5-4.7x (session 17): numba's reference counting off in the loop
 and the implicit step (its locked increments were 16-55 % of the jam's samples under perf), the EMCU pass's
 per-sample arithmetic hoisted, the profiles' numpy temporaries (11 ms of simulate() on 5.2, both solvers),
 the default tol 4, and four stretches where a first-order term or a weight set the steps for no force: the
@@ -99,24 +100,19 @@ gimbal position inside a failed attachment's play (an approach), the screw-nut f
 the ball loads in the step), and the released brakes' stick flag (not a mode).
 
 Where the time goes now: the EMCU pass, ~25 ns a sample (5.2: ~6 ms of its 7.5), and the mechanics, ~0.8-1.3
-us an accepted step (three implicit steps, the error estimate, the log rows inside). Not in agreement yet
-(so the default stays the fixed kernel): the whole suite's margins to 3 digits. With the adaptive solver
-12 of 13 requirements' margins are the dt/8 kernel's to 3 digits (PER-001 and SAF-013, where the kernel at
-dt is 0.002-0.003 off, exactly), but THSA-PER-003's sinusoidal damping test reads 0.3288 against 0.3313:
-its c_eq (79 727 N*s/m at the default largest step of 10 ms, the kernel's 79 880.3 at dt and 79 880.4 at dt/8)
-is not the error control's (tol 0.25: 79 828) and does not converge with the largest step either: capped at
-0.2 / 0.1 / 0.05 ms (steps on the EMCU samples, so the 1 ms log rows fall on step boundaries) it is 0.16 /
-0.12 / 0.11 % low, at 0.04 ms (rows interpolated inside steps) 0.006 % low, at 0.02 ms 0.0003 % high; the
-kernel's own plant step in this loop behaves alike (0.05-0.17 % low on aligned caps). A lead: the test is
-not in steady state after its three settling cycles. The nut's mean position still drifts by ~7e-5 mm a
-cycle (a slow mode through the held screw's stuck contacts), the metric's closed integral of F dx picks
-that drift up through the path's stiffness term (k/2 d(x^2)), and the drift differs between the solvers
-(kernel 7.15e-5, adaptive 6.83e-5, capped at 0.1 ms 8.26e-5 mm a cycle). So the slow creep of the stuck
-contacts under an oscillating load is the next thing to compare, and the metric might detrend or settle
-longer (its amplitude is half the peak-to-peak over all cycles, drift included). Ruled out as the seat of
-the gap (-0.19 to -0.33 % whatever was changed): locating the freewheels' stick-slip; the efficiency's
-power-flow switch of the held motor, whose toggles are all 540 of the case's switch rejections (eta = 1
-leaves -0.24 %); the bristles' stiffness (the POBs' x10, the disks' x10 and /10: -0.23 to -0.25 %).
+us an accepted step (three implicit steps, the error estimate, the log rows inside).
+
+The whole suite's margins (``verify run --no-explore`` with this solver made the default, against the kernel
+at dt/8): all 13 requirements pass and every margin is within 0.00023 of the dt/8 one (the kernel at dt:
+within 0.0033). The last one to agree was THSA-PER-003's sinusoidal damping test (c_eq, the primary path's
+energy per cycle over pi omega X^2 from the 1 ms rows, F_lp = k x + c v on each row's state): with the rows'
+speeds interpolated linearly inside a step they lagged the positions' derivative and c_eq read 0.19 % low
+(79 727 against 79 880 N*s/m, margin 0.3288 against 0.3313); the rows now take the speeds as the derivative
+of the positions' cubic (_interpolate): 79 889, margin 0.3315. Not the cause, tried before that was found:
+locating the freewheels' stick-slip, the held motor's power-flow switch (all 540 of that case's switch
+rejections; eta = 1 left the gap), the bristles' stiffness. The test is not quite in steady state after its
+three settling cycles (the nut's mean drifts ~7e-5 mm a cycle, which the metric's peak-to-peak amplitude
+includes): at tol 0.25 its c_eq is 0.05 % low, so the metric might settle longer.
 
 Cost floor of any compiled variable-step solver here (issue 14, step 1; ``tools/bench_sim.py --floor``,
 session 5, load ~6 on 2 cores, CPU s on one thread). The EMCU must tick at every dt_ctrl sample whatever
@@ -496,19 +492,27 @@ _PAIRS = tuple((_INDEX[q], _INDEX[v]) for q, v in (
     ("th_m", "w_m"), ("th_s", "w_s"), ("th_u", "w_u"), ("th_l", "w_l"), ("x_s", "v_s"), ("x_g", "v_g"), ("x_n", "v_n"),
     ("d_b", "v_b")))
 _POSITION = np.zeros(len(L.STATE), dtype=np.int64) - 1       # index of each position's speed, -1 if not a position
+_SPEED = np.zeros(len(L.STATE), dtype=np.int64) - 1          # index of each speed's position, -1 if not a speed
 for _q, _v in _PAIRS:
     _POSITION[_q] = _v
+    _SPEED[_v] = _q
 
 
 @njit(cache=True, inline="always")
 def _interpolate(Yf, a, b, out, tau, H):
     """State row ``out`` = the step from row ``a`` to row ``b`` (length ``H``) at ``tau``: positions by cubic
-    Hermite through their speeds, everything else linear."""
+    Hermite through their speeds and the speeds as that cubic's derivative (consistent with the positions:
+    a linear speed lowered an oscillation's logged damper force by ~(omega h)^2 / 12 against the positions'
+    derivative, 0.2 % of the damping test's c_eq), everything else linear."""
     u = tau / H
     for i in range(Yf.shape[1]):
         v = _POSITION[i]
+        q = _SPEED[i]
         if v >= 0:
             Yf[out, i] = _hermite(tau, H, Yf[a, i], Yf[a, v], Yf[b, i], Yf[b, v])
+        elif q >= 0:
+            Yf[out, i] = ((6.0 * u * u - 6.0 * u) * (Yf[a, q] - Yf[b, q]) / H + (3.0 * u * u - 4.0 * u + 1.0) * Yf[a, i]
+                          + (3.0 * u * u - 2.0 * u) * Yf[b, i])
         else:
             Yf[out, i] = Yf[a, i] + (Yf[b, i] - Yf[a, i]) * u
 

@@ -145,3 +145,18 @@ def test_trace_records_every_accepted_step():
     # an accepted step is within tolerance, or at the smallest step (dt/8), where nothing smaller is tried
     assert np.all((worst <= 1.0 + 1e-12) | (tr[ok, 1] < 1.5 * dt / 8))
     assert np.sum(worst <= 1.0 + 1e-12) > 0.9 * np.sum(ok)
+
+
+def test_the_damping_test_reads_the_kernels_damping():
+    # THSA-PER-003's sinusoidal load test: c_eq is the primary path's energy per cycle over pi omega X^2 from
+    # the 1 ms log rows, F_lp = k x + c v evaluated on each row's state. Rows inside a step take the speeds
+    # as the derivative of the positions' cubic: interpolated linearly, the speeds lagged the positions'
+    # derivative and c_eq read 0.19 % low (79 727 against 79 880 N*s/m), the margin's third digit
+    from thsa_verify.verification.evidence.case_run import load_path_damping
+
+    case = load_case("load-path-damping-test")
+    cfg = case_config(case)
+    load = case.raw.get("load")
+    fixed = load_path_damping(simulate(cfg, case.scenario, solver="fixed"), load)
+    adaptive = load_path_damping(simulate(cfg, case.scenario, solver="adaptive"), load)
+    assert adaptive == pytest.approx(fixed, rel=5e-4)
