@@ -78,7 +78,7 @@ def test_the_stepped_kernel_in_an_fmu_at_the_emcu_period_is_the_native_run_bit_f
     path = _map(exported, tmp_path, lambda m: m.update(communication_step_s=1e-4))
     model = FMUModel.open(path)
     sc = replace(JAM, duration_s=0.6)
-    nat, fmu = simulate(cfg, sc), model.simulate(cfg, sc)
+    nat, fmu = simulate(cfg, sc, solver="fixed"), model.simulate(cfg, sc)   # the FMU steps the kernel
     assert np.allclose(fmu.t, nat.t, rtol=0, atol=1e-12)  # k * 1e-3 s here, step * 2e-5 s in the kernel
     for name, series in nat.channels.items():
         if name != "t":
@@ -92,7 +92,7 @@ def test_the_stepped_kernel_in_an_fmu_at_the_emcu_period_is_the_native_run_bit_f
 def test_a_one_millisecond_step_holds_the_inputs_and_stays_within_the_stated_tolerance(exported):
     cfg = resolve("full")
     model = FMUModel.open(exported)
-    nat, fmu = simulate(cfg, JAM), model.simulate(cfg, JAM)
+    nat, fmu = simulate(cfg, JAM, solver="fixed"), model.simulate(cfg, JAM)
     assert np.allclose(nat.t, fmu.t, rtol=0, atol=1e-12)
     # Tolerance (closing note): inputs held over 1 ms instead of sampled every 0.1 ms shift the
     # command by at most a_cmd * 1 ms; the detection clock keeps the EMCU resolution.

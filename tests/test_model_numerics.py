@@ -41,7 +41,7 @@ def test_a_diverging_run_raises_an_error_naming_the_state_and_time():
     sc = Scenario(duration_s=2.0, command={"shape": "trapezoid", "amplitude": 15.0, "accel": 30.0, "start_s": 0.2},
                   load={"shape": "constant", "value": 0.0})
     with pytest.raises(SimulationDiverged, match=r"(motor speed|nut position|motor current|screw) left its physical range at t = 0\.\d+ s"):
-        simulate(cfg, sc, dt=5e-5)
+        simulate(cfg, sc, dt=5e-5, solver="fixed")   # the explicit kernel's limit: the implicit one holds
 
 
 def test_the_step_must_divide_the_control_period():

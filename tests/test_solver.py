@@ -24,7 +24,7 @@ def _pair(case_id, t_end=None):
     cfg = case_config(case)
     sc = case.scenario if t_end is None else replace(case.scenario, duration_s=t_end)
     dt = cfg.solver["dt"].si
-    return case, simulate(cfg, sc, dt=dt / 8), simulate(cfg, sc, solver="adaptive")
+    return case, simulate(cfg, sc, dt=dt / 8, solver="fixed"), simulate(cfg, sc, solver="adaptive")
 
 
 def _kinds(res):
@@ -55,7 +55,7 @@ def test_paper_5_1_window_agrees_with_dt8():
     assert np.array_equal(ada.t, ref.t)
     # the rows inside a step (interpolated) read as the reference's, at least twice as closely as the fixed
     # kernel's at its own step do (the worst row of each is the load-path knock at 1.988 s)
-    fixed = simulate(case_config(case), replace(case.scenario, duration_s=2.5))
+    fixed = simulate(case_config(case), replace(case.scenario, duration_s=2.5), solver="fixed")
     for ch in ("trim_speed_mm_s", "motor_current_A", "primary_path_force_N"):
         off_ada = np.max(np.abs(ada[ch] - ref[ch]))
         off_fixed = np.max(np.abs(fixed[ch] - ref[ch]))
