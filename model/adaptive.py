@@ -63,14 +63,14 @@ Exact stick: a stuck contact under a constant load below breakaway is a fixed po
 steps for any ``h`` (zero velocities, balanced forces, the bristle unchanged), hence of the extrapolated
 step too: no creep.
 
-Logging: the row of every ``log_dt`` (a multiple of ``dt_ctrl``) is what the fixed kernel logs from the
-state at that time (its force evaluation with the kernel's ``dt``, on a scratch copy; ``_log_row``). A row
-inside a step is written once the step is accepted, from the state interpolated at its sample (positions
-by cubic Hermite through their speeds, the speeds as that cubic's derivative, the rest linear) and the EMCU
-records and current as the pass had them right after that sample's tick; its ratchet events then follow the step's EMCU events in the record
-and ``integrate`` puts all events in time order (stable: at one sample the tick's first, as in the
-kernel). Run-wide figures (peaks, limiter slip, post-freeze drift) are taken at every accepted half step,
-the current's peaks at every sample.
+Logging: the row of every ``log_dt`` (a multiple of ``dt_ctrl``) is what the fixed kernel logs from the state
+at that time (its force evaluation with the kernel's ``dt``, on a scratch copy; ``_log_row``). A row inside a
+step is written once the step is accepted, from the state interpolated at its sample (positions by cubic
+Hermite through their speeds, the speeds as that cubic's derivative, the rest linear) and the EMCU records and
+current as the pass had them right after that sample's tick; its ratchet events then follow the step's EMCU
+events in the record and ``integrate`` puts all events in time order (stable: at one sample the tick's first,
+as in the kernel). Run-wide figures (peaks, limiter slip, post-freeze drift) are taken at every accepted half
+step, the current's peaks at every sample.
 
 ``integrate`` fills the same log, events and summary records as ``run_kernel`` and returns the status
 and the solver's counts (``STATS``). Choose it with ``simulate(..., solver="adaptive")``, ``verify
@@ -94,7 +94,7 @@ simulation cases of the suite it runs with the same events as the kernel at dt/8
 0.21 % off it. What moved it from 2.5-4.7x (session 17): numba's reference counting off in the loop
 and the implicit step (its locked increments were 16-55 % of the jam's samples under perf), the EMCU pass's
 per-sample arithmetic hoisted, the profiles' numpy temporaries (11 ms of simulate() on 5.2, both solvers),
-the default tol 4, and four stretches where a first-order term or a weight set the steps for no force: the
+the default tol 4, and five stretches where a first-order term or a weight set the steps for no force: the
 torque limiter's slip (backward Euler on the mesh deflection's relaxation), the slip angle's weight, the
 gimbal position inside a failed attachment's play (an approach), the screw-nut friction's level (following
 the ball loads in the step), and the released brakes' stick flag (not a mode).
@@ -209,6 +209,8 @@ def error_coordinates(p, fx, Yf, slot, s, out):
 
 
 # Discrete modes a plant step reports (bit -> what it is); a change inside a step is a switching event.
+# Bit 4 is the POBs' stick-slip while a brake is applied, the same as bit 18 (session 18): a released brake's
+# zero-limit bristle flips stuck and slipping with the motor speed's sign and exerts no force, so it is no mode.
 MODES: tuple[str, ...] = (
     "upper no-back disk stuck", "lower no-back disk stuck", "upper freewheel stuck", "lower freewheel stuck",
     "POB stuck", "torque limiter stuck", "tie bar closed", "secondary nut closed", "gimbal attachment closed",
@@ -306,7 +308,7 @@ def plant_step(p, ctl, fx, s, m, fig, row, do_log, own_current, T_em_mean, F_L):
         write_row(row, ctl, 0.0, v_n, cur, w_m, w_s, x_n, m.x_n0, x_s, e_rn, False, False, T_du, T_dl, T_em, s.phi,
                   F_lp, F_tb, F_rn, T_tl, x_g, N_u, N_l)
         return 0, T_cu, T_cl
-    mode = (_bit(st_du, 0) | _bit(st_dl, 1) | _bit(st_ru, 2) | _bit(st_rl, 3) | _bit(st_br and (ctl.b1 or ctl.b2), 4) | _bit(tl_stuck, 5)
+    mode = (_bit(st_du, 0) | _bit(st_dl, 1) | _bit(st_ru, 2) | _bit(st_rl, 3) | _bit(br_holding, 4) | _bit(tl_stuck, 5)
             | _bit(tb_closed, 6) | _bit(rn_closed, 7) | _bit(att_closed, 8) | _bit(lp_contact, 9) | _bit(N_u > 0.0, 10)
             | _bit(N_l > 0.0, 11) | _bit(T_cu != 0.0, 12) | _bit(T_cl != 0.0, 13) | _bit(ref_u != s.ref_u, 14)
             | _bit(ref_l != s.ref_l, 15) | _bit(T_tl * w_m > 0.0 and abs(T_tl) > T_FLOW_EPS, 16)
@@ -457,18 +459,18 @@ def emcu_pass(p, ctl, fx, active, summ, events, cmd, load, faults, dt_log, k_nex
         x_n = h00 * P0[3] + h10 * V0[3] + h01 * P1[3] + h11 * V1[3]
         w_s = V0[1] + (V1[1] - V0[1]) * u_b
         emcu_tick(p, ctl, fx, active, faults, cmd, load, k, t_k, th_m, w_b, th_s, w_s, x_s, x_n, cur, events, summ)
-        if k == k_row and n_snap[0] < snap_cur.shape[0]:
-            # a log row's sample inside the step: the EMCU records as the row reads them, right after the tick
-            j = n_snap[0]
-            for i in range(ctl_bytes.shape[0]):
-                snap_ctl[j, i] = ctl_bytes[i]
-            for i in range(fx_bytes.shape[0]):
-                snap_fx[j, i] = fx_bytes[i]
-            snap_cur[j] = cur
-            snap_k[j] = k
-            n_snap[0] = j + 1
         if k == k_row:
+            # a log row's sample inside the step: the EMCU records as the row reads them, right after the tick
             k_row += row_every
+            j = n_snap[0]
+            if j < snap_cur.shape[0]:
+                for i in range(ctl_bytes.shape[0]):
+                    snap_ctl[j, i] = ctl_bytes[i]
+                for i in range(fx_bytes.shape[0]):
+                    snap_fx[j, i] = fx_bytes[i]
+                snap_cur[j] = cur
+                snap_k[j] = k
+                n_snap[0] = j + 1
         k += 1
         if ctl.b1 != b1 or ctl.b2 != b2 or (n_act < active.shape[0] and _n_active(active) != n_act):
             return t_k, imp_cur, imp_load, cur, k
@@ -526,9 +528,9 @@ def _copy_memo(M, a, b):
 @njit(cache=True)
 def _log_row(p, ctl, fx, s, m, fig, row, t, dt_log, blk_u, blk_l, first, T_block, events, summary):
     """The kernel's log row at ``t`` from state ``s`` (the kernel's force evaluation with its own step, the
-    current by its own step; ``s`` and ``m`` are left as they were) and the EMCU records ``ctl``, ``fx`` as they were at ``t``; the
-    ratchet states judged as the kernel judges them, with their events. Returns (blk_u, blk_l, the divergence
-    guards' code for the state at ``t``: 0 if none)."""
+    current by its own step; ``s`` and ``m`` are left as they were) and the EMCU records ``ctl``, ``fx`` as
+    they were at ``t``; the ratchet states judged as the kernel judges them, with their events. Returns
+    (blk_u, blk_l, the divergence guards' code for the state at ``t``: 0 if none)."""
     code = diverged(s.w_m, s.x_n, m.x_n0, s.cur, s.w_s, s.x_s, s.w_l, s.w_u)
     dt_mech = p.run.dt
     p.run.dt = dt_log

@@ -11,23 +11,24 @@ equations in the discrete mode the step starts in:
     q+ = q + h (v + dv)
 
 over the eight bodies of Fig. 2 (motor shaft, screw rotation, the two ratchet wheels, screw axial, upper
-gimbal, nut/THS, the recirculating balls of eq. 2). Within a mode every force element of the model is
-affine in positions and speeds (the mesh, eq. 1's ball contacts, eq. 7's load path, the secondary paths,
-the pawls of eq. 8-9, the jam stop; a stuck friction contact is a bristle, F+ = F + k h v_rel+), so G is
-their exact Jacobian and the step is exact for the linear spring-damper network up to its first-order
-time discretisation. Taken at the step's start, as in the kernel: the sliding friction's level (eq. 10's
-Stribeck disks, the freewheels, the POBs, the screw-nut friction's Coulomb level of eq. 5), the
-torque-limiter slip (massless hub, model/components/gearbox.py) and the pawls' ratcheting. Taken
-implicitly beyond the kernel: the screw-nut friction's regularised slope (as the kernel's own-damping
-does); the Stribeck slope dT/dv of a disk sliding on a wheel its pawl holds (its low slip speeds at a
-reversal set the steps otherwise; on a free wheel the negative slope would take the wheel's row
-negative, so it stays explicit there); and a sliding disk's dependence on its normal load (eq. 7 via
-Fig. 6, a function of the screw-gimbal deflection), so its level follows a load ramp within the step (held
-at the step's start it set 5.1's steps; it couples the screw and wheel rows to the axial and gimbal
-columns, so the gimbal is eliminated first). The screw-nut friction's dependence on the ball loads was
-tried the same way (stamped into the hub) in session 16 and made the jam's lower freewheel toggle (18 000
-switch rejections); since a freewheel's stick-slip is not located (model/adaptive.py) it is implicit too
-(session 18): the level follows the ball loads within the step, as the disks' follows their normal loads.
+gimbal, nut/THS, the recirculating balls of eq. 2). Within a mode every force element of the model is affine
+in positions and speeds (the mesh, eq. 1's ball contacts, eq. 7's load path, the secondary paths, the pawls of
+eq. 8-9, the jam stop; a stuck friction contact is a bristle, F+ = F + k h v_rel+), so G is their exact
+Jacobian and the step is exact for the linear spring-damper network up to its first-order time discretisation.
+Taken at the step's start, as in the kernel: the sliding friction's level (eq. 10's Stribeck disks, the
+freewheels, the POBs), the torque limiter's stick-slip decision (massless hub, model/components/gearbox.py)
+and the pawls' ratcheting. Taken implicitly beyond the kernel: the screw-nut friction's regularised slope (as
+the kernel's own-damping does) and its Coulomb level's dependence on the ball loads (below); while the limiter
+slips, the mesh deflection's relaxation to T_tl / k_g (backward Euler: the start's slip rate set the jam's
+steps); the Stribeck slope dT/dv of a disk sliding on a wheel its pawl holds (its low slip speeds at a
+reversal set the steps otherwise; on a free wheel the negative slope would take the wheel's row negative, so
+it stays explicit there); and a sliding disk's dependence on its normal load (eq. 7 via Fig. 6, a function of
+the screw-gimbal deflection), so its level follows a load ramp within the step (held at the step's start it
+set 5.1's steps; it couples the screw and wheel rows to the axial and gimbal columns, so the gimbal is
+eliminated first). The screw-nut friction's dependence on the ball loads was tried the same way (stamped into
+the hub) in session 16 and made the jam's lower freewheel toggle (18 000 switch rejections); since a
+freewheel's stick-slip is not located (model/adaptive.py) it is implicit too (session 18): the level follows
+the ball loads within the step, as the disks' follows their normal loads.
 
 The screw rotation, the screw axial motion, the nut and the balls are coupled all to all (the hub: a dense
 4x4 block); the motor, the wheels and the gimbal are leaves eliminated onto it first (the motor and the
@@ -412,7 +413,7 @@ def implicit_step(p, ctl, fx, s, m, fig, T_em, F_L, W):
                                             Aga, rg, Asg, False, s.w_m)
 
     # ---------------------------------------------------------------- mode, figures, update
-    mode = (_bit(st_du, 0) | _bit(st_dl, 1) | _bit(st_ru, 2) | _bit(st_rl, 3) | _bit(st_br and (ctl.b1 or ctl.b2), 4) | _bit(tl_stuck, 5)
+    mode = (_bit(st_du, 0) | _bit(st_dl, 1) | _bit(st_ru, 2) | _bit(st_rl, 3) | _bit(br_holding, 4) | _bit(tl_stuck, 5)
             | _bit(tb_closed, 6) | _bit(rn_closed, 7) | _bit(att_closed, 8) | _bit(lp_contact, 9) | _bit(N_u > 0.0, 10)
             | _bit(N_l > 0.0, 11) | _bit(T_cu != 0.0, 12) | _bit(T_cl != 0.0, 13) | _bit(ref_u != s.ref_u, 14)
             | _bit(ref_l != s.ref_l, 15) | _bit(motor_drives and abs(T_tl) > T_FLOW_EPS, 16) | _bit(c_stop != 0.0, 17)

@@ -74,8 +74,8 @@ def _triangle_at(phase):
 
 @njit(cache=True)
 def _triangle_fill(t, delay, t0, per, amp, offset, limited, cycles, scale, out):
-    """``out`` = the triangle profile on the grid ``t`` (``cycles`` of it if ``limited``), in one compiled pass with
-    the doubles of numpy's expression (np.where over np.mod built about ten temporaries of the whole grid:
+    """``out`` = the triangle profile on the grid ``t`` (``cycles`` of it if ``limited``), in one compiled pass
+    with the doubles of numpy's expression (np.where over np.mod built about ten temporaries of the whole grid:
     12 ms of 5.2's 245 001 EMCU samples, more than the adaptive solver's whole run)."""
     for i in range(t.shape[0]):
         tau = (t[i] - delay) - t0
@@ -106,15 +106,20 @@ def _trapezoid_fill(t, delay, t0, t_ramp, hold, amp, scale, out):
         out[i] = (amp * (up - down)) * scale
 
 
+def _on_grid(fill, t, *args):
+    """A compiled ``fill(grid, *args, out)`` on the time grid ``t`` (any shape, a scalar too)."""
+    tt = np.asarray(t, dtype=float)
+    out = np.empty(tt.shape)
+    fill(np.ascontiguousarray(tt).reshape(-1), *args, out.reshape(-1))
+    return out
+
+
 def sample(profile: dict, t: np.ndarray, scale: float = 1.0, duration: float | None = None) -> np.ndarray:
     shape = profile["shape"]
     g = lambda k, d=0.0: float(profile.get(k, d))  # noqa: E731
     if shape == "triangle":
-        tt = np.asarray(t, dtype=float)
-        out = np.empty(tt.shape)
-        _triangle_fill(np.ascontiguousarray(tt).reshape(-1), g("delay_s"), g("start_s"), g("period_s"), g("amplitude"),
-                       g("offset"), "cycles" in profile, g("cycles"), float(scale), out.reshape(-1))
-        return out
+        return _on_grid(_triangle_fill, t, g("delay_s"), g("start_s"), g("period_s"), g("amplitude"), g("offset"),
+                        "cycles" in profile, g("cycles"), float(scale))
     if shape == "constant":               # the same doubles as the grid of value times scale, one array
         return np.full(np.shape(t), g("value") * float(scale))
     if shape == "trapezoid":
@@ -123,11 +128,7 @@ def sample(profile: dict, t: np.ndarray, scale: float = 1.0, duration: float | N
         hold = g("hold_s", math.inf) if "hold_s" in profile else math.inf
         if not math.isfinite(hold) and duration is not None:
             hold = max(duration - t0 - 2 * t_ramp - 0.5, 0.0)
-        tt = np.asarray(t, dtype=float)
-        out = np.empty(tt.shape)
-        _trapezoid_fill(np.ascontiguousarray(tt).reshape(-1), g("delay_s"), t0, t_ramp, hold, amp, float(scale),
-                        out.reshape(-1))
-        return out
+        return _on_grid(_trapezoid_fill, t, g("delay_s"), t0, t_ramp, hold, amp, float(scale))
     t = np.asarray(t, dtype=float) - float(profile.get("delay_s", 0.0))
     if shape == "sine":
         amp, per, t0 = g("amplitude"), g("period_s"), g("start_s")
