@@ -73,9 +73,10 @@ as in the kernel). Run-wide figures (peaks, limiter slip, post-freeze drift) are
 step, the current's peaks at every sample.
 
 ``integrate`` fills the same log, events and summary records as ``run_kernel`` and returns the status
-and the solver's counts (``STATS``). Choose it with ``simulate(..., solver="adaptive")``, ``verify
-simulate --solver adaptive`` or ``solver: {method: {value: adaptive, source: ...}}`` in a
-configuration; ``solver.tol`` (unit "-", default ``DEFAULT_TOL``) scales the error weights.
+and the solver's counts (``STATS``). It is the default solver (model.params.DEFAULT_SOLVER); the fixed
+kernel, the reference, is chosen with ``simulate(..., solver="fixed")``, ``verify simulate --solver fixed``
+or ``solver: {method: {value: fixed, source: ...}}`` in a configuration; ``solver.tol`` (unit "-", default
+``DEFAULT_TOL``) scales the error weights.
 tools/bench_sim.py --solvers measures it against the fixed kernel and the kernel at dt/8.
 
 Measured (session 18, 2 cores, load ~0.5; ``integrate`` against ``run_kernel`` on the same inputs, CPU time

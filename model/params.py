@@ -30,6 +30,11 @@ from thsa_verify.model.param_domains import domain_problem
 
 PARAM_DIR = Path(__file__).parent / "parameters"
 ENV_CONFIG_DIRS = "THSA_VERIFY_CONFIG_DIRS"  # extra folders of named configurations, searched first
+SOLVER_METHODS = ("fixed", "adaptive")   # model.simulator.SOLVERS
+# The integrator of a configuration that names none (``solver.method``): the adaptive solver, which agrees with
+# the fixed kernel at dt/8 on every paper index, event and margin and is 5-7x faster (model/adaptive.py, issue 14).
+# The fixed kernel stays the reference (``solver.method: fixed``, ``verify simulate --solver fixed``).
+DEFAULT_SOLVER = "adaptive"
 
 
 def config_dirs() -> list[Path]:
@@ -85,7 +90,7 @@ class Config:
     path: str = ""
     description: str = ""
     overrides: list[str] = field(default_factory=list)
-    solver_method: str | None = None   # ``solver.method`` of the file: fixed | adaptive (None: fixed)
+    solver_method: str | None = None   # ``solver.method`` of the file: fixed | adaptive (None: DEFAULT_SOLVER)
 
     def si(self, key: str) -> float:
         return self.params[key].si
@@ -119,8 +124,9 @@ class Config:
             "effects": dict(sorted(self.effects.items())),
             "solver": {k: [p.value, p.unit] for k, p in sorted(self.solver.items())},
         }
-        if self.solver_method is not None:   # only when given, so existing evidence keeps its fingerprint
-            data["solver_method"] = self.solver_method
+        # the integrator that makes the numbers, given or not: evidence of one solver is not the other's, and
+        # a change of the default (it was fixed until issue 14's switch) must not pass for the same evidence
+        data["solver_method"] = self.solver_method or DEFAULT_SOLVER
         return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()[:16]
 
     def copy(self) -> "Config":
@@ -207,7 +213,6 @@ def _file_problems(doc: Document) -> list[Problem]:
     return problems
 
 
-SOLVER_METHODS = ("fixed", "adaptive")   # model.simulator.SOLVERS
 
 
 def _method_problems(doc: Document) -> list[Problem]:

@@ -1,8 +1,9 @@
-"""Run the compiled drive-train kernel for one configuration and scenario.
+"""Run the compiled drive train for one configuration and scenario.
 
 ``simulate(config, scenario)`` builds the flat SI parameter vector (disabled effects at their
 neutral value), designs the speed loop, computes a static initial equilibrium under the initial
-load, samples the inputs at the EMCU period, runs model.drivetrain.run_kernel and returns a
+load, samples the inputs at the EMCU period, runs the solver (``solver_of``: the adaptive one of
+model.adaptive by default, or the fixed-step reference kernel model.drivetrain.run_kernel) and returns a
 :class:`model.result.SimResult`. A diverging run raises :class:`SimulationDiverged`.
 """
 from __future__ import annotations
@@ -16,7 +17,7 @@ from thsa_verify.model import adaptive, layout as L
 from thsa_verify.model.components.load_path import load_path_forces
 from thsa_verify.model.control_design import design_speed_pi, reflected_inertia, scaled_speed_pi
 from thsa_verify.model.drivetrain import run_kernel
-from thsa_verify.model.params import Config
+from thsa_verify.model.params import DEFAULT_SOLVER, Config
 from thsa_verify.model.profiles import sample
 from thsa_verify.model.result import SimResult
 from thsa_verify.model.scenario import Scenario
@@ -168,8 +169,9 @@ SOLVERS = ("fixed", "adaptive")
 
 
 def solver_of(cfg: Config, solver: str | None = None) -> str:
-    """The integrator a run uses: ``solver`` if given, else the configuration's ``solver.method``, else fixed."""
-    name = solver if solver is not None else getattr(cfg, "solver_method", None) or "fixed"
+    """The integrator a run uses: ``solver`` if given, else the configuration's ``solver.method``, else
+    model.params.DEFAULT_SOLVER."""
+    name = solver if solver is not None else getattr(cfg, "solver_method", None) or DEFAULT_SOLVER
     if name not in SOLVERS:
         raise ValueError(f"unknown solver '{name}' (known: {', '.join(SOLVERS)})")
     return name

@@ -189,7 +189,7 @@ def test_a_model_without_a_channel_or_a_fault_gives_not_applicable_never_pass(ex
         assert metric in na and metric not in run.metrics, metric
     assert "channel 'frozen'" in na["E_vmax_pct"] and "figure 'det_time'" in na["detected"]
     assert "max_hold_drift_um" in run.metrics and "peak_motor_torque_Nm" in run.metrics
-    nat = simulate(resolve("full"), replace(JAM, faults=(Fault("external_jam", 0.25),)))
+    nat = simulate(resolve("full"), replace(JAM, faults=(Fault("external_jam", 0.25),)), solver="fixed")  # the FMU's kernel
     assert np.allclose(run.result["trim_speed_mm_s"], -nat["trim_speed_mm_s"], atol=0.1)  # sign converted
     oc = outcome_from_run(_case({}), run)
     assert oc.not_applicable == na

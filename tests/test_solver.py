@@ -12,8 +12,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from thsa_verify.model.params import ConfigError, load_config
-from thsa_verify.model.simulator import simulate
+from thsa_verify.model.params import DEFAULT_SOLVER, ConfigError, load_config
+from thsa_verify.model.simulator import simulate, solver_of
 from thsa_verify.verification.evidence.case_run import case_config
 from thsa_verify.verification.evidence.cases import load_case
 from thsa_verify.verification.evidence.metrics import paper_indexes
@@ -98,11 +98,16 @@ def test_hold_under_limit_load_does_not_creep():
 
 def test_solver_method_from_the_configuration(tmp_path):
     f = tmp_path / "mine.yaml"
-    f.write_text("inherits: full\nsolver:\n  method: {value: adaptive, source: \"assumed: opt in\"}\n")
+    f.write_text("inherits: full\nsolver:\n  method: {value: fixed, source: \"assumed: the reference kernel\"}\n")
     cfg = load_config(f)
-    assert cfg.solver_method == "adaptive"
-    assert cfg.fingerprint() != load_config("full").fingerprint()
-    assert cfg.copy().solver_method == "adaptive"
+    assert cfg.solver_method == "fixed" and solver_of(cfg) == "fixed"
+    assert cfg.fingerprint() != load_config("full").fingerprint()   # evidence of one solver is not the other's
+    assert cfg.copy().solver_method == "fixed"
+    # the default is named in the fingerprint too: the same numbers as naming it, a change of it not the same evidence
+    same = tmp_path / "same.yaml"
+    same.write_text(f"inherits: full\nsolver:\n  method: {{value: {DEFAULT_SOLVER}, source: x}}\n")
+    assert load_config(same).fingerprint() == load_config("full").fingerprint()
+    assert solver_of(load_config("full")) == DEFAULT_SOLVER == "adaptive"
     bad = tmp_path / "bad.yaml"
     bad.write_text("inherits: full\nsolver:\n  method: {value: adaptiv, source: x}\n")
     with pytest.raises(ConfigError, match=r"bad.yaml:3.*solver.method.value.*unknown solver 'adaptiv'.*did you mean 'adaptive'"):

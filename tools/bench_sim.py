@@ -129,11 +129,11 @@ def truncate(res: SimResult, t_end: float) -> SimResult:
 
 
 def kernel_timing(cfg, scenario, repeats):
-    simulate(cfg, scenario)                         # warm: numba compilation or cache load
+    simulate(cfg, scenario, solver="fixed")                         # warm: numba compilation or cache load
     walls, totals = [], []
     for _ in range(repeats):
         start = time.perf_counter()
-        res = simulate(cfg, scenario)
+        res = simulate(cfg, scenario, solver="fixed")
         totals.append(time.perf_counter() - start)
         walls.append(res.wall_s)
     return res, statistics.median(walls), statistics.median(totals)
@@ -299,7 +299,7 @@ def solver_section(repeats, out, ivp=None):
         t_fix, r_fix = solver_cpu(cfg, case.scenario, "fixed", repeats)
         t_ada, r_ada = solver_cpu(cfg, case.scenario, "adaptive", repeats)
         start = time.thread_time()
-        r8 = simulate(cfg, case.scenario, dt=dt / REFERENCE_DIVISOR.get(cid, 8))
+        r8 = simulate(cfg, case.scenario, dt=dt / REFERENCE_DIVISOR.get(cid, 8), solver="fixed")
         t8 = time.thread_time() - start
         st = r_ada.solver
         rej = st["rejected for error"] + st["rejected at a switch"]
@@ -640,7 +640,7 @@ def floor_section(repeats, out):
                 f"{100 * t / b1000:.0f} % of the 1000x one")
         out(f"      one plant step (every force + body updates: a right-hand side's worth): {t_plant * 1e9:.0f} ns")
         # ---- coupling error alone: the kernel's exact mechanics, the EMCU on a one-pass prediction
-        ref = simulate(cfg, case.scenario)
+        ref = simulate(cfg, case.scenario, solver="fixed")
         amp = case.amplitude_mm_s
         parts = []
         for m in COUPLING_SPANS:
@@ -756,7 +756,7 @@ def main(argv=None) -> int:
     for case, cfg in zip(cases, cfgs):
         amp = case.amplitude_mm_s
         a = paper_indexes(base[case.id][0], amp)
-        b = paper_indexes(simulate(cfg, case.scenario, dt=dt / 2), amp)
+        b = paper_indexes(simulate(cfg, case.scenario, dt=dt / 2, solver="fixed"), amp)
         out(f"  {case.id}")
         rows = []
         worst = 0.0
@@ -840,7 +840,7 @@ def main(argv=None) -> int:
             b = paper_indexes(ivp[case.id][0], case.amplitude_mm_s)["E_vmax_pct"]
             parts = []
             for div in (1, 2, 4, 8):
-                res = base[case.id][0] if div == 1 else simulate(cfg, case.scenario, dt=dt / div)
+                res = base[case.id][0] if div == 1 else simulate(cfg, case.scenario, dt=dt / div, solver="fixed")
                 a = paper_indexes(truncate(res, t_end), case.amplitude_mm_s)["E_vmax_pct"]
                 parts.append(f"dt/{div}: {fmt(a, 3)} ({rel_pct(b, a):.2f} %)")
             out(f"    {case.id:<28} LSODA {fmt(b, 3)}; kernel " + ", ".join(parts))
@@ -870,9 +870,9 @@ def main(argv=None) -> int:
                 out(f"      {part}")
 
     out("")
-    out("4. Adaptive solver (model/adaptive.py) and fixed-step kernel side by side (an opt-in solver: its verdict")
-    out("   is printed here and is the exit status of --solvers; it does not change this run's overall verdict)")
-    solver_section(repeats if args.quick else 3, out, ivp)
+    out("4. Adaptive solver (model/adaptive.py, the default) and fixed-step kernel side by side (its verdict is")
+    out("   part of this run's overall verdict and the exit status of --solvers)")
+    ok = solver_section(repeats if args.quick else 3, out, ivp) and ok
 
     out("")
     out(f"overall: {'PASS' if ok else 'FAIL'}; benchmark wall time {time.perf_counter() - t_start:.0f} s")

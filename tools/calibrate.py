@@ -32,7 +32,7 @@ from thsa_verify.model.paper_reference import row, value as paper_value
 from thsa_verify.verification.evidence.cases import load_case, parse_case  # noqa: E402
 from thsa_verify.verification.evidence.case_run import run_case  # noqa: E402
 
-DT = 5e-5  # within 0.5 % of the default step on every index (tools/bench_sim.py)
+DT = None  # the configuration's own step and solver (the adaptive one: within 0.2 % of the kernel at dt/8 on every index)
 C51, C52 = "paper-5.1-triangular-load", "paper-5.2-triangular-speed"
 NO_LP, NO_RB = row(C51, "without").withs, row(C52, "without").withs
 P = paper_value   # the paper's printed figure (model/paper_reference.py)

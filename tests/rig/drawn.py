@@ -5,8 +5,9 @@ here and never told to the diagnosis.
   (crossover) +-30 % and integral time (design phase margin), disk-spring damping x0.2-5, gear-mesh damping x0.5-2, viscous
   losses, delays of the recorded command and load 0-5 ms, current and speed sensor gain +-10 % and
   offsets;
-- other numerics: the solver's own step (12.5 us; the diagnosis replays at 50 us and takes 20 us as its
-  finer-step model-form variant, so the rig's step is neither) and other contact
+- other numerics: the fixed kernel's own step (12.5 us; the diagnosis replays at 50 us and takes 20 us as
+  its finer-step model-form variant, so the rig's step is neither; the rig runs the fixed kernel, not the
+  default adaptive solver, as when the diagnosis figures were measured) and other contact
   regularisation (screw-nut sliding band, no-back and brake presliding stiffness x0.5-2);
 - coloured sensor noise (white + AR(1)) and a slow drift (a sinusoid longer than the record);
 - then at most one hidden effect at a drawn value.
@@ -96,7 +97,7 @@ def record(case: dict, d: RigDraw, rng: np.random.Generator, path: Path, dt: flo
     a data-acquisition system would have recorded."""
     cfg = rig_config(d)
     sc = Scenario(duration_s=float(case["duration_s"]), command=case["command"], load=case["load"], monitors=False)
-    res = simulate(cfg, sc, dt=dt)
+    res = simulate(cfg, sc, dt=dt, solver="fixed")
     t = res.t
     # recorded inputs lead the realised ones by the delays (the rig's command and load lag the records)
     cmd = np.interp(t + d.delays["delay_command"], t, res["speed_cmd_mm_s"])

@@ -9,6 +9,7 @@ from pathlib import Path
 
 from thsa_verify.verification.cli.helpfmt import Help, positive_seconds
 from thsa_verify.model.effects import help_text
+from thsa_verify.model.params import SOLVER_METHODS
 from thsa_verify.verification.errors import InputError
 from thsa_verify.verification.evidence.case_run import run_case
 from thsa_verify.verification.evidence.cases import load_case
@@ -59,10 +60,11 @@ def register(sub) -> None:
                    help="override a parameter in the unit its file states; repeatable")
     p.add_argument("--with", dest="withs", action="append", default=[], metavar="EFFECT[:name=value,...]",
                    help="switch a fidelity effect on, optionally with its parameters (listed below); repeatable")
-    p.add_argument("--dt", type=positive_seconds, default=None, help="override the solver step (s)")
-    p.add_argument("--solver", choices=("fixed", "adaptive"), default=None,
+    p.add_argument("--dt", type=positive_seconds, default=None,
+                   help="override solver.dt (s): the fixed kernel's step; the adaptive solver's log and switch-location grid")
+    p.add_argument("--solver", choices=SOLVER_METHODS, default=None,
                    help="integrator: fixed (the reference kernel, fixed step solver.dt) or adaptive (error-controlled "
-                        "steps, model/adaptive.py); default: the configuration's solver.method, else fixed")
+                        "steps, model/adaptive.py); default: the configuration's solver.method, else adaptive")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--csv", metavar="FILE", help="write the time series in the measured-data format")
     p.add_argument("--plot", metavar="FILE.png", help="draw the paper-style panels")

@@ -8,6 +8,14 @@ behaviour, and a monitor tripping on a model mismatch would freeze the replay an
 The recorded load is replayed through a zero-phase low-pass (``replayed_load``): the load cell's noise
 is in the record, not in the force the rig's actuator felt, and replayed raw it drives the model with a
 force the rig never applied (an errors-in-variables bias, measured in ``replayed_load``'s note).
+
+A replay runs the fixed-step kernel (``REPLAY_SOLVER``), whatever the configuration's ``solver.method``:
+the fits differentiate the replayed outputs with respect to the parameters by finite differences, which
+needs outputs smooth in the parameters. An error-controlled step sequence changes with the parameters
+(a step accepted for one value is cut for the next), so its outputs are piecewise in them at the size of
+its local error; and the solver step is itself a candidate cause (pipeline.py: the kernel's step error at
+``FIT_DT`` against ``FINE_DT``), defined for the fixed step. The diagnosis figures
+(tools/bench_diagnose_rig.py) were measured so.
 """
 from __future__ import annotations
 
@@ -27,6 +35,7 @@ from thsa_verify.model.simulator import SimulationDiverged, simulate
 from thsa_verify.verification.errors import SimulationDiverged as VerifyDiverged
 from thsa_verify.verification.diagnosis.data import Measured
 
+REPLAY_SOLVER = "fixed"          # see the module's docstring
 FIT_CHANNELS = ("trim_speed_mm_s", "motor_current_A")      # compared in every fit (required columns)
 REPORT_CHANNELS = ("nut_position_mm", "motor_speed_rpm", "lvdt_secondary_mm",
                    "ratchet_upper_blocked", "ratchet_lower_blocked")  # compared when the record has them
@@ -190,7 +199,7 @@ def replay(cfg: Config, measured: Measured, scenario: Scenario | None = None, dt
            channels=FIT_CHANNELS) -> Replay:
     scenario = scenario or scenario_for(measured)
     try:
-        res = simulate(cfg, scenario, dt=dt)
+        res = simulate(cfg, scenario, dt=dt, solver=REPLAY_SOLVER)
     except SimulationDiverged as exc:
         raise VerifyDiverged(f"replay of {measured.path}: {exc}") from None
     out = {ch: np.interp(measured.t, res.t, res[ch]) for ch in channels if ch in res.channels}

@@ -18,7 +18,7 @@ import numpy as np
 
 from thsa_verify.model.params import Config, ConfigError, resolve
 from thsa_verify.model.result import SimResult
-from thsa_verify.model.simulator import SimulationDiverged as _ModelDiverged, simulate
+from thsa_verify.model.simulator import SimulationDiverged as _ModelDiverged, simulate, solver_of
 
 from thsa_verify.verification.evidence import metrics as M
 from thsa_verify.verification.evidence.analyses import ANALYSES
@@ -29,7 +29,9 @@ from thsa_verify.verification.model_under_test.model import NotApplicable, curre
 
 QUADRANTS = ("up-tension", "up-compression", "down-tension", "down-compression")
 MONITOR_NAMES = {0: "none", 1: "jam", 2: "load_path"}
-SOLVER_VERSION = "semi-implicit-euler/1"
+# The numerics' version of each integrator, in every evidence fingerprint (cfg.fingerprint names the one a run
+# uses): bump one when its numbers change for the same inputs, so evidence made before reads as stale.
+SOLVER_VERSIONS = {"fixed": "semi-implicit-euler/1", "adaptive": "implicit-multirate/1"}
 EQUATION_ANALYSES = ("speed_loop_margins",)  # analyses of the built-in model's equations (the others simulate)
 
 
@@ -57,7 +59,8 @@ def case_config(case: Case, config: str | Config | None = None, sets=(), withs=(
 
 
 def fingerprint(case: Case, cfg: Config, dt: float | None) -> str:
-    data = {"case": case.definition_fingerprint(), "config": cfg.fingerprint(), "dt": dt, "solver": SOLVER_VERSION}
+    data = {"case": case.definition_fingerprint(), "config": cfg.fingerprint(), "dt": dt,
+            "solver": SOLVER_VERSIONS[solver_of(cfg)]}
     model = model_under_test()
     if model.kind != "native":  # evidence from a model built elsewhere (verification/model_under_test) is another evidence
         data["model"] = model.fingerprint()

@@ -47,9 +47,11 @@ def spec_for(cfg) -> dict:
     from thsa_verify import __version__
 
     paths = [p for p in sys.path if p and Path(p).is_dir()]
+    stepped = cfg.copy()
+    stepped.solver_method = "fixed"   # the FMU steps the fixed kernel (stepper.KernelStepper), whatever the default
     return {
         "config_name": cfg.name,
-        "config_fingerprint": cfg.fingerprint(),
+        "config_fingerprint": stepped.fingerprint(),
         "parameters": {k: [p.value, p.unit, p.source] for k, p in sorted(cfg.params.items())},
         "solver": {k: [p.value, p.unit, p.source] for k, p in sorted(cfg.solver.items())},
         "effects": dict(sorted(cfg.effects.items())),

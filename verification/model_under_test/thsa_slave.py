@@ -154,7 +154,7 @@ class THSA(Fmi2Slave):
         params = {k: Param(k, float(v[k]), unit, "FMU parameter") for k, (_x, unit, _s) in self.spec["parameters"].items()}
         solver = {k: Param(k, float(v[f"solver.{k}"]), unit, "FMU parameter") for k, (_x, unit, _s) in self.spec["solver"].items()}
         effects = {e: bool(v[f"effects.{e}"]) for e in self.spec["effects"]}
-        cfg = Config(self.spec["config_name"], params, effects, solver)
+        cfg = Config(self.spec["config_name"], params, effects, solver, solver_method="fixed")  # KernelStepper's
         faults = []
         for kind in ("external_jam", "internal_jam", "load_path_failure"):
             t = float(v[f"fault.{kind}.time_s"])
