@@ -4,7 +4,8 @@
     python tools/bench_campaign.py --samples 200 --jobs 2
 
 The scenario is a 10 s trim down at 15 mm/s under a triangular 29 kN load (the paper's 5.1 inputs,
-cut to 10 s), at dt = 5e-5 s, with the seven tolerances of the shipped `tolerances` campaign.
+cut to 10 s), at the shipped `tolerances` campaign's dt_s (none since the adaptive solver became the
+default: the configuration's own step and solver; the fixed kernel at 5e-5 s before), with its seven tolerances.
 Both runs compute the same samples; the script checks that their statistics are identical.
 
 - one process: the campaign's batches run one after the other in this process (simulator warm);
@@ -39,7 +40,7 @@ CASE = {
 def bench_spec(folder: Path, samples: int) -> Path:
     shipped = yaml.safe_load((Path(__file__).resolve().parent.parent / "verification/campaigns/tolerances.yaml").read_text())
     (folder / "bench-case.yaml").write_text(yaml.safe_dump(CASE))
-    spec = {"id": "bench", "title": "campaign benchmark", "samples": samples, "seed": 1, "design": "lhs", "dt_s": 5e-5,
+    spec = {"id": "bench", "title": "campaign benchmark", "samples": samples, "seed": 1, "design": "lhs", "dt_s": shipped.get("dt_s"),
             "requirements": {"THSA-PER-001": {"target": 1e-3}, "THSA-SAF-004": {"target": 1e-3}},
             "scenarios": ["bench-case.yaml"], "parameters": shipped["parameters"]}
     path = folder / "bench.yaml"
@@ -69,7 +70,7 @@ def main() -> int:
         identical = one["statistics"] == many["statistics"]
     r1, rn = one["run"], many["run"]
     out = {
-        "samples": args.samples, "scenario_s": CASE["duration_s"], "dt_s": 5e-5,
+        "samples": args.samples, "scenario_s": CASE["duration_s"], "dt_s": spec.dt_s,
         "one_process": {"wall_s": r1["wall_s"], "samples_per_s": r1["samples_per_s"], "batches": r1["batches"],
                         "compute_per_sample_s": round(r1["compute_s"] / args.samples, 5)},
         "local_cluster": {"workers": rn["workers"], "wall_s": rn["wall_s"], "samples_per_s": rn["samples_per_s"],
@@ -86,7 +87,8 @@ def main() -> int:
         print(json.dumps(out, indent=2))
     else:
         lc = out["local_cluster"]
-        print(f"{args.samples} samples of a {CASE['duration_s']:g} s scenario at dt = 5e-5 s "
+        step = f"dt = {spec.dt_s:g} s" if spec.dt_s is not None else "the configuration's own step and solver"
+        print(f"{args.samples} samples of a {CASE['duration_s']:g} s scenario at {step} "
               f"(load average {out['load_average']:.1f} on {os.cpu_count()} cores: shared machine, pessimistic)")
         print(f"  one process:   {r1['samples_per_s']:7.2f} samples/s  ({r1['wall_s']:.1f} s, "
               f"{1e3 * out['one_process']['compute_per_sample_s']:.1f} ms per sample)")

@@ -8,7 +8,8 @@ or case files) and the parameter distributions, in the unit the parameter file s
     samples: 2000              # default; `--samples N` overrides
     seed: 20261212             # default; `--seed S` overrides
     design: lhs                # lhs (Latin hypercube) | sobol (scrambled) | saltelli, scipy.stats.qmc
-    dt_s: 5.0e-5               # solver step of every run (default: the configuration's)
+    dt_s: 5.0e-5               # solver.dt of every run (default: the configuration's): the fixed kernel's step,
+                               # the adaptive solver's log and switch-location grid
     requirements:              # ids, or id: {target: P, confidence: C} for a statistical verdict
       THSA-PER-001: {target: 1.0e-3, confidence: 0.95}
       THSA-SAF-004: {}

@@ -10,8 +10,9 @@ description: >-
 samples: 3000
 seed: 20261212
 design: lhs
-# 5e-5 s is within 0.5 % of the default 2e-5 s step on every paper index and 2.5x faster.
-dt_s: 5.0e-5
+# No dt_s: every run takes the configuration's own step and solver (the adaptive one, whose time does not
+# depend on solver.dt: 9.0 ms at 2e-5 s, 9.2 ms at 5e-5 s on 5.1; the fixed kernel's 5e-5 s, the former
+# setting here, was 0.7-1.7 % off dt/8 on the paper indexes, the adaptive solver at 2e-5 s 0.03-0.13 %).
 config: full
 requirements:
   THSA-PER-001: {target: 1.0e-3, confidence: 0.95}   # speed tracking
