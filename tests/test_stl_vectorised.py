@@ -24,15 +24,17 @@ def _rtamt(spec, t, arrays):
 
 
 def _same(ours, theirs):
+    """Every node's robustness equal, bit for bit (a zero's sign too: record() writes -0.0 and 0.0 apart)."""
     assert ours is not None
     for node, v in ours.items():
-        assert np.array_equal(v, theirs[node]), (type(node).__name__, v, theirs[node])
+        w = theirs[node]
+        assert np.array_equal(v, w) and np.array_equal(np.signbit(v), np.signbit(w)), (type(node).__name__, v, w)
     assert set(theirs) == set(ours)
 
 
 def _formula(rng, depth=0) -> str:
     atoms = ["a <= {k}", "a >= b", "b < {k}", "c > 0.5", "a == b", "a !== {k}", "abs(a - b) <= {k}",
-             "a + b >= {k}", "a * c <= {k}", "a - {k} >= b"]
+             "a + b >= {k}", "a * c <= {k}", "a - {k} >= b", "a <= 0", "b >= 0"]
     if depth >= 3 or rng.random() < 0.25:
         return "(" + rng.choice(atoms).format(k=float(rng.integers(-3, 4)) / 2) + ")"
     lo = int(rng.integers(0, 6))
@@ -46,8 +48,10 @@ def _formula(rng, depth=0) -> str:
 
 
 def _trace(rng, n):
+    """Few distinct values, so that ties are everywhere, 0.0 and -0.0 among them."""
     t = np.arange(n) * 1e-3
-    return t, {"a": rng.integers(-3, 4, n) / 2.0, "b": rng.integers(-3, 4, n) / 2.0,
+    signed = lambda v: np.where(rng.random(n) < 0.5, -v, v)   # noqa: E731  (-0.0 where v is 0)
+    return t, {"a": signed(rng.integers(0, 4, n) / 2.0), "b": signed(rng.integers(0, 4, n) / 2.0),
                "c": rng.integers(0, 2, n).astype(float)}
 
 

@@ -5,8 +5,9 @@ bounds must be multiples of it. The signals are computed from the log (:mod:`.si
 formula (:mod:`.formula`, parsed by RTAMT) is evaluated with RTAMT's discrete-time offline semantics,
 which give the robustness signal of every sub-formula, from which the verdict, the time of the worst
 robustness and the failing sub-formula are read. :mod:`.vectorised` evaluates RTAMT's tree with the same
-operations on whole arrays (bit-identical, 20-50x faster); a formula or trace it does not take (until,
-since, NaN, ...) is fed to RTAMT itself as lists (``engine="rtamt"`` forces that).
+operations on whole arrays (bit-identical; monitor() as a whole 7-67x faster on the shipped criteria); a
+formula or trace it does not take (a timed until or since, NaN, ...) is fed to RTAMT itself as lists
+(``engine="rtamt"`` forces that).
 
 Finite trace, bounded horizons: a formula ``always(phi)`` is judged on the times ``t`` at which the
 whole obligation of ``phi`` lies inside the trace (``t + horizon(phi) <= end``); its robustness is
@@ -177,6 +178,9 @@ def monitor(criterion, result, case, engine: str = "auto") -> Outcome:
         arrays = signals(criterion, result, case)
         results = vectorised.evaluate(spec, arrays, len(t)) if engine == "auto" else None
         if results is None:
+            if len(t) < 2:   # RTAMT's offline evaluation fails on one sample (an UnboundLocalError, not its own)
+                return Outcome(status=INCONCLUSIVE, robustness=None, t_worst=None, checked_until_s=None,
+                               reason="cannot monitor a trace of one sample", **base)
             spec.evaluate(dataset(result, arrays))
             results = spec.ast.offline_results
     except RTAMTException as exc:

@@ -23,6 +23,14 @@ Anything else (the timed ``until``/``since``; ``sqrt``, ``exp``, ``pow`` and a
 division by zero, where RTAMT's ``math`` calls raise; a signal or a sub-formula holding NaN (``iff`` of
 two infinite robustness values), whose min/max RTAMT's argument order decides; a variable's field access) returns None, and the caller runs RTAMT itself. tests/test_stl_vectorised.py
 compares every node of every shipped criterion on its cases, and random formulas on random traces, with RTAMT.
+
+Equal also in a zero's sign: Python's min(l, r)/max(l, r) return ``l`` on a tie and numpy's the second
+argument, so the binary nodes pass their arguments swapped, and a window's zero takes the sign of its first
+zero (Python's min over a list keeps the earliest of equal values). One divergence is RTAMT's: its timed
+always/eventually pad their child's sample list in place when the trace is no longer than the bound, and
+when that child is a bare variable the padding lands in the dataset's shared list, which later nodes then
+read (wrong values, or an IndexError); this module does not. Such a trace is shorter than the formula's
+horizon, so the monitor's verdict is inconclusive either way.
 """
 from __future__ import annotations
 
@@ -64,7 +72,10 @@ class Unsupported(Exception):
 
 
 def _window(x: np.ndarray, lo: int, hi: int, fn, pad: float) -> np.ndarray:
-    """``out[i] = fn(x[i+lo .. i+hi] within the trace)``, ``pad`` where that range holds no sample (lo <= hi)."""
+    """``out[i] = fn(x[i+lo .. i+hi] within the trace)``, ``pad`` where that range holds no sample (lo <= hi).
+
+    Python's min()/max() over the window keep the earliest of equal values; the filters may not, which
+    matters only between 0.0 and -0.0: a zero result takes the sign of the window's first zero."""
     n = len(x)
     w = hi - lo + 1
     z = np.full(n + w - 1, pad)                   # z[k] = x[k + lo] where that is a sample
@@ -72,8 +83,13 @@ def _window(x: np.ndarray, lo: int, hi: int, fn, pad: float) -> np.ndarray:
     if src_b > src_a:
         z[src_a - lo:src_b - lo] = x[src_a:src_b]
     # the filter's window at index j covers z[j - w//2 - origin .. ] : origin -(w//2) puts it at z[j .. j+w-1]
-    out = fn(z, size=w, mode="constant", cval=pad, origin=-(w // 2))
-    return out[:n]
+    out = fn(z, size=w, mode="constant", cval=pad, origin=-(w // 2))[:n]
+    zero = np.flatnonzero(out == 0)
+    if zero.size:
+        idx = np.where(x == 0, np.arange(n), n)
+        first = np.minimum.accumulate(idx[::-1])[::-1]          # the first zero at or after each sample
+        out[zero] = x[first[np.maximum(zero + lo, 0)]]
+    return out
 
 
 def _shift_back(x: np.ndarray, pad: float) -> np.ndarray:   # out[i] = x[i-1], pad at i = 0
@@ -164,15 +180,19 @@ class _Evaluator:
     def _Neg(self, node):
         return -self.one(node)
 
+    # RTAMT's min(l, r) / max(l, r) return l on a tie, numpy's minimum / maximum their second argument: the
+    # arguments are swapped so that a tie between 0.0 and -0.0 gives RTAMT's zero
     def _Conjunction(self, node):
-        return np.minimum(*self.two(node))
+        a, b = self.two(node)
+        return np.minimum(b, a)
 
     def _Disjunction(self, node):
-        return np.maximum(*self.two(node))
+        a, b = self.two(node)
+        return np.maximum(b, a)
 
     def _Implies(self, node):
         a, b = self.two(node)
-        return np.maximum(-a, b)
+        return np.maximum(b, -a)
 
     def _Iff(self, node):
         a, b = self.two(node)
@@ -183,6 +203,7 @@ class _Evaluator:
         return np.abs(a - b)
 
     # untimed temporal
+    # accumulate's minimum(acc, x) returns x on a tie, as RTAMT's min(x, prev_out)
     def _Always(self, node):
         x = self.one(node)
         return np.minimum.accumulate(x[::-1])[::-1].copy()
@@ -217,13 +238,13 @@ class _Evaluator:
     def _StrongNext(self, node):
         return _shift_on(self.one(node), -INF)
 
-    def _Rise(self, node):
+    def _Rise(self, node):   # min(-prev, x)
         x = self.one(node)
-        return np.minimum(-_shift_back(x, -INF), x)
+        return np.minimum(x, -_shift_back(x, -INF))
 
-    def _Fall(self, node):
+    def _Fall(self, node):   # min(prev, -x)
         x = self.one(node)
-        return np.minimum(_shift_back(x, INF), -x)
+        return np.minimum(-x, _shift_back(x, INF))
 
     # timed temporal
     def _TimedAlways(self, node):
