@@ -182,6 +182,11 @@ def simulate(cfg: Config, scenario: Scenario, dt: float | None = None, solver: s
     """Run ``scenario``; ``solver`` fixed (model.drivetrain.run_kernel, the reference) or adaptive
     (model.adaptive: error-controlled steps, ``tol`` scales its error weights; ``dt`` is then the step
     the log rows and the switch location (dt/8) refer to)."""
+    fingerprint = cfg.fingerprint()
+    if solver is not None and solver != solver_of(cfg):   # the numbers are the named solver's, not the file's
+        named = cfg.copy()
+        named.solver_method = solver
+        fingerprint = named.fingerprint()
     solver = solver_of(cfg, solver)
     p, design = build_parameters(cfg, dt, scenario.drive, scenario.brakes_engaged, scenario.monitors)
     dt = p["run"]["dt"]
@@ -217,6 +222,6 @@ def simulate(cfg: Config, scenario: Scenario, dt: float | None = None, solver: s
     channels = {name: log[name].copy() for name in L.CHANNELS}
     summ = {name: float(summary[name]) for name in L.SUMMARY}
     return SimResult(t=channels["t"], channels=channels, events=ev, summary=summ, sim_time_s=float(scenario.duration_s),
-                     wall_s=wall, dt=float(dt), gear_ratio=float(p["gearbox"]["i"]), screw_lead_m=float(p["screw"]["l_s"]), config_name=cfg.name, config_fingerprint=cfg.fingerprint(),
+                     wall_s=wall, dt=float(dt), gear_ratio=float(p["gearbox"]["i"]), screw_lead_m=float(p["screw"]["l_s"]), config_name=cfg.name, config_fingerprint=fingerprint,
                      speed_loop=design.as_dict(), faults=[f.as_dict() for f in scenario.faults],
                      solver=stats or {"solver": "fixed", "steps": float(n_steps)})

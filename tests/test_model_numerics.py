@@ -12,11 +12,22 @@ SC = Scenario(duration_s=14.0, command={"shape": "triangle", "amplitude": 15.0, 
 
 
 def test_halving_the_step_moves_every_index_by_under_one_percent():
-    a = paper_indexes(simulate(resolve("full"), SC, dt=2e-5), 15.0)
-    b = paper_indexes(simulate(resolve("full"), SC, dt=1e-5), 15.0)
+    # the fixed kernel's step (the adaptive solver's dt is only its log and switch-location grid)
+    a = paper_indexes(simulate(resolve("full"), SC, dt=2e-5, solver="fixed"), 15.0)
+    b = paper_indexes(simulate(resolve("full"), SC, dt=1e-5, solver="fixed"), 15.0)
     for k in ("I_mo_A", "I_ma_A", "E_vmax_pct", "t_bf_l_s", "t_fb_l_s"):
         assert a[k] is not None and b[k] is not None
         assert abs(a[k] - b[k]) <= 0.01 * abs(b[k]), (k, a[k], b[k])
+
+
+def test_a_quarter_of_the_adaptive_tolerance_moves_every_index_by_under_half_a_percent():
+    # the default solver's convergence: its error weights at tol 4 (the default) and at tol 1
+    ra, rb = simulate(resolve("full"), SC), simulate(resolve("full"), SC, tol=1.0)
+    assert ra.solver["solver"] == "adaptive" and rb.solver["accepted steps"] > 1.2 * ra.solver["accepted steps"]
+    a, b = paper_indexes(ra, 15.0), paper_indexes(rb, 15.0)
+    for k in ("I_mo_A", "I_ma_A", "E_vmax_pct", "t_bf_l_s", "t_fb_l_s"):
+        assert a[k] is not None and b[k] is not None
+        assert abs(a[k] - b[k]) <= 0.005 * abs(b[k]), (k, a[k], b[k])
 
 
 def test_same_inputs_give_bit_identical_results():

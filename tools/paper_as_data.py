@@ -6,8 +6,8 @@ data, the model under diagnosis is the full model with the one effect at zero.
 
 Table 3: case paper-5.1-triangular-load, base `--config full --with load_path_backlash:b_pb_mm=0`;
 Table 4: case paper-5.2-triangular-speed, base `--config full --with noback_rotary_backlash:clearance_deg=0`.
-The data are simulated at the default step (2e-5 s) with white sensor noise (0.05 mm/s, 0.05 A, as
-the acceptance check uses); diagnosis fits at 5e-5 s. Printed per table: the named cause with its
+The data are simulated by the default solver (the adaptive one) with white sensor noise (0.05 mm/s, 0.05 A,
+as the acceptance check uses); diagnosis fits with the fixed kernel at 5e-5 s. Printed per table: the named cause with its
 fitted value against the full model's, and the paper's indexes of the model without the effect (the
 paper's "without" row), of the extended model diagnosis builds, and of the data (the full model).
 Timings on this shared 2-core machine are pessimistic.

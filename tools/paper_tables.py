@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Side-by-side Tables 3 and 4: this model vs the paper's simulation rows vs the experiment.
 
-    python tools/paper_tables.py            # default solver step
-    python tools/paper_tables.py --dt 1e-5  # check step convergence of the table
+    python tools/paper_tables.py                           # the default solver (adaptive)
+    python tools/paper_tables.py --solver fixed --dt 1e-5  # step convergence of the table (the fixed kernel)
 
 The paper's "without" rows are the `full` model with that one effect at zero (the brief):
 Table 3 `--with load_path_backlash:b_pb_mm=0`, Table 4 `--with noback_rotary_backlash:clearance_deg=0`.
@@ -15,6 +15,7 @@ from pathlib import Path
 
 
 from thsa_verify.model.paper_reference import TABLES
+from thsa_verify.model.params import SOLVER_METHODS, resolve
 from thsa_verify.verification.evidence.cases import load_case  # noqa: E402
 from thsa_verify.verification.evidence.case_run import run_case  # noqa: E402
 
@@ -29,8 +30,12 @@ def fmt(v, nd=3):
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--dt", type=float, default=None)
+    ap.add_argument("--dt", type=float, default=None, help="solver.dt (s): the fixed kernel's step")
+    ap.add_argument("--solver", choices=SOLVER_METHODS, default=None, help="default: the configuration's (adaptive)")
     args = ap.parse_args()
+    config = resolve("full")
+    if args.solver is not None:
+        config.solver_method = args.solver
     for table, case_id, rows in ROWS:
         case = load_case(case_id)
         print(f"\n{table}: {case.title}")
@@ -38,7 +43,7 @@ def main() -> int:
         print("|" + "-" * 42 + "|" + "-" * 12 + "|" + "|".join("-" * 12 for _ in KEYS) + "|")
         for label, withs, paper in rows:
             if withs is not None:
-                m = run_case(case, config="full", withs=withs, dt=args.dt).metrics
+                m = run_case(case, config=config, withs=withs, dt=args.dt).metrics
                 print(f"| {label:<40} | {'ours':<10} | " + " | ".join(f"{fmt(m.get(k)):>10}" for k in KEYS) + " |")
                 dev = []
                 for k in KEYS:

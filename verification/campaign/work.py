@@ -58,7 +58,7 @@ class Job:
 
 
 def warm_up() -> float:
-    """Compile (or load from numba's on-disk cache) the simulator kernel once per process."""
+    """Compile (or load from numba's on-disk cache) the default solver once per process."""
     global _WARM
     if _WARM:
         return 0.0

@@ -101,13 +101,21 @@ def add_sensor_noise(columns: dict[str, np.ndarray], sigma: dict[str, float], rn
 def write_record(case_raw: dict, path: Path, config: str = "baseline", withs=(), seed: int = 0,
                  sigma: dict[str, float] | None = None, correlated: dict[str, tuple[float, float]] | None = None,
                  dt: float | None = None) -> Path:
-    """Simulate a case with hidden effects and write it, with sensor noise, as a measured CSV."""
+    """Simulate a case with hidden effects and write it, with sensor noise, as a measured CSV.
+
+    The record is made by the fixed kernel (at ``dt``, default its own step), as were the records the
+    diagnosis's null-level limit and the benches' figures were derived on (tools/diagnose_null_sweep.py,
+    tools/bench_diagnose.py), before the adaptive solver became the default. (`verify simulate --csv`, the
+    acceptance checks' way, writes the default solver's records; the diagnosis takes both.)"""
+    from thsa_verify.model.params import resolve
     from thsa_verify.verification.evidence.cases import parse_case
     from thsa_verify.verification.evidence.case_run import run_case
     from thsa_verify.verification.measured import write_csv
 
     case = parse_case(case_raw, Path(path).with_suffix(".yaml"))
-    run = run_case(case, config=config, withs=list(withs), dt=dt)
+    cfg = resolve(config)
+    cfg.solver_method = "fixed"
+    run = run_case(case, config=cfg, withs=list(withs), dt=dt)
     res = run.result
     noisy = add_sensor_noise({ch: res[ch] for ch in res.channels}, sigma or {}, np.random.default_rng(seed), correlated)
     res.channels.update(noisy)

@@ -59,9 +59,9 @@ def case_config(case: Case, config: str | Config | None = None, sets=(), withs=(
 
 
 def fingerprint(case: Case, cfg: Config, dt: float | None) -> str:
-    data = {"case": case.definition_fingerprint(), "config": cfg.fingerprint(), "dt": dt,
-            "solver": SOLVER_VERSIONS[solver_of(cfg)]}
     model = model_under_test()
+    data = {"case": case.definition_fingerprint(), "config": cfg.fingerprint(), "dt": dt,
+            "solver": SOLVER_VERSIONS[solver_of(cfg)] if model.kind == "native" else "the model's own"}
     if model.kind != "native":  # evidence from a model built elsewhere (verification/model_under_test) is another evidence
         data["model"] = model.fingerprint()
     return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()[:16]
@@ -257,20 +257,26 @@ COMPILE_ESTIMATE_S = (20, 60)  # numba compile of run_kernel: ~20 s on a free co
 
 
 def simulator_cached() -> bool:
-    """Whether numba's on-disk cache already holds the compiled kernel (else the first call compiles it)."""
+    """Whether numba's on-disk cache already holds the default solver's compiled loop (else the first call
+    compiles it): model.adaptive.run_multirate, or the fixed kernel's run_chunk if that is the default."""
     from pathlib import Path
 
-    from thsa_verify.model.drivetrain import run_chunk  # the compiled kernel (run_kernel calls it)
+    from thsa_verify.model.params import DEFAULT_SOLVER
+
+    if DEFAULT_SOLVER == "adaptive":
+        from thsa_verify.model.adaptive import run_multirate as loop
+    else:
+        from thsa_verify.model.drivetrain import run_chunk as loop  # the compiled kernel (run_kernel calls it)
 
     try:  # numba's index is keyed by the source file's stamp: an index of an older source is empty
-        return bool(run_chunk._cache._cache_file._load_index())
+        return bool(loop._cache._cache_file._load_index())
     except Exception:  # noqa: BLE001 - a probe of numba internals; if they moved, judge by the files
-        path = getattr(getattr(run_chunk, "stats", None), "cache_path", None)
-        return bool(path) and any(Path(path).glob("drivetrain.run_chunk-*.nbi"))
+        path = getattr(getattr(loop, "stats", None), "cache_path", None)
+        return bool(path) and any(Path(path).glob(f"*.{loop.__name__}-*.nbi"))
 
 
 def warm_up() -> float:
-    """Compile (or load from the cache) the simulator kernel and the speed-loop design with a 10 ms run,
+    """Compile (or load from the cache) the default solver and the speed-loop design with a 10 ms run,
     so that neither lands in the first case's run time. Returns the seconds it took."""
     from thsa_verify.model.params import load_config
     from thsa_verify.model.scenario import Scenario

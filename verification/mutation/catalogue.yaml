@@ -37,10 +37,12 @@ mutants:
       so the no-back's friction disks carry less normal force at small loads and the load path's free play grows.
     equivalent: >-
       The preload acts only while |F_L| < 2 F_p (eq. 7), 1 kN nominal, 0.5 kN here: below it the disk springs, not the
-      load, press the friction disks. The evidence moves by less than its resolution (verify mutate figures: PER-001
-      worst E_vmax 35.138 -> 35.138 %, E_vmean 0.496 -> 0.498 % of 1 %; SAF-011 worst detection travel 4.550 -> 4.559 mm of
-      5.5 mm; SAF-002 secondary path peak 97.5 -> 97.9 kN, required >= 29 kN; hold drift 0 um at +/-40 kN; SAF-013 lost motion at a
-      limit-load reversal 0.2103 -> 0.2103 mm of 0.30 mm), and no requirement states a behaviour at loads below 1 kN, so it
+      load, press the friction disks. The evidence barely moves (verify mutate figures, adaptive solver, session 19:
+      PER-001 worst E_vmax 35.051 -> 35.042 %, E_vmean 0.496 -> 0.498 % of 1 %; SAF-011 worst detection travel 4.549 ->
+      4.557 mm of 5.5 mm; SAF-002 held secondary-path force 29.0 kN unchanged; hold drift 0 um at +/-40 kN; SAF-013 lost
+      motion at a limit-load reversal 0.2103 -> 0.2103 mm of 0.30 mm, braked 0.0384 -> 0.0384 mm of 0.05 mm; the largest
+      move is PER-003's equivalent damping in its 15 Hz sinusoidal load test,
+      79 889 -> 77 536 N*s/m of the 60 000 required), and no requirement states a behaviour at loads below 1 kN, so it
       violates no requirement's intent.
   - id: disk-friction-low
     title: No-back friction disks 40 % less friction
@@ -50,8 +52,9 @@ mutants:
       holds a smaller share of the back-driving torque of an aiding load.
     equivalent: >-
       At 0.6 x friction the no-back still holds the limit load: hold drift 0.0 um at +40 kN and -40 kN (required <= 10 um),
-      and tracking moves by 0.04 % (PER-001 worst E_vmax 35.138 -> 35.176 % of 40 %); the lost motion at a limit-load reversal
-      grows from 0.210 to 0.224 mm of the 0.30 mm of SAF-013; irreversibility is first lost between
+      and tracking barely moves (PER-001 worst E_vmax 35.051 -> 35.050 % of 40 %; verify mutate figures, adaptive solver,
+      session 19; with the fixed kernel 35.138 -> 35.176 %); the lost motion at a limit-load reversal grows from 0.210 to
+      0.224 mm of the 0.30 mm of SAF-013 (the braked one stays 0.0384 mm of 0.05 mm); irreversibility is first lost between
       0.3 x (drift 0 um) and 0.2 x (83 mm), the oiled-disk mutant below, which kills THSA-SAF-003. A 40 % friction loss is
       within the design's margin, not a violation of any requirement's intent.
   - id: pawl-clearance-x3
