@@ -40,10 +40,11 @@ mutants:
       load, press the friction disks. The evidence barely moves (verify mutate figures, adaptive solver, session 19:
       PER-001 worst E_vmax 35.051 -> 35.042 %, E_vmean 0.496 -> 0.498 % of 1 %; SAF-011 worst detection travel 4.549 ->
       4.557 mm of 5.5 mm; SAF-002 held secondary-path force 29.0 kN unchanged; hold drift 0 um at +/-40 kN; SAF-013 lost
-      motion at a limit-load reversal 0.2103 -> 0.2103 mm of 0.30 mm, braked 0.0384 -> 0.0384 mm of 0.05 mm; the largest
-      move is PER-003's equivalent damping in its 15 Hz sinusoidal load test,
-      79 889 -> 77 536 N*s/m of the 60 000 required), and no requirement states a behaviour at loads below 1 kN, so it
-      violates no requirement's intent.
+      motion at a limit-load reversal 0.2103 -> 0.2103 mm of 0.30 mm, braked 0.0384 -> 0.0384 mm of 0.05 mm). The one
+      requirement whose evidence lies below 1 kN is PER-003: its 15 Hz test loads the load path with +/-500 N, and its
+      equivalent damping falls 2.9 %, 79 889 -> 77 536 N*s/m, against the 60 000 it requires, so the requirement's
+      intent (damping enough for the axial mode) still holds; no other requirement states a behaviour at loads below
+      1 kN, so it violates no requirement's intent.
   - id: disk-friction-low
     title: No-back friction disks 40 % less friction
     change: {scale: {noback.mu_s: 0.6, noback.mu_c: 0.6}}
