@@ -2,10 +2,10 @@ id: THSA-SAF-003
 title: Irreversibility under limit load
 text: >-
   With the motor unpowered and both power-off brakes released, the no-back shall hold the surface
-  against any constant load up to limit load (40 kN), tensile or compressive, reached without
+  against any constant load from 3 kN up to limit load (40 kN), tensile or compressive, reached without
   reversing through zero, with a surface displacement of at most 10 um over the hold, the hold starting
-  0.5 s after the load has reached its value. The lost motion at a reversal of the load through zero is
-  bounded by THSA-SAF-013.
+  0.5 s after the load has reached its value. The lost motion at a reversal of the load through zero,
+  and as a lighter load is applied to the unloaded actuator, is bounded by THSA-SAF-013.
 rationale: >-
   Irreversibility is the no-back's reason to exist: the screw lead is back-drivable, and an
   unbraked, unpowered actuator must not be back-driven by the aerodynamic load. The take-up as the
@@ -24,7 +24,11 @@ rationale: >-
   blocks, and at a light final load the take-up is slow (1.9 N*m of back-driving torque at 1 kN
   against the 0.5 N*m freewheel friction of the ratchet it drags), so it can outlast the settling
   time of the drift window. That motion is bounded by the clearance and stops when the pawl blocks:
-  it is free play, judged by THSA-SAF-013, not back-driving (see the scope decision).
+  it is free play, judged by THSA-SAF-013, not back-driving (see the scope decision). So is the
+  take-up when a light load is applied to the unloaded actuator, where both pawls sit inside their
+  clearance: at 0.55-2.5 kN it outlasts the settling time (second scope decision); below about 0.52 kN
+  the screw does not turn at all (the two ratchets' freewheel friction holds it), from 3 kN on it ends
+  within 0.5 s.
 type: safety
 level: system
 method: test
@@ -57,11 +61,36 @@ scope_decision:
       bound, so the reversal is taken out of its scope and its domain, and bounded where free play is bounded
       (THSA-SAF-013, which runs this counterexample as a case); the domain still draws every sign, level and rate of a
       load history that keeps its sign.
+  - counterexample: verification/cases/found/found-thsa-saf-003-e5e68813.yaml
+    old: "... against any constant load up to limit load (40 kN), tensile or compressive, reached without reversing through zero, ... The lost motion at a reversal of the load through zero is bounded by THSA-SAF-013. [exploration: any held load of the envelope]"
+    new: "... against any constant load from 3 kN up to limit load (40 kN), tensile or compressive, reached without reversing through zero, ... The lost motion at a reversal of the load through zero, and as a lighter load is applied to the unloaded actuator, is bounded by THSA-SAF-013. [exploration: min_abs_load_N: 3000]"
+    reason: >-
+      A 300-example exploration of the item's own domain (verify explore --examples 300 --seed 5, session 19; the
+      ci profile's 30 examples had not reached it) found the unloaded actuator receiving 550 N of compression in
+      0.07 s and the surface moving 11.4 um over the drift window (nominal parameters; the worst scenario of the
+      search 187 um). The mechanism is the first scope decision's, from rest: at zero load both pawls sit inside
+      their circumferential clearance, and at a light load the back-driving torque barely exceeds the freewheel
+      friction of the two ratchets the screw drags (1.05 N*m against 2 T_rw = 1.0 N*m at 550 N), so the screw
+      turns slowly through the clearance: 0.0235 rpm for 43 s at 550 N, 0.203 mm (6.1 deg of the 12 mm lead),
+      then it stops for good when the pawl blocks (freeplay-noback-light-load-from-rest, 120 s, run to its end
+      under THSA-SAF-013's 0.30 mm). The creep speed and so the durations and the band's edges below are the
+      model's (set by the screw-nut friction's regularisation, screw.v_slide, assumed); the floor is not
+      sensitive to it (at 3 kN, worst tolerance corner: under 0.07 um for v_slide x0.1-3, 2.3 um with the
+      clearance +1 deg, 1.6 um with T_rw x2). Drift over the window measured from rest, 5 s runs: nominal
+      0.0 um at 0.5 kN, 20.8 um at 0.55 kN, 136-138 um at 0.7-1 kN, 71.8 um at 1.5 kN, 0.3 um at 2 kN, 0.0 um from
+      3 kN (tension and compression alike); over the 16 corners of the item's tolerance bands at the slowest and
+      fastest load rates, worst 59.4 um at 2 kN, 11.5 um at 2.5 kN, 0.13 um at 3 kN, 0.03 um at 3.5 kN. It is
+      bounded free play, not the back-driving the item is about (drift that grows without bound), so held loads
+      below 3 kN leave its scope and its domain (the held load's magnitude; earlier levels are free), and the
+      take-up is bounded where free play is. What is given up: back-driving at held loads below 3 kN, where the
+      preload F_p's friction torque (eq. 7) outweighs a back-driving torque that grows with the load, so it is the
+      least likely place for it; the mutant noback-disks-glazed still kills the item at 40 kN.
 depends_on: [noback.clearance, noback.T_rw]   # the rationale quotes them (the take-up at a reversal)
-reviewed: "af319b105c7bd471"
+reviewed: "d229885cd2c09e9d"
 exploration:
   strategy: hold
   load_reversals: false   # a reversal through zero before the hold is THSA-SAF-013's scope (scope decision above)
+  min_abs_load_N: 3000    # a lighter held load's take-up from rest is THSA-SAF-013's too (second scope decision)
   duration_s: [3, 5]
   load_N: [-40000, 40000]
   load_rate_N_s: 80000

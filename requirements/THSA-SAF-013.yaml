@@ -4,8 +4,9 @@ text: >-
   With the motor unpowered, a reversal of the aerodynamic load through zero, up to limit load
   (40 kN) either way, shall turn the screw by at most 0.05 mm of nut travel while the power-off
   brakes are engaged (the held state between trim commands and the fail/frozen state), and by at
-  most 0.30 mm while both brakes are released and the no-back alone holds the surface; after that
-  lost motion the drive train holds (THSA-SAF-003 bounds the drift under a load that keeps its sign).
+  most 0.30 mm while both brakes are released and the no-back alone holds the surface; so shall a load
+  applied to the unloaded actuator with the no-back alone; after that lost motion the drive train holds
+  (THSA-SAF-003 bounds the drift under a load that keeps its sign).
 rationale: >-
   Free play of a control surface and its actuation is a flutter matter: the flutter substantiation
   (CS/FAR 25.629, AC 25.629-1B) is shown with the free play of the surface's attachment, worn states
@@ -36,7 +37,10 @@ rationale: >-
   path (Table 2's design), not free play. The case freeplay-noback-slow-take-up is the counterexample
   exploration found to THSA-SAF-003 (131 um after the load settled): a reversal to a light load takes
   the pawl clearance up slowly, and this item is where that motion is bounded (see THSA-SAF-003's
-  scope decision).
+  scope decision). The same take-up follows a light load applied to the unloaded actuator, where both
+  pawls sit inside their clearance: freeplay-noback-light-load-from-rest (THSA-SAF-003's second
+  counterexample, 550 N: the screw turns for 43 s, 0.203 mm, then the pawl blocks) runs it to its end;
+  its 120 s are long enough that a screw that kept turning at the take-up's speed would exceed 0.30 mm.
 type: safety
 level: system
 method: test
@@ -51,12 +55,14 @@ criteria:
     op: "<="
     threshold: 0.30
     unit: mm
-    cases: [freeplay-noback-tension-to-compression, freeplay-noback-compression-to-tension, freeplay-noback-slow-take-up]
+    cases: [freeplay-noback-tension-to-compression, freeplay-noback-compression-to-tension, freeplay-noback-slow-take-up,
+            freeplay-noback-light-load-from-rest]
 verified_by:
   - freeplay-braked-reversal
   - analysis-braked-free-play-worn
   - freeplay-noback-tension-to-compression
   - freeplay-noback-compression-to-tension
   - freeplay-noback-slow-take-up
+  - freeplay-noback-light-load-from-rest
 depends_on: [noback.clearance, gearbox.backlash, gearbox.backlash_wear_limit, noback.T_rw, gearbox.k_g, screw.b_sn]   # the rationale quotes the clearance, the freewheel friction and the braked build-up
-reviewed: "0f46bbf8a21db714"
+reviewed: "6f6fa7f61fa20769"

@@ -198,6 +198,9 @@ def test_deep_profile_keeps_failures_in_the_example_database_and_replays_them_fi
     monkeypatch.chdir(tmp_path)  # the database lives in ./.hypothesis/examples
     monkeypatch.setitem(E.PROFILES, "deep", replace(E.PROFILES["deep"], max_shrinks=5))  # keep the test short
     tasks = tasks_for([req("THSA-SAF-003")], "deep", 8, None, WEAK_NOBACK, None)
+    # without SAF-003's 3 kN floor on the held load, so that the simplest scenario (no load) holds and the first
+    # run needs more than one example (with the floor its simplest, 3 kN, already fails the weak no-back)
+    tasks = [replace(t, domain=replace(t.domain, min_abs_load_N=0.0)) for t in tasks]
     first = run_tasks(tasks, jobs=1)[0]
     assert first["falsified"] and first["examples_to_falsify"] > 1  # Hypothesis opens with the simplest scenario: no load
     assert (tmp_path / ".hypothesis" / "examples").is_dir()

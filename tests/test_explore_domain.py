@@ -150,3 +150,24 @@ def test_an_exploration_block_is_normative_content_so_dropping_it_makes_the_item
     (bare,) = load_requirements(d).requirements
     assert bare.explore is None and shipped.explore is not None
     assert review_stamp(shipped) == shipped.reviewed and review_stamp(bare) != shipped.reviewed
+
+
+def test_a_hold_floor_is_the_held_loads_and_each_side_must_reach_it_without_reversals(tmp_path):
+    ok = domain_of(item_with(tmp_path, """\
+        exploration:
+          strategy: hold
+          load_N: [-40000, 40000]
+          load_reversals: false
+          min_abs_load_N: 3000
+        """))
+    assert ok.strategy == "hold" and ok.min_abs_load_N == 3000.0   # no load_shapes: [constant] needed for a hold
+    req = item_with(tmp_path, """\
+        exploration:
+          strategy: hold
+          load_N: [-40000, 2000]
+          load_reversals: false
+          min_abs_load_N: 3000
+        """)
+    with pytest.raises(InputError, match=r":13: field 'exploration.min_abs_load_N': one side of the envelope "
+                                         r"\[-40000, 2000\] N does not reach 3000 N"):
+        domain_of(req)

@@ -57,6 +57,31 @@ def test_a_hold_load_without_reversals_keeps_the_final_loads_sign(drawn):
     assert all(f >= 0.0 for f in levels) or all(f <= 0.0 for f in levels)
 
 
+@FAST
+@given(hold_loads(duration=3.0, envelope=(-40000.0, 40000.0), rate_max=80000.0, settle_s=0.5, reversals=False,
+                  min_abs=3000.0))
+def test_a_hold_load_with_a_floor_holds_at_least_that_much(drawn):
+    """THSA-SAF-003's domain (min_abs_load_N: 3000): the held load, over the whole drift window, is >= 3 kN in
+    magnitude, also when the final change does not fit in a short run; the history keeps one sign."""
+    profile, (t0, t1) = drawn
+    f = sample(profile, np.arange(t0, t1, 1e-3), 1.0, 3.0)
+    assert np.ptp(f) == 0.0 and 3000.0 <= abs(f[0]) <= 40000.0
+    levels = [v for _t, v in profile["points"]]
+    assert all(v >= 0.0 for v in levels) or all(v <= 0.0 for v in levels)
+
+
+def test_a_hold_floor_still_draws_light_earlier_levels_and_both_signs():
+    from thsa_verify.verification.exploration.strategies import UniformDraw, hold_load
+
+    light = signs = 0
+    for seed in range(200):
+        profile, _w = hold_load(UniformDraw(seed), 3.0, (-40000.0, 40000.0), 80000.0, 0.5, reversals=False, min_abs=3000.0)
+        levels = [v for _t, v in profile["points"]]
+        light += any(abs(v) < 3000.0 for v in levels[:-1])
+        signs += levels[-1] > 0
+    assert light > 0 and 0 < signs < 200
+
+
 def test_a_hold_load_with_reversals_can_cross_zero():
     from thsa_verify.verification.exploration.strategies import UniformDraw, hold_load
 

@@ -8,7 +8,7 @@ A requirement declares where ``verify explore`` may search for a scenario that b
       duration_s: [4, 6]        # total simulated time: a number or [min, max]
       load_N: [-40000, 40000]   # load envelope, tensile positive
       load_rate_N_s: 80000      # largest |dF/dt| of a generated load profile
-      min_abs_load_N: 1000      # constant loads only: keep |F| above this (2 F_p: below it no quadrant applies)
+      min_abs_load_N: 1000      # constant loads, or the hold strategy's held (final) load: keep |F| above this
       load_shapes: [constant, ramp, triangle, sine, steps]
       speed_mm_s: [5, 15]       # |command amplitude| band (the actuator's limit is 15 mm/s)
       accel_mm_s2: 30           # largest command acceleration (the actuator's limit is 30 mm/s^2)
@@ -304,8 +304,10 @@ def parse_domain(raw: Any, requirement: str, path: str, lines: dict[str, int] | 
     min_abs = attempt(_num, w, "min_abs_load_N", raw.get("min_abs_load_N", 0.0))
     if min_abs is not None and min_abs < 0:
         problems.append(w.error("min_abs_load_N", "must not be negative"))
-    elif min_abs is not None and min_abs > 0 and load_shapes is not None and load_shapes != ("constant",):
-        problems.append(w.error("min_abs_load_N", "applies to constant loads only: set load_shapes: [constant]"))
+    elif (min_abs is not None and min_abs > 0 and strategy != "hold" and load_shapes is not None
+          and load_shapes != ("constant",)):
+        problems.append(w.error("min_abs_load_N", "applies to constant loads (or the hold strategy's held load) only: "
+                                                  "set load_shapes: [constant]"))
     elif min_abs is not None and load is not None and min_abs > max(abs(load[0]), abs(load[1])):
         problems.append(w.error("min_abs_load_N", f"no load of the envelope [{load[0]:g}, {load[1]:g}] N is that large"))
     if command_shapes is not None and strategy == "hold" and command_shapes != ("hold",):
@@ -339,6 +341,11 @@ def parse_domain(raw: Any, requirement: str, path: str, lines: dict[str, int] | 
         reversals = True
     elif "load_reversals" in raw and strategy != "hold":
         problems.append(w.error("load_reversals", "only the hold strategy draws a load history before its drift window"))
+    if (strategy == "hold" and not reversals and min_abs and load is not None and load[0] < 0.0 < load[1]
+            and min(-load[0], load[1]) < min_abs):
+        # without reversals the hold draws its sign first: each side of the envelope must reach the floor
+        problems.append(w.error("min_abs_load_N", f"one side of the envelope [{load[0]:g}, {load[1]:g}] N does not reach "
+                                                  f"{min_abs:g} N, and without load_reversals either side may be drawn"))
     ex = raw.get("examples") or {}
     examples = []
     if not isinstance(ex, dict):

@@ -221,11 +221,13 @@ def load_profile(d: Draw, duration: float, envelope: tuple[float, float], rate_m
 
 
 def hold_load(d: Draw, duration: float, envelope: tuple[float, float], rate_max: float, settle_s: float,
-              reversals: bool = True) -> tuple[dict, list[float]]:
+              reversals: bool = True, min_abs: float = 0.0) -> tuple[dict, list[float]]:
     """Load history ending on a constant value (any sign, after 0-2 earlier levels) and the drift window.
 
     With ``reversals`` False the sign is drawn first and every level keeps it (the envelope's part on
-    that side of zero), so the load never reverses through zero before the hold.
+    that side of zero), so the load never reverses through zero before the hold. ``min_abs`` > 0 keeps
+    the held load's magnitude at or above it (the final level's sign drawn first; earlier levels are
+    free; when the final change does not fit in the run the final level is held from the start).
     Returns (profile, [window_start_s, duration]): the window opens ``settle_s`` after the last load
     change and lasts at least 1 s.
     """
@@ -235,7 +237,11 @@ def hold_load(d: Draw, duration: float, envelope: tuple[float, float], rate_max:
     latest = duration - settle_s - 1.0
     n = d.integer(0, 2)
     levels = [d.float(lo, hi, LOAD_Q) for _ in range(n + 1)]
-    final = d.float(lo, hi, LOAD_Q)
+    f_lo, f_hi = lo, hi
+    if min_abs > 0.0:
+        sides = [s for s in ((max(lo, min_abs), hi), (lo, min(hi, -min_abs))) if s[0] <= s[1]]
+        f_lo, f_hi = sides[0] if len(sides) == 1 else d.choice(sides)
+    final = d.float(f_lo, f_hi, LOAD_Q)
     pts = [[0.0, levels[0]]]
     t = d.float(0.0, min(0.5, latest / 2), TIME_Q)
     pts.append([t, levels[0]])
@@ -248,6 +254,9 @@ def hold_load(d: Draw, duration: float, envelope: tuple[float, float], rate_max:
             break
         t = t_new
         pts.append([t, level])
+    if abs(pts[-1][1]) < min_abs:   # the final level did not fit: hold it from the start instead
+        t = pts[1][0]
+        pts = [[0.0, final], [t, final]]
     window = [round(t + settle_s, 6), duration]
     return {"shape": "points", "points": pts}, window
 
@@ -283,7 +292,8 @@ def scenario(d: Draw, domain: Domain, tolerance_bands=()) -> dict:
     dur = d.float(domain.duration_s[0], domain.duration_s[1], 0.1)
     body: dict = {"duration_s": dur}
     if domain.strategy == "hold":
-        load, window = hold_load(d, dur, domain.load_N, domain.load_rate_N_s, domain.settle_s, domain.load_reversals)
+        load, window = hold_load(d, dur, domain.load_N, domain.load_rate_N_s, domain.settle_s, domain.load_reversals,
+                                 domain.min_abs_load_N)
         body.update(drive="off", brakes="released", command={"shape": "constant", "value": 0.0}, load=load,
                     hold_window_s=window)
     elif domain.strategy == "fault":
@@ -313,8 +323,9 @@ def load_profiles(duration: float = 6.0, envelope=(-29000.0, 29000.0), rate_max:
 
 
 def hold_loads(duration: float = 5.0, envelope=(-40000.0, 40000.0), rate_max: float = 80000.0,
-               settle_s: float = 0.5, reversals: bool = True) -> st.SearchStrategy[tuple[dict, list[float]]]:
-    return st.composite(lambda draw: hold_load(HypothesisDraw(draw), duration, envelope, rate_max, settle_s, reversals))()
+               settle_s: float = 0.5, reversals: bool = True, min_abs: float = 0.0) -> st.SearchStrategy[tuple[dict, list[float]]]:
+    return st.composite(lambda draw: hold_load(HypothesisDraw(draw), duration, envelope, rate_max, settle_s, reversals,
+                                               min_abs))()
 
 
 def tolerance_sets(bands: Sequence[tuple[str, float, float, float]]) -> st.SearchStrategy[dict]:
