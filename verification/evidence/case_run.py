@@ -253,7 +253,7 @@ def run_case(case: Case, *, config: str | Config | None = None, sets=(), withs=(
 
 
 # ---------------------------------------------------------------- first call: compile before timing
-COMPILE_ESTIMATE_S = (20, 60)  # numba compile of run_kernel: ~20 s on a free core, up to ~60 s on 2 busy cores
+COMPILE_ESTIMATE_S = (20, 60)  # numba compile of the default solver: ~20 s on a free core (adaptive: 19.6 s measured), up to ~60 s on 2 busy cores
 
 
 def simulator_cached() -> bool:
