@@ -38,6 +38,8 @@ def _set_numba_cache_dir() -> None:
     mine = base / f"thsa-model-{_source_hash(root)}"
     numba.config.CACHE_DIR = str(mine)
     try:
+        if mine.is_dir():
+            os.utime(mine)        # its mtime says when it was last used (the tidy-up below reads it)
         for old in base.glob("thsa-model-*"):
             if old != mine and time.time() - old.stat().st_mtime > _STALE_S:
                 shutil.rmtree(old, ignore_errors=True)

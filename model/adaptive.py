@@ -22,8 +22,8 @@ sample with the values their sensors would read then; the mechanics' steps need 
   end (the last sample's, held there). The end value is the linearly implicit step's consistent forcing:
   the stiff chain's quasi-static response to a load ramp is then exact, where the span's mean put a
   step-size-dependent offset between the full step and the half steps (it set 5.1's steps at 1.2 ms under
-  its load ramp; with the end value 5.1 takes 7 277 steps instead of 12 569 and agrees with dt/8 to
-  0.001 % instead of 0.060 %); the extrapolated pair's load is the midpoint rule's.
+  its load ramp; with the end value 5.1 took 7 277 steps instead of 12 569 and agreed with dt/8 to
+  0.001 % instead of 0.060 %, at the then tol 1); the extrapolated pair's load is the midpoint rule's.
 - The coupling's error is checked: the motor speed the EMCU read at the step's end (extrapolated) against
   the one the mechanics reached, weighed as the motor speed's error coordinate (the speed loop reads it;
   the monitors' thresholds are far coarser).
@@ -155,7 +155,7 @@ from thsa_verify.model.linear_implicit import STATE_MODE_BITS, T_FLOW_EPS, impli
 # contacts and the mesh have their own coordinates), the screw speed through the mesh and bristle dampers
 # and the Stribeck and helix slopes (2.5e-3 to 0.04 N*m), the nut speed through the contact dampers (1-3 N)
 # and the trim speed (0.005 mm/s; 5.2's E_vmax peak needs 0.006 mm/s for 0.5 %). tools/bench_sim.py
-# --solvers shows the indexes within 0.1 % of dt/8 on 5.2, 5.1 and the jam with them.
+# --solvers shows the indexes within 0.2 % of dt/8 on 5.2, 5.1 and the jam with them (0.135 / 0.017 / 0.185 %).
 # The torque limiter's slip angle phi (session 18: 1e-5 rad, was 1e-7) reaches no force either: the mesh reads
 # the deflection th_m/i - th_s - phi, weighed on its own; only the slip channel and slip_total read phi itself
 # (1e-5 rad = 0.0006 deg of the jam's 6.1 deg). At 1e-7 it set the jam's steps through the whole slip.
@@ -214,7 +214,8 @@ def error_coordinates(p, fx, Yf, slot, s, out):
 # zero-limit bristle flips stuck and slipping with the motor speed's sign and exerts no force, so it is no mode.
 MODES: tuple[str, ...] = (
     "upper no-back disk stuck", "lower no-back disk stuck", "upper freewheel stuck", "lower freewheel stuck",
-    "POB stuck", "torque limiter stuck", "tie bar closed", "secondary nut closed", "gimbal attachment closed",
+    "POB stuck (= POBs holding)", "torque limiter stuck", "tie bar closed", "secondary nut closed",
+    "gimbal attachment closed",
     "no-back contact closed", "upper disk spring loaded", "lower disk spring loaded", "upper pawl engaged",
     "lower pawl engaged", "upper pawl ratcheting", "lower pawl ratcheting", "motor drives the gear",
     "jam stop in contact", "POBs holding",
@@ -243,10 +244,11 @@ N_SLOTS = 5
 LIVE, SNAP, FIG_BIG = 0, 1, 2
 # Default scale of the error weights (session 18: 4, was 1). Measured on all 22 simulation cases of the suite
 # (scratch comparison against the fixed kernel at dt/8): at 4 every event is the reference's, the worst paper
-# index is 0.18 % off dt/8 (0.11-0.19 % at 1; the load-path failure 0.491 % off dt/32 at 1, 2, 4, 8 and 16
+# index is 0.21 % off dt/8 (0.11-0.19 % at 1; the load-path failure 0.491 % off dt/32 at 1, 2, 4, 8 and 16
 # alike: that offset is not the step's), the fault figures within 1 %; the track cases' indexes move from
 # 0.002-0.04 % to 0.03-0.12 %. The weights are each about what its force resolves (ERROR_COORDINATES), so 4
-# is ~4 N or 0.04-0.4 N*m per step: the steps fall by 1.9-2.3x (5.2 7 040 -> 3 820).
+# is ~4 N or 0.04-0.4 N*m per step: the steps fall by 1.9-2.3x (5.2 7 040 -> 3 820; 3 744 after the later
+# changes of session 18).
 DEFAULT_TOL = 4.0
 # Largest step of the explicit mechanics (the kernel's plant step): two EMCU samples. Its springs act
 # explicitly (only each body's own damping is implicit), so the stiffest lightly damped mode bounds the
@@ -546,8 +548,7 @@ def _log_row(p, ctl, fx, s, m, fig, row, t, dt_log, blk_u, blk_l, first, T_block
 
 @njit(cache=True, inline="always")
 def _copy_slot(Yf, M, a, b):
-    for j in range(Yf.shape[1]):
-        Yf[b, j] = Yf[a, j]
+    _copy_row(Yf, a, b)
     _copy_memo(M, a, b)
 
 

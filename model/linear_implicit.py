@@ -112,8 +112,9 @@ def _hub_coupling(H, r, h, a, K, e0, e1, e2, e3, hk, g, v):
 @njit(cache=True, inline="always")
 def _solve_hub(H, r, x):
     """x = H^-1 r for the 4 x 4 hub (Gaussian elimination without pivoting: the masses plus h G of passive
-    elements is symmetric positive definite, for which that is stable; the disks' normal-load terms, not
-    symmetric, and a held wheel's negative Stribeck slope perturb it a little). H and r are overwritten."""
+    elements is symmetric positive definite, for which that is stable; the disks' normal-load terms and the
+    screw-nut friction's ball-load coupling (_hub_coupling), not symmetric, and a held wheel's negative
+    Stribeck slope perturb it a little). H and r are overwritten."""
     for c in range(N_HUB):
         inv = 1.0 / H[c, c]
         for i in range(c + 1, N_HUB):

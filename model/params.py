@@ -133,6 +133,12 @@ class Config:
         return Config(self.name, dict(self.params), dict(self.effects), dict(self.solver), self.path,
                       self.description, list(self.overrides), self.solver_method)
 
+    def with_solver(self, method: str) -> "Config":
+        """A copy that names ``method`` as its integrator (``solver.method``)."""
+        out = self.copy()
+        out.solver_method = method
+        return out
+
 
 def _did_you_mean(key: str, known) -> str:
     return did_you_mean(key, known)

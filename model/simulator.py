@@ -17,7 +17,7 @@ from thsa_verify.model import adaptive, layout as L
 from thsa_verify.model.components.load_path import load_path_forces
 from thsa_verify.model.control_design import design_speed_pi, reflected_inertia, scaled_speed_pi
 from thsa_verify.model.drivetrain import run_kernel
-from thsa_verify.model.params import DEFAULT_SOLVER, Config
+from thsa_verify.model.params import DEFAULT_SOLVER, SOLVER_METHODS, Config
 from thsa_verify.model.profiles import sample
 from thsa_verify.model.result import SimResult
 from thsa_verify.model.scenario import Scenario
@@ -165,7 +165,7 @@ def fault_array(scenario: Scenario, x0) -> np.ndarray:
     return np.array(rows, dtype=float).reshape(len(rows), L.FAULT_COLUMNS)
 
 
-SOLVERS = ("fixed", "adaptive")
+SOLVERS = SOLVER_METHODS
 
 
 def solver_of(cfg: Config, solver: str | None = None) -> str:
@@ -182,12 +182,8 @@ def simulate(cfg: Config, scenario: Scenario, dt: float | None = None, solver: s
     """Run ``scenario``; ``solver`` fixed (model.drivetrain.run_kernel, the reference) or adaptive
     (model.adaptive: error-controlled steps, ``tol`` scales its error weights; ``dt`` is then the step
     the log rows and the switch location (dt/8) refer to)."""
-    fingerprint = cfg.fingerprint()
-    if solver is not None and solver != solver_of(cfg):   # the numbers are the named solver's, not the file's
-        named = cfg.copy()
-        named.solver_method = solver
-        fingerprint = named.fingerprint()
     solver = solver_of(cfg, solver)
+    fingerprint = cfg.with_solver(solver).fingerprint()   # the numbers are the solver's that ran, named or not
     p, design = build_parameters(cfg, dt, scenario.drive, scenario.brakes_engaged, scenario.monitors)
     dt = p["run"]["dt"]
     dt_ctrl = p["control"]["dt_ctrl"]
@@ -222,6 +218,7 @@ def simulate(cfg: Config, scenario: Scenario, dt: float | None = None, solver: s
     channels = {name: log[name].copy() for name in L.CHANNELS}
     summ = {name: float(summary[name]) for name in L.SUMMARY}
     return SimResult(t=channels["t"], channels=channels, events=ev, summary=summ, sim_time_s=float(scenario.duration_s),
-                     wall_s=wall, dt=float(dt), gear_ratio=float(p["gearbox"]["i"]), screw_lead_m=float(p["screw"]["l_s"]), config_name=cfg.name, config_fingerprint=fingerprint,
+                     wall_s=wall, dt=float(dt), gear_ratio=float(p["gearbox"]["i"]), screw_lead_m=float(p["screw"]["l_s"]),
+                     config_name=cfg.name, config_fingerprint=fingerprint,
                      speed_loop=design.as_dict(), faults=[f.as_dict() for f in scenario.faults],
                      solver=stats or {"solver": "fixed", "steps": float(n_steps)})

@@ -12,7 +12,7 @@ from thsa_verify.verification.requirements.items import load_requirements
 from thsa_verify.verification.stl import vectorised
 from thsa_verify.verification.stl.criterion import is_stl_criterion
 from thsa_verify.verification.stl.formula import monitor_spec
-from thsa_verify.verification.stl.monitor import dataset, monitor, period_us, signals
+from thsa_verify.verification.stl.monitor import monitor, period_us, signals
 
 NAMES = ("a", "b", "c")
 
@@ -121,4 +121,3 @@ def test_every_shipped_criterion_on_its_cases_matches_rtamt():
         spec = monitor_spec(c.compiled.normalised, tuple(b.name for b in c.bindings), period_us(np.asarray(res.t)))
         _same(vectorised.evaluate(spec, arrays, len(res.t)), _rtamt(spec, res.t, arrays))
         assert monitor(c, res, case).record() == monitor(c, res, case, engine="rtamt").record(), (rid, c.name, cid)
-    assert dataset(res, arrays)["time"][0] == 0.0

@@ -30,7 +30,8 @@ For both paper scenarios (configuration ``full``) this prints:
 
 Timings are from a machine whose two cores are shared with other work: treat them as pessimistic.
 The load average is printed with them. Exit status 1 if a check fails (convergence >= 1 %,
-or kernel / LSODA disagreement beyond the stated tolerances), else 0.
+kernel / LSODA disagreement beyond the stated tolerances, the adaptive solver's agreement in section 4),
+else 0.
 
     python tools/bench_sim.py            # full run, a few minutes at most
     python tools/bench_sim.py --quick    # one timing run, 6 s LSODA windows, no diagnosis sections

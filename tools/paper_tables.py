@@ -33,9 +33,7 @@ def main() -> int:
     ap.add_argument("--dt", type=float, default=None, help="solver.dt (s): the fixed kernel's step")
     ap.add_argument("--solver", choices=SOLVER_METHODS, default=None, help="default: the configuration's (adaptive)")
     args = ap.parse_args()
-    config = resolve("full")
-    if args.solver is not None:
-        config.solver_method = args.solver
+    config = resolve("full") if args.solver is None else resolve("full").with_solver(args.solver)
     for table, case_id, rows in ROWS:
         case = load_case(case_id)
         print(f"\n{table}: {case.title}")

@@ -137,10 +137,9 @@ def run(args) -> int:
         from thsa_verify.model.params import ConfigError
 
         try:
-            config = resolve(args.config if args.config is not None else case.config)
+            config = resolve(args.config if args.config is not None else case.config).with_solver(args.solver)
         except ConfigError as exc:
             raise InputError(str(exc), path=case.path) from None
-        config.solver_method = args.solver
     cr = run_case(case, config=config, sets=args.sets, withs=args.withs, dt=args.dt)
     res = cr.result
     out = {

@@ -113,9 +113,7 @@ def write_record(case_raw: dict, path: Path, config: str = "baseline", withs=(),
     from thsa_verify.verification.measured import write_csv
 
     case = parse_case(case_raw, Path(path).with_suffix(".yaml"))
-    cfg = resolve(config)
-    cfg.solver_method = "fixed"
-    run = run_case(case, config=cfg, withs=list(withs), dt=dt)
+    run = run_case(case, config=resolve(config).with_solver("fixed"), withs=list(withs), dt=dt)
     res = run.result
     noisy = add_sensor_noise({ch: res[ch] for ch in res.channels}, sigma or {}, np.random.default_rng(seed), correlated)
     res.channels.update(noisy)

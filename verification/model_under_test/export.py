@@ -47,8 +47,7 @@ def spec_for(cfg) -> dict:
     from thsa_verify import __version__
 
     paths = [p for p in sys.path if p and Path(p).is_dir()]
-    stepped = cfg.copy()
-    stepped.solver_method = "fixed"   # the FMU steps the fixed kernel (stepper.KernelStepper), whatever the default
+    stepped = cfg.with_solver("fixed")   # the FMU steps the fixed kernel (stepper.KernelStepper), whatever the default
     return {
         "config_name": cfg.name,
         "config_fingerprint": stepped.fingerprint(),

@@ -12,17 +12,19 @@ operations:
   ``!==``: ``|L - R|``; ``not``: ``-x``; ``and``/``or``: min/max; ``implies``: ``max(-L, R)``; ``iff``:
   ``-|L - R|``; ``xor``: ``|L - R|``; ``abs``, ``+``, ``-``, ``*``;
 - ``always``/``eventually`` (to the end of the trace): the running min/max from the end; ``historically``/
-  ``once``: from the start; ``until``/``since``: RTAMT's recurrence itself (max(min(l, next), r)), compiled; ``prev``/``next`` (weak: +inf at the edge; strong: -inf), ``rise``/``fall``;
+  ``once``: from the start; ``until``/``since``: RTAMT's recurrence itself (max(min(l, next), r)), compiled
+  (since: on the reversed arrays); ``prev``/``next`` (weak: +inf at the edge; strong: -inf), ``rise``/``fall``;
 - ``always[a:b]``/``eventually[a:b]``: the min/max of samples ``i+a .. min(i+b, n-1)`` (+inf/-inf when
   ``i+a`` is past the end), ``historically[a:b]``/``once[a:b]``: of ``max(i-b, 0) .. i-a`` (+inf/-inf
-  before the start), by scipy.ndimage's running min/max filters (van Herk / Gil-Werman: O(n) in the window);
+  before the start), by scipy.ndimage's running min/max filters (O(n) whatever the window);
   bounds in samples from RTAMT's own ``time_unit_transformer`` (which raises for a bound that is not a
   multiple of the sampling period, as RTAMT's evaluation does).
 
-Anything else (the timed ``until``/``since``; ``sqrt``, ``exp``, ``pow`` and a
-division by zero, where RTAMT's ``math`` calls raise; a signal or a sub-formula holding NaN (``iff`` of
-two infinite robustness values), whose min/max RTAMT's argument order decides; a variable's field access) returns None, and the caller runs RTAMT itself. tests/test_stl_vectorised.py
-compares every node of every shipped criterion on its cases, and random formulas on random traces, with RTAMT.
+Anything else (the timed ``until``/``since``; ``sqrt``, ``exp``, ``pow`` and a division by zero, where
+RTAMT's ``math`` calls raise; a signal or a sub-formula holding NaN (``iff`` of two infinite robustness
+values), whose min/max RTAMT's argument order decides; a variable's field access) returns None, and the
+caller runs RTAMT itself. tests/test_stl_vectorised.py compares every node of every shipped criterion on
+its cases, and random formulas on random traces, with RTAMT.
 
 Equal also in a zero's sign: Python's min(l, r)/max(l, r) return ``l`` on a tie and numpy's the second
 argument, so the binary nodes pass their arguments swapped, and a window's zero takes the sign of its first
@@ -51,19 +53,6 @@ def _until(left, right):   # RTAMT visitUntil: from the end, out = max(min(l, ne
         o = right[i] if right[i] > o else o       # Python's max(o, r)
         out[i] = o
         nxt = o
-    return out
-
-
-@numba.njit(cache=True)
-def _since(left, right):   # RTAMT visitSince: from the start, out = max(min(l, prev), r), prev = -inf before it
-    n = len(left)
-    out = np.empty(n)
-    prv = -np.inf
-    for i in range(n):
-        o = prv if prv < left[i] else left[i]
-        o = right[i] if right[i] > o else o
-        out[i] = o
-        prv = o
     return out
 
 
@@ -102,7 +91,7 @@ def _shift_on(x: np.ndarray, pad: float) -> np.ndarray:     # out[i] = x[i+1], p
 
 class _Evaluator:
     def __init__(self, spec, data: dict[str, np.ndarray], n: int):
-        self.spec, self.data, self.n = spec, data, n
+        self.data, self.n = data, n
         self.results: dict = {}
         self.interp = spec.offline_interpreter
         if getattr(spec, "set_ast_flag", False) is not True:   # as AbstractOfflineSpecification.evaluate
@@ -216,9 +205,9 @@ class _Evaluator:
         a, b = self.two(node)
         return _until(a, b)
 
-    def _Since(self, node):
+    def _Since(self, node):   # RTAMT visitSince: _until's recurrence run from the start (the same operations)
         a, b = self.two(node)
-        return _since(a, b)
+        return _until(np.ascontiguousarray(a[::-1]), np.ascontiguousarray(b[::-1]))[::-1].copy()
 
     def _Historically(self, node):
         return np.minimum.accumulate(self.one(node))
